@@ -8,6 +8,7 @@
 #
 # Usage: scripts/fit_calibration.sh TVC_TUNE [FLIGHTS=50] [WORK_DIR=a temporary directory]
 #          [GAINS_HEADER=the committed one]
+# Seeds FIRST_SEED (environment, default 1) to FIRST_SEED + FLIGHTS - 1.
 # Prints the summary table; the per-flight figures go to WORK_DIR/calibration.csv.
 set -euo pipefail
 
@@ -20,7 +21,8 @@ true_cd=0.54
 true_ve=1646.21
 
 mkdir -p "$work"
-for seed in $(seq 1 "$flights"); do
+first=${FIRST_SEED:-1}
+for seed in $(seq "$first" $((first + flights - 1))); do
   dir="$work/seed$seed"
   "$tvc_tune" sim "${gains[@]}" --nominal --seed "$seed" --stop apogee --set aero.cd=$true_cd \
     --set motor.exhaust_velocity_mps=$true_ve --out "$dir" --quiet
@@ -29,17 +31,18 @@ for seed in $(seq 1 "$flights"); do
     --quiet
 done
 
-/usr/bin/python3 - "$work" "$flights" "$true_cd" "$true_ve" <<'EOF'
+/usr/bin/python3 - "$work" "$first" "$flights" "$true_cd" "$true_ve" <<'EOF'
 import json, sys
 
-work, flights, true_cd, true_ve = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+work, first, flights = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+true_cd, true_ve = float(sys.argv[4]), float(sys.argv[5])
 truth = {"cd": true_cd, "exhaust_velocity_mps": true_ve}
 rows = []
 for case in ("full", "altitude"):
     errs = {k: [] for k in truth}
     z = {k: [] for k in truth}
     times, iters = [], []
-    for seed in range(1, flights + 1):
+    for seed in range(first, first + flights):
         rep = json.load(open(f"{work}/seed{seed}/fit_{case}.json"))
         p = {q["name"]: q for q in rep["parameters"]}
         line = [case, str(seed)]
@@ -51,7 +54,7 @@ for case in ("full", "altitude"):
         times.append(rep["solve_time_s"])
         iters.append(rep["iterations"])
         rows.append(",".join(line + [f"{rep['solve_time_s']:.4f}"]))
-    print(f"{case} log, {flights} flights (fit time mean {sum(times) / len(times):.3f} s, "
+    print(f"{case} log, {flights} flights, seeds {first}-{first + flights - 1} (fit time mean {sum(times) / len(times):.3f} s, "
           f"max {max(times):.3f} s; iterations mean {sum(iters) / len(iters):.0f})")
     for k in truth:
         n = len(z[k])

@@ -51,14 +51,26 @@ TEST(FitTest, RecoversDragAndExhaustVelocityFromSilLog) {
   EXPECT_TRUE(cd.identifiable);
   EXPECT_TRUE(r.converged);
   // An honest sigma: the truth within 2 sigma of the fit (one flight: a normal posterior misses
-  // with odds 1 in 20). Only C_d: with the accelerometer, v_e keeps a model error of about 0.1 %
-  // that its sigma (0.07 %) does not cover (README, fit calibration).
+  // with odds 1 in 20; the 100-flight study in the README puts 92-97 % there).
   EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
+  EXPECT_LT(std::abs(ve.value - kTrueVe), 2.0 * ve.sigma);
   // The accelerometer's pad offset is fitted as a nuisance parameter within its prior.
   const FitParameter& offset = r.Get("accel_offset_mps2");
   EXPECT_TRUE(offset.fitted);
   EXPECT_TRUE(offset.nuisance);
-  EXPECT_LT(std::abs(offset.value), 3.0 * offset.prior_sigma);
+  EXPECT_LT(std::abs(offset.value - offset.prior), 3.0 * offset.prior_sigma);
+  // So is the altitude's zero, with the standard error of the fresh pad samples before the
+  // window as its prior: the barometer's 0.25 m over the square root of their count (the
+  // sample standard deviation of about a hundred samples is good to about 7 %, so 25 %).
+  const FitParameter& pad = r.Get("pad_altitude_m");
+  EXPECT_TRUE(pad.fitted);
+  EXPECT_TRUE(pad.nuisance);
+  int pad_samples = 0;
+  for (std::size_t i = 0; i < log.time_s.size() && log.time_s[i] < r.t_start_s; ++i)
+    if (i == 0 || log.altitude_agl_m[i] != log.altitude_agl_m[i - 1]) ++pad_samples;
+  ASSERT_GT(pad_samples, 50);
+  EXPECT_NEAR(pad.prior_sigma, 0.25 / std::sqrt(pad_samples), 0.25 * 0.25 / std::sqrt(pad_samples));
+  EXPECT_LT(std::abs(pad.value - pad.prior), 3.0 * pad.prior_sigma);
   // The altitude residual is the barometer's noise (0.25 m RMS in the default scenario), give or
   // take the model's missing normal force: within a factor 2.
   EXPECT_LT(r.channels.at(0).rms, 0.5);
@@ -76,11 +88,30 @@ TEST(FitTest, AltitudeOnlyStillRecoversDrag) {
   const FitParameter& ve = r.Get("exhaust_velocity_mps");
   EXPECT_NEAR(cd.value, kTrueCd, 0.02 * kTrueCd);
   // An honest sigma: the truth within 2 sigma of the fit (one flight: a normal posterior misses
-  // with odds 1 in 20; the 50-flight study in the README puts 92-94 % there).
+  // with odds 1 in 20; the 100-flight study in the README puts 96-97 % there).
   EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
   EXPECT_LT(std::abs(ve.value - kTrueVe), 2.0 * ve.sigma);
   EXPECT_FALSE(r.Get("accel_offset_mps2").fitted);
   EXPECT_EQ(r.axis_source, "flight path");
+}
+
+TEST(FitTest, CoarselyQuantisedAccelerometerIsWeightedByItsRoundingError) {
+  // A high-g accelerometer with 0.53 m/s^2 steps (an AltOS TeleMetrum's) over noise of 0.012
+  // m/s^2: most rows repeat their neighbours, so the high-frequency noise estimate is near zero;
+  // the channel's noise is its rounding error, step / sqrt(12).
+  LoggedFlight log = SilLog(3);
+  constexpr double kStep = 0.53;
+  for (double& a : *log.axial_accel_mps2) a = kStep * std::round(a / kStep);
+  const FitResult r = FitFlight(LoadAirframe(kAirframe), log);
+  ASSERT_EQ(r.channels.size(), 2u);
+  EXPECT_EQ(r.channels[1].name, "axial_accel");
+  EXPECT_NEAR(r.channels[1].noise_sigma, kStep / std::sqrt(12.0), 1e-9);
+  const FitParameter& cd = r.Get("cd");
+  const FitParameter& ve = r.Get("exhaust_velocity_mps");
+  EXPECT_NEAR(cd.value, kTrueCd, 0.02 * kTrueCd);
+  EXPECT_NEAR(ve.value, kTrueVe, 0.03 * kTrueVe);
+  EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
+  EXPECT_LT(std::abs(ve.value - kTrueVe), 2.0 * ve.sigma);
 }
 
 TEST(FitTest, RejectsLogWithoutAscent) {

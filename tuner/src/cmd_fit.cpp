@@ -55,6 +55,7 @@ JsonValue ReportJson(const FitArgs& args, const fs::path& airframe_path, const F
   j.Set("prior_widths",
         "C_d +-30 %, v_e +-15 %, thrust scale +-5 % (one sigma, on the logarithm); "
         "ignition time +-0.2 s; accelerometer offset: the pad mean's standard error (3 mg "
+        "without pad rows); pad altitude: the pad samples' standard error (the altitude noise "
         "without pad rows)");
   j.Set("identifiability_rule",
         "not identifiable when the covariance is rank deficient or the posterior sigma exceeds "

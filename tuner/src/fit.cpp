@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -23,9 +24,18 @@ enum Channel : int { kAltitude = 0, kAxialAccel = 1, kVerticalSpeed = 2, kChanne
 constexpr std::array<const char*, kChannelCount> kChannelNames = {"altitude", "axial_accel",
                                                                   "vertical_speed"};
 // Parameter order, as in FitResult::parameters.
-enum Param : int { kCd = 0, kVe = 1, kScale = 2, kIgnition = 3, kAccelOffset = 4, kParamCount = 5 };
+enum Param : int {
+  kCd = 0,
+  kVe = 1,
+  kScale = 2,
+  kIgnition = 3,
+  kAccelOffset = 4,
+  kAltitudeOffset = 5,
+  kParamCount = 6
+};
 constexpr std::array<const char*, kParamCount> kParamNames = {
-    "cd", "exhaust_velocity_mps", "thrust_scale", "ignition_time_s", "accel_offset_mps2"};
+    "cd",          "exhaust_velocity_mps", "thrust_scale", "ignition_time_s", "accel_offset_mps2",
+    "pad_altitude_m"};
 
 // Floors of the estimated noise levels: the logs' resolution (1 cm, 0.01 m/s^2, 1 cm/s) over
 // sqrt(12), the RMS of a rounding error, so a quantised, noise-free channel gets a finite weight.
@@ -218,7 +228,7 @@ class TrajectoryResidual {
         T model;
         switch (o.channel) {
           case kAltitude:
-            model = flight.p().z();
+            model = flight.p().z() + x[kAltitudeOffset][0];
             break;
           case kAxialAccel:
             model = flight.AxialSpecificForce(k) + x[kAccelOffset][0];
@@ -288,6 +298,20 @@ double HighFrequencySigma(const std::vector<double>& t, const std::vector<double
   const auto mid = e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2);
   std::nth_element(e.begin(), mid, e.end());
   return 1.4826 * *mid;  // median absolute deviation of a normal -> its sigma
+}
+
+// The rounding error of a quantised channel, resolution / sqrt(12), the resolution taken as the
+// smallest non-zero step between consecutive samples at `idx`. A coarse sensor whose noise is
+// below its step (an AltOS TeleMetrum's accelerometer: 0.53 m/s^2 steps) repeats values, so the
+// high-frequency estimate of its noise comes out near zero; its rounding error is the floor.
+double ResolutionSigma(const std::vector<double>& y, const std::vector<int>& idx) {
+  double step = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < idx.size(); ++i) {
+    const double d = std::abs(y[static_cast<std::size_t>(idx[i])] -
+                              y[static_cast<std::size_t>(idx[i - 1])]);
+    if (d > 0.0) step = std::min(step, d);
+  }
+  return std::isfinite(step) ? step / std::sqrt(12.0) : 0.0;
 }
 
 ceres::Solver::Options SolverOptions(int max_iterations) {
@@ -441,9 +465,9 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   d.substeps = std::max(1, options.substeps);
   d.huber_k = options.huber_k;
 
-  pb.x0 = {std::log(vehicle.cd), std::log(vehicle.exhaust_velocity), 0.0, 0.0, 0.0};
-  pb.w = {options.prior_cd_rel, options.prior_ve_rel, options.prior_scale_rel,
-          options.prior_ignition_s, kAccelOffsetPriorNoPad};
+  pb.x0 = {std::log(vehicle.cd), std::log(vehicle.exhaust_velocity), 0.0, 0.0, 0.0, 0.0};
+  pb.w = {options.prior_cd_rel,     options.prior_ve_rel,   options.prior_scale_rel,
+          options.prior_ignition_s, kAccelOffsetPriorNoPad, 0.0};
   pb.x = pb.x0;
 
   // Logged apogee: the highest altitude sample; the fit window ends there.
@@ -511,6 +535,32 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     if (i > 0 && alt[i] == alt[i - 1]) continue;  // a held barometer sample
     rows[kAltitude].push_back(static_cast<int>(i));
   }
+  // The logged altitude's zero: the pad reading the log (or its reader) subtracted is a mean of
+  // noisy samples, so the model's pad sits at an offset h_0 from it, known to the standard error
+  // of the pad samples before the window (fresh samples only): a nuisance parameter with that
+  // prior. Held at zero, its error (e.g. 0.25 m / sqrt(100) = 0.025 m against a flight's 800
+  // samples, which pin a constant to 0.009 m) would bias v_e beyond its sigma.
+  {
+    double sum = 0.0;
+    double sum_sq = 0.0;
+    int count = 0;
+    for (std::size_t i = 0; i < i0; ++i) {
+      if (i > 0 && alt[i] == alt[i - 1]) continue;  // a held barometer sample
+      sum += alt[i];
+      sum_sq += alt[i] * alt[i];
+      ++count;
+    }
+    if (count >= kMinPadRows) {
+      const double mean = sum / count;
+      const double var = std::max(0.0, sum_sq / count - mean * mean) * count / (count - 1);
+      pb.x0[kAltitudeOffset] = pb.x[kAltitudeOffset] = mean;
+      pb.w[kAltitudeOffset] = std::max(std::sqrt(var), kSigmaFloor[kAltitude]) / std::sqrt(count);
+    } else {
+      // Too few pad samples to measure: the zero is as good as one sample (or the log's reader
+      // took it from a few): the altitude noise, estimated below.
+      pb.w[kAltitudeOffset] = -1.0;
+    }
+  }
   double accel_bias = 0.0;
   std::vector<double> accel;
   if (options.use_axial_accel && log.axial_accel_mps2) {
@@ -568,8 +618,10 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   for (int c = 0; c < kChannelCount; ++c) {
     const auto cu = static_cast<std::size_t>(c);
     if (rows[cu].empty()) continue;
-    noise[cu] = std::max(kSigmaFloor[cu], HighFrequencySigma(t, *values[cu], rows[cu]));
+    noise[cu] = std::max({kSigmaFloor[cu], ResolutionSigma(*values[cu], rows[cu]),
+                          HighFrequencySigma(t, *values[cu], rows[cu])});
   }
+  if (pb.w[kAltitudeOffset] < 0.0) pb.w[kAltitudeOffset] = noise[kAltitude];
   const double latency = options.accel_latency_s >= 0.0
                              ? options.accel_latency_s
                              : (log.format == "tvc-flight-log 1" ? kOwnLogImuLatency : 0.0);
@@ -603,14 +655,14 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     align.data.obs = d.obs;
     align.data.t.resize(k_end + 1);
     if (!align.data.axis_W.empty()) align.data.axis_W.resize(k_end + 1);
-    align.free = {false, false, false, true, false};
+    align.free = {false, false, false, true, false, false};
     iterations += Solve(align, options.max_iterations).iterations;
     pb.x0[kIgnition] = pb.x[kIgnition] = align.x[kIgnition];
   }
   const double t_ign_prior = pb.x0[kIgnition];
 
   pb.free = {true, true, options.fit_thrust_scale, options.fit_time_offset,
-             !rows[kAxialAccel].empty()};
+             !rows[kAxialAccel].empty(), true};
   // Stage two: every parameter with the high-frequency noise levels; stage three: with each
   // channel's sigma raised to its residual RMS where larger.
   build_obs(noise, 1e300);
@@ -708,11 +760,11 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   }
 
   const std::array<double, kParamCount> prior_value = {vehicle.cd, vehicle.exhaust_velocity, 1.0,
-                                                       t_ign_prior, 0.0};
+                                                       t_ign_prior, 0.0, pb.x0[kAltitudeOffset]};
   for (std::size_t i = 0; i < kParamCount; ++i) {
     FitParameter fp;
     fp.name = kParamNames[i];
-    const bool is_log = i != kIgnition && i != kAccelOffset;
+    const bool is_log = i == kCd || i == kVe || i == kScale;
     fp.prior = prior_value[i];
     fp.value = is_log ? std::exp(pb.x[i]) : pb.x[i];
     fp.prior_sigma = is_log ? prior_value[i] * pb.w[i] : pb.w[i];
@@ -720,7 +772,7 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     if (fp.fitted) {
       const double s_log = std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))));
       fp.sigma = is_log ? fp.value * s_log : s_log;
-      fp.nuisance = i == kAccelOffset;
+      fp.nuisance = i == kAccelOffset || i == kAltitudeOffset;
       // A nuisance parameter is there to carry its prior's uncertainty into the others' sigmas;
       // the data need not improve on it.
       fp.identifiable = res.covariance_ok && (fp.nuisance || s_log < 0.5 * pb.w[i]);

@@ -11,9 +11,15 @@
 //
 // Parameters, all in one templated trajectory functor differentiated with ceres::Jet
 // (DynamicAutoDiffCostFunction, residual count set at run time; nothing is differentiated
-// numerically): x = (ln C_d, ln v_e, ln s, t_ign). The logarithms keep the physical parameters
-// positive. Priors from the airframe and motor files enter as soft residuals (x - x0) / w with
-// w = 0.30 (C_d, about +-30 %), 0.15 (v_e), 0.05 (s) and 0.2 s (t_ign): stated in the report.
+// numerically): x = (ln C_d, ln v_e, ln s, t_ign, b_a, h_0). The logarithms keep the physical
+// parameters positive. Priors from the airframe and motor files enter as soft residuals
+// (x - x0) / w with w = 0.30 (C_d, about +-30 %), 0.15 (v_e), 0.05 (s) and 0.2 s (t_ign): stated
+// in the report. Two nuisance parameters carry the error of what the fit measures on the pad
+// rather than knows: b_a, the accelerometer's offset left after the pad mean is removed, and h_0,
+// the altitude of the model's pad in the log's altitude (whose zero is a mean of noisy pad
+// samples); each has the standard error of its pad mean as its prior width. Held at zero instead,
+// their errors are constants over the whole flight, which the data average down further than the
+// pad did, and would bias v_e beyond its sigma.
 //
 // Residuals r = (model - logged) / sigma, each under a Huber loss rho (scale huber_k, in sigmas).
 // A Ceres LossFunction acts on a whole residual block, and the trajectory is one block, so the
@@ -104,7 +110,7 @@ struct FitChannel {
 };
 
 struct FitResult {
-  // cd, exhaust_velocity_mps, thrust_scale, ignition_time_s, accel_offset_mps2
+  // cd, exhaust_velocity_mps, thrust_scale, ignition_time_s, accel_offset_mps2, pad_altitude_m
   std::vector<FitParameter> parameters;
   // Correlation of the fitted parameters (order of `parameters`, fitted ones only).
   std::vector<std::string> correlation_names;
