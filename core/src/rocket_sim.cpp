@@ -117,6 +117,10 @@ void RocketSim::UpdateConst(const SimInputs& in) {
   c_.wind_W = in.wind_W;
 }
 
+double RocketSim::CurveDragCoefficient(double speed, double z) const {
+  return veh_.cd * veh_.drag_curve.Ratio(speed / SpeedOfSound(veh_.site_elevation_m + z));
+}
+
 double RocketSim::ChuteCds(double t) const {
   double cds = 0.0;
   const double tau = veh_.inflation_time;
@@ -158,7 +162,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
 
   if (phase_ == FlightPhase::kUnderChute) {
     const Eigen::Vector3d z_W = R_WB.col(2);
-    const double cds = veh_.cd * area + ChuteCds(t);
+    const double cds = DragCoefficient(v_air_W.norm(), x[2]) * area + ChuteCds(t);
     const Eigen::Vector3d f_W = thrust * z_W - 0.5 * rho * v_air_W.norm() * cds * v_air_W;
     dx.segment<3>(3) = f_W * (1.0 / mp.mass) + Eigen::Vector3d(0.0, 0.0, -GravityAt(x[2]));
     return dx;
@@ -170,7 +174,8 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
 
   // Forces in body axes.
   const Eigen::Vector3d f_thrust_B = thrust * c.d_B;
-  Eigen::Vector3d f_aero_B(0.0, 0.0, (v_air_B.z() >= 0.0 ? -1.0 : 1.0) * qbar * veh_.cd * area);
+  Eigen::Vector3d f_aero_B(
+      0.0, 0.0, (v_air_B.z() >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed, x[2]) * area);
   Eigen::Vector3d f_normal_B = Eigen::Vector3d::Zero();
   if (speed > kTinySpeed) {
     const double k = -veh_.cn_alpha * qbar * area / speed;

@@ -57,6 +57,7 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
   v.reference_area =
       a.aero.reference_area_m2.value_or(0.25 * kPi * a.body.diameter_m * a.body.diameter_m);
   v.cd = a.aero.cd * var.cd_scale;
+  v.drag_curve = DragCurve(a.aero.cd_mach);
   const BarrowmanResult b = Barrowman(a.body, a.nose, a.fins);
   if (a.aero.cn_alpha_per_rad || a.aero.cp_m) {
     // Given figures replace the estimate; damping then treats them as one lifting component.

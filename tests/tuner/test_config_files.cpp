@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "io_test_util.hpp"
+#include "tvc/core/vehicle.hpp"
 #include "tvc/tuner/config_files.hpp"
 #include "tvc/tuner/fs_util.hpp"
 
@@ -193,6 +194,14 @@ TEST(AirframeFile, ImpossibleValuesNameTheKey) {
       {"recovery.main_cds_m2=0", "recovery.main_cds_m2", "must be > 0"},
       {"site.elevation_m=20000", "site.elevation_m", "[-500, 9000]"},
       {"gimbal.update_hz=true", "gimbal.update_hz", "expected a number, got a boolean"},
+      {"aero.cd_mach=[[0, 0.4]]", "aero.cd_mach", "at least two"},
+      {"aero.cd_mach=0.4", "aero.cd_mach", "expected an array"},
+      {"aero.cd_mach=[[0, 0.4], [0.5]]", "aero.cd_mach", "point 2: expected a pair"},
+      {"aero.cd_mach=[[0, 0.4], [0.5, \"x\"]]", "aero.cd_mach", "point 2: expected numbers"},
+      {"aero.cd_mach=[[0, 0.4], [0.5, nan]]", "aero.cd_mach", "point 2: must be finite"},
+      {"aero.cd_mach=[[0.5, 0.4], [0.5, 0.5]]", "aero.cd_mach", "point 2: Mach 0.5 must be above"},
+      {"aero.cd_mach=[[-0.1, 0.4], [0.5, 0.5]]", "aero.cd_mach", "point 1: Mach must be >= 0"},
+      {"aero.cd_mach=[[0, 0.4], [0.5, 0]]", "aero.cd_mach", "point 2: C_d must be > 0"},
   };
   for (const auto& c : cases) {
     const std::string e = ErrorOf([&] { LoadAirframe(kDefaultAirframe, {c.set}); });
@@ -201,6 +210,26 @@ TEST(AirframeFile, ImpossibleValuesNameTheKey) {
     EXPECT_TRUE(Contains(e, std::string(c.key) + ": ")) << c.set << " -> " << e;
     EXPECT_TRUE(Contains(e, c.what)) << c.set << " -> " << e;
   }
+}
+
+TEST(AirframeFile, DragCurveScaledByCd) {
+  // With a curve and aero.cd the curve is scaled to aero.cd at its first point.
+  const Airframe a =
+      LoadAirframe(kDefaultAirframe, {"aero.cd_mach=[[0, 0.40], [0.5, 0.60], [1.0, 0.50]]"});
+  ASSERT_EQ(a.aero.cd_mach.size(), 3u);
+  EXPECT_DOUBLE_EQ(a.aero.cd, 0.45);  // the file's
+  const Vehicle v = BuildVehicle(a);
+  EXPECT_DOUBLE_EQ(v.cd * v.drag_curve.Ratio(0.25), 0.45 * 0.50 / 0.40);
+  EXPECT_DOUBLE_EQ(v.cd * v.drag_curve.Ratio(2.0), 0.45 * 0.50 / 0.40);
+  // Without aero.cd the curve is taken as it is.
+  ScratchDir dir;
+  const auto p = dir.Write("curve.toml", Replace(DefaultAirframeText(), "cd = 0.45",
+                                                 "cd_mach = [[0.1, 0.4], [0.5, 0.6]]"));
+  const Airframe b = LoadAirframe(p);
+  EXPECT_DOUBLE_EQ(b.aero.cd, 0.4);
+  const Vehicle w = BuildVehicle(b);
+  EXPECT_DOUBLE_EQ(w.cd * w.drag_curve.Ratio(0.05), 0.4);  // held below the first point
+  EXPECT_NEAR(w.cd * w.drag_curve.Ratio(0.3), 0.5, 1e-15);
 }
 
 TEST(AirframeFile, TipChordLongerThanRootIsFine) {

@@ -25,12 +25,15 @@ constexpr double kTrueCd = 1.2 * kFileCd;
 constexpr double kFileVe = 1789.36;
 constexpr double kTrueVe = 0.92 * kFileVe;
 
-LoggedFlight SilLog(uint64_t seed) {
-  const Airframe truth =
-      LoadAirframe(kAirframe, {"aero.cd=" + std::to_string(kTrueCd),
-                               "motor.exhaust_velocity_mps=" + std::to_string(kTrueVe)});
+LoggedFlight SilLog(uint64_t seed, const std::vector<std::string>& airframe_sets = {},
+                    double baro_port_cp = 0.0) {
+  std::vector<std::string> sets = {"aero.cd=" + std::to_string(kTrueCd),
+                                   "motor.exhaust_velocity_mps=" + std::to_string(kTrueVe)};
+  sets.insert(sets.end(), airframe_sets.begin(), airframe_sets.end());
+  const Airframe truth = LoadAirframe(kAirframe, sets);
   Scenario scenario = LoadScenario(kScenario);
   scenario.nominal = true;
+  scenario.sensors.baro_port_cp = baro_port_cp;
   const fw::Config config = ConfigFromHeader(ReadGainsHeader(DefaultGainsHeaderPath()));
   SilOptions options;
   options.stop = StopAt::kApogee;
@@ -112,6 +115,55 @@ TEST(FitTest, CoarselyQuantisedAccelerometerIsWeightedByItsRoundingError) {
   EXPECT_NEAR(ve.value, kTrueVe, 0.03 * kTrueVe);
   EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
   EXPECT_LT(std::abs(ve.value - kTrueVe), 2.0 * ve.sigma);
+}
+
+// A drag curve in the airframe: the 6-DoF flight and the fit's point mass use the same C_d(Mach)
+// (the default rocket reaches Mach 0.3, so the curve here rises 60 % from Mach 0.1 to 0.3).
+TEST(FitTest, FitScalesTheAirframesDragCurve) {
+  const std::string curve = "aero.cd_mach=[[0, 1.0], [0.1, 1.0], [0.3, 1.6]]";
+  const LoggedFlight log = SilLog(4, {curve});
+  const FitResult with = FitFlight(LoadAirframe(kAirframe, {curve}), log);
+  const FitParameter& cd = with.Get("cd");
+  EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
+  EXPECT_LT(std::abs(with.Get("exhaust_velocity_mps").value - kTrueVe),
+            2.0 * with.Get("exhaust_velocity_mps").sigma);
+  // Fitted as a constant instead, C_d lands between the curve's low- and high-speed values and
+  // the altitude residual grows beyond the barometer's noise.
+  const FitResult without = FitFlight(LoadAirframe(kAirframe), log);
+  EXPECT_GT(without.Get("cd").value, 1.1 * kTrueCd);
+  EXPECT_LT(without.Get("cd").value, 1.6 * kTrueCd);
+  EXPECT_GT(without.channels.at(0).rms, 1.5 * with.channels.at(0).rms);
+}
+
+// A static port that reads C_p q high (altitude low by C_p V^2 / 2 g0: 13 m at burnout for
+// C_p 0.03). Fitted, C_p and C_d are recovered and the altitude residual is the barometer's
+// noise (0.25 m); held at zero, the residual is many times that.
+TEST(FitTest, BaroPortErrorIsFittedOnRequest) {
+  constexpr double kTrueCp = 0.03;
+  const LoggedFlight log = SilLog(5, {}, kTrueCp);
+  FitOptions options;
+  options.fit_baro_port = true;
+  const FitResult r = FitFlight(LoadAirframe(kAirframe), log, options);
+  const FitParameter& cp = r.Get("baro_port_cp");
+  EXPECT_TRUE(cp.fitted);
+  EXPECT_LT(std::abs(cp.value - kTrueCp), 2.0 * cp.sigma);
+  EXPECT_LT(cp.sigma, 0.01 * kTrueCp);
+  // C_d and C_p are correlated through the speed; 3 sigma (odds 1 in 370) for this second check.
+  const FitParameter& cd = r.Get("cd");
+  EXPECT_LT(std::abs(cd.value - kTrueCd), 3.0 * cd.sigma);
+  EXPECT_LT(r.channels.at(0).rms, 1.5 * 0.25);
+  const FitResult held = FitFlight(LoadAirframe(kAirframe), log);
+  EXPECT_FALSE(held.Get("baro_port_cp").fitted);
+  EXPECT_GT(held.channels.at(0).rms, 10.0 * 0.25);
+  // ... and the report says so, and what to try.
+  const auto noted = [](const FitResult& f, const std::string& text) {
+    for (const std::string& n : f.notes)
+      if (n.find(text) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(noted(held, "altitude residual")) << held.notes.size();
+  EXPECT_TRUE(noted(held, "try --fit-baro-port"));
+  EXPECT_FALSE(noted(r, "does not describe this flight"));
 }
 
 TEST(FitTest, RejectsLogWithoutAscent) {

@@ -56,7 +56,7 @@ JsonValue ReportJson(const FitArgs& args, const fs::path& airframe_path, const F
         "C_d +-30 %, v_e +-15 %, thrust scale +-5 % (one sigma, on the logarithm); "
         "ignition time +-0.2 s; accelerometer offset: the pad mean's standard error (3 mg "
         "without pad rows); pad altitude: the pad samples' standard error (the altitude noise "
-        "without pad rows)");
+        "without pad rows); static-port C_p (--fit-baro-port) 0 +-0.1");
   j.Set("identifiability_rule",
         "not identifiable when the covariance is rank deficient or the posterior sigma exceeds "
         "half the prior width");
@@ -127,6 +127,7 @@ int RunFit(const FitArgs& args) {
 
   FitOptions opt;
   opt.fit_thrust_scale = args.fit_thrust_scale;
+  opt.fit_baro_port = args.fit_baro_port;
   // The ignition time is always fitted: held at its first estimate, that estimate's error would
   // not enter the sigmas.
   opt.fit_time_offset = true;

@@ -45,6 +45,7 @@ const std::vector<std::string> kAirframeKeys = {
     "fins.sweep_m",
     "fins.position_m",
     "aero.cd",
+    "aero.cd_mach",
     "aero.reference_area_m2",
     "aero.cn_alpha_per_rad",
     "aero.cp_m",
@@ -326,6 +327,38 @@ class Reader {
     return out;
   }
 
+  // A table of (x, y) points, [[x0, y0], [x1, y1], ...]: at least two, finite numbers.
+  std::vector<std::array<double, 2>> PointTable(const std::string& key,
+                                                const std::string& what) const {
+    std::vector<std::array<double, 2>> out;
+    const toml::node* n = Find(key);
+    if (n == nullptr) return out;
+    const auto* a = n->as_array();
+    if (a == nullptr) Fail(key, "expected an array of " + what + " pairs, got " + TypeName(*n));
+    if (a->size() < 2) {
+      Fail(key, "expected at least two " + what + " points, got " + std::to_string(a->size()));
+    }
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const auto* p = a->get(i)->as_array();
+      const std::string at = "point " + std::to_string(i + 1) + ": ";
+      if (p == nullptr || p->size() != 2) Fail(key, at + "expected a pair [" + what + "]");
+      std::array<double, 2> xy{};
+      for (std::size_t k = 0; k < 2; ++k) {
+        const toml::node& e = *p->get(k);
+        if (const auto* iv = e.as_integer()) {
+          xy[k] = static_cast<double>(iv->get());
+        } else if (const auto* fv = e.as_floating_point()) {
+          xy[k] = fv->get();
+        } else {
+          Fail(key, at + "expected numbers [" + what + "], got " + TypeName(e));
+        }
+        if (!std::isfinite(xy[k])) Fail(key, at + "must be finite, got " + Num(xy[k]));
+      }
+      out.push_back(xy);
+    }
+    return out;
+  }
+
   // Tuning bounds: 0 < lo < hi (they are searched in log space).
   std::array<double, 2> Bounds(const std::string& key, std::array<double, 2> fallback) const {
     const auto b = OptPair(key);
@@ -516,7 +549,24 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     a.fins.position_m = r.NumberOr("fins.position_m", a.fins.position_m);
   }
 
-  a.aero.cd = r.Number("aero.cd");
+  // C_d against Mach: Mach from >= 0 strictly increasing, C_d > 0; aero.cd then scales it (its
+  // first point's C_d when the file gives no aero.cd).
+  a.aero.cd_mach = r.PointTable("aero.cd_mach", "Mach, C_d");
+  for (std::size_t i = 0; i < a.aero.cd_mach.size(); ++i) {
+    const auto& [mach, cd] = a.aero.cd_mach[i];
+    const std::string at = "point " + std::to_string(i + 1) + ": ";
+    if (!(mach >= 0.0)) r.Fail("aero.cd_mach", at + "Mach must be >= 0, got " + Num(mach));
+    if (i > 0 && !(mach > a.aero.cd_mach[i - 1][0])) {
+      r.Fail("aero.cd_mach", at + "Mach " + Num(mach) + " must be above the previous point's " +
+                                 Num(a.aero.cd_mach[i - 1][0]));
+    }
+    if (!(cd > 0.0)) r.Fail("aero.cd_mach", at + "C_d must be > 0, got " + Num(cd));
+  }
+  if (a.aero.cd_mach.empty() || r.Has("aero.cd")) {
+    a.aero.cd = r.Number("aero.cd");
+  } else {
+    a.aero.cd = a.aero.cd_mach.front()[1];
+  }
   r.Positive("aero.cd", a.aero.cd);
   a.aero.reference_area_m2 = r.OptNumber("aero.reference_area_m2");
   if (a.aero.reference_area_m2) r.Positive("aero.reference_area_m2", *a.aero.reference_area_m2);

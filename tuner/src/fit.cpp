@@ -6,10 +6,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "tvc/core/math.hpp"
 #include "tvc/core/rigid_body.hpp"
@@ -23,6 +25,7 @@ namespace {
 enum Channel : int { kAltitude = 0, kAxialAccel = 1, kVerticalSpeed = 2, kChannelCount = 3 };
 constexpr std::array<const char*, kChannelCount> kChannelNames = {"altitude", "axial_accel",
                                                                   "vertical_speed"};
+constexpr std::array<const char*, kChannelCount> kChannelUnits = {"m", "m/s^2", "m/s"};
 // Parameter order, as in FitResult::parameters.
 enum Param : int {
   kCd = 0,
@@ -31,11 +34,16 @@ enum Param : int {
   kIgnition = 3,
   kAccelOffset = 4,
   kAltitudeOffset = 5,
-  kParamCount = 6
+  kBaroPortCp = 6,
+  kParamCount = 7
 };
-constexpr std::array<const char*, kParamCount> kParamNames = {
-    "cd",          "exhaust_velocity_mps", "thrust_scale", "ignition_time_s", "accel_offset_mps2",
-    "pad_altitude_m"};
+constexpr std::array<const char*, kParamCount> kParamNames = {"cd",
+                                                              "exhaust_velocity_mps",
+                                                              "thrust_scale",
+                                                              "ignition_time_s",
+                                                              "accel_offset_mps2",
+                                                              "pad_altitude_m",
+                                                              "baro_port_cp"};
 
 // Floors of the estimated noise levels: the logs' resolution (1 cm, 0.01 m/s^2, 1 cm/s) over
 // sqrt(12), the RMS of a rounding error, so a quantised, noise-free channel gets a finite weight.
@@ -54,11 +62,20 @@ constexpr double kAlignWindow = 1.5;
 constexpr double kLeadTime = 0.5;
 // The own log's IMU values lag the world by one 10 ms fusion period (DESIGN.md section 6).
 constexpr double kOwnLogImuLatency = 0.01;
+// A channel whose residual RMS exceeds this many times its noise level gets a note.
+constexpr double kMisfitRatio = 3.0;
 // Pad rows needed to measure the accelerometer's offset there.
 constexpr int kMinPadRows = 20;
 // Prior width of the accelerometer's offset when the log has too few pad rows to measure it: the
 // BNO055's residual offset after its own calibration, 3 mg one sigma (ImuSpec, sensors.hpp).
 constexpr double kAccelOffsetPriorNoPad = 3.0e-3 * kG0;
+
+// Three significant figures, for notes.
+std::string FormatFigure(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
 
 inline double Val(double x) { return x; }
 template <class T, int N>
@@ -228,7 +245,9 @@ class TrajectoryResidual {
         T model;
         switch (o.channel) {
           case kAltitude:
-            model = flight.p().z() + x[kAltitudeOffset][0];
+            // A static port in a pressure field p + C_p q reads C_p V^2 / (2 g0) low.
+            model = flight.p().z() + x[kAltitudeOffset][0] -
+                    x[kBaroPortCp][0] * flight.v().squaredNorm() * (0.5 / kG0);
             break;
           case kAxialAccel:
             model = flight.AxialSpecificForce(k) + x[kAccelOffset][0];
@@ -307,8 +326,8 @@ double HighFrequencySigma(const std::vector<double>& t, const std::vector<double
 double ResolutionSigma(const std::vector<double>& y, const std::vector<int>& idx) {
   double step = std::numeric_limits<double>::infinity();
   for (std::size_t i = 1; i < idx.size(); ++i) {
-    const double d = std::abs(y[static_cast<std::size_t>(idx[i])] -
-                              y[static_cast<std::size_t>(idx[i - 1])]);
+    const double d =
+        std::abs(y[static_cast<std::size_t>(idx[i])] - y[static_cast<std::size_t>(idx[i - 1])]);
     if (d > 0.0) step = std::min(step, d);
   }
   return std::isfinite(step) ? step / std::sqrt(12.0) : 0.0;
@@ -465,9 +484,10 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   d.substeps = std::max(1, options.substeps);
   d.huber_k = options.huber_k;
 
-  pb.x0 = {std::log(vehicle.cd), std::log(vehicle.exhaust_velocity), 0.0, 0.0, 0.0, 0.0};
-  pb.w = {options.prior_cd_rel,     options.prior_ve_rel,   options.prior_scale_rel,
-          options.prior_ignition_s, kAccelOffsetPriorNoPad, 0.0};
+  pb.x0 = {std::log(vehicle.cd), std::log(vehicle.exhaust_velocity), 0.0, 0.0, 0.0, 0.0, 0.0};
+  pb.w = {options.prior_cd_rel,      options.prior_ve_rel,   options.prior_scale_rel,
+          options.prior_ignition_s,  kAccelOffsetPriorNoPad, 0.0,
+          options.prior_baro_port_cp};
   pb.x = pb.x0;
 
   // Logged apogee: the highest altitude sample; the fit window ends there.
@@ -655,14 +675,19 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     align.data.obs = d.obs;
     align.data.t.resize(k_end + 1);
     if (!align.data.axis_W.empty()) align.data.axis_W.resize(k_end + 1);
-    align.free = {false, false, false, true, false, false};
+    align.free = {false, false, false, true, false, false, false};
     iterations += Solve(align, options.max_iterations).iterations;
     pb.x0[kIgnition] = pb.x[kIgnition] = align.x[kIgnition];
   }
   const double t_ign_prior = pb.x0[kIgnition];
 
-  pb.free = {true, true, options.fit_thrust_scale, options.fit_time_offset,
-             !rows[kAxialAccel].empty(), true};
+  pb.free = {true,
+             true,
+             options.fit_thrust_scale,
+             options.fit_time_offset,
+             !rows[kAxialAccel].empty(),
+             true,
+             options.fit_baro_port};
   // Stage two: every parameter with the high-frequency noise levels; stage three: with each
   // channel's sigma raised to its residual RMS where larger.
   build_obs(noise, 1e300);
@@ -713,8 +738,18 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     }
     for (std::size_t c = 0; c < kChannelCount; ++c) {
       if (cnt[c] == 0) continue;
-      res.channels.push_back(
-          {kChannelNames[c], cnt[c], noise[c], sigma[c], std::sqrt(sq[c] / cnt[c])});
+      const double rms = std::sqrt(sq[c] / cnt[c]);
+      res.channels.push_back({kChannelNames[c], cnt[c], noise[c], sigma[c], rms});
+      // Model adequacy: a residual well above the sensor's noise is model error (the sigmas
+      // carry it, raised to the residual RMS in the final solve, but a parameter may absorb it).
+      if (rms > kMisfitRatio * noise[c]) {
+        res.notes.push_back(std::string(kChannelNames[c]) + " residual " + FormatFigure(rms) + " " +
+                            kChannelUnits[c] + " RMS is " + FormatFigure(rms / noise[c]) +
+                            " times its noise: the model does not describe this flight fully" +
+                            (c == kAltitude && !pb.free[kBaroPortCp]
+                                 ? " (a fast flight's barometer: try --fit-baro-port)"
+                                 : ""));
+      }
     }
   }
 
@@ -759,8 +794,8 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     }
   }
 
-  const std::array<double, kParamCount> prior_value = {vehicle.cd, vehicle.exhaust_velocity, 1.0,
-                                                       t_ign_prior, 0.0, pb.x0[kAltitudeOffset]};
+  const std::array<double, kParamCount> prior_value = {
+      vehicle.cd, vehicle.exhaust_velocity, 1.0, t_ign_prior, 0.0, pb.x0[kAltitudeOffset], 0.0};
   for (std::size_t i = 0; i < kParamCount; ++i) {
     FitParameter fp;
     fp.name = kParamNames[i];

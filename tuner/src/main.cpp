@@ -116,6 +116,8 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--write-airframe", fit.write_airframe,
                       "Write a copy of the airframe file with the fitted C_d and v_e");
   fit_cmd->add_flag("--fit-thrust-scale", fit.fit_thrust_scale, "Also fit a thrust scale");
+  fit_cmd->add_flag("--fit-baro-port", fit.fit_baro_port,
+                    "Also fit the barometer's static-port error C_p (altitude low by C_p V^2/2g0)");
   fit_cmd->add_flag("--no-axial-accel", fit.no_axial_accel,
                     "Do not use the log's axial accelerometer (altitude-only fit)");
   fit_cmd

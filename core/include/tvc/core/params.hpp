@@ -60,7 +60,10 @@ struct FinParams {
 };
 
 struct AeroParams {
-  double cd = 0.45;                         // axial drag coefficient on reference_area_m2
+  double cd = 0.45;  // axial drag coefficient on reference_area_m2 (at the curve's first Mach)
+  // Optional C_d against Mach, (Mach, C_d) points: its shape, scaled so its first point is `cd`
+  // (drag_curve.hpp). Empty: C_d is constant.
+  std::vector<std::array<double, 2>> cd_mach;
   std::optional<double> reference_area_m2;  // default: body cross-section
   std::optional<double> cn_alpha_per_rad;   // default: Barrowman
   std::optional<double> cp_m;               // default: Barrowman

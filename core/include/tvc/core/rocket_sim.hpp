@@ -122,6 +122,13 @@ class RocketSim {
   // Refreshes c_ for the inputs (the gimbal rotation only when the angles changed).
   void UpdateConst(const SimInputs& in);
   double ChuteCds(double t) const;
+  // Axial C_d at air speed `speed` and height z above the site (the curve's Mach dependence).
+  double DragCoefficient(double speed, double z) const {
+    if (veh_.drag_curve.empty()) [[likely]]
+      return veh_.cd;
+    return CurveDragCoefficient(speed, z);
+  }
+  double CurveDragCoefficient(double speed, double z) const;  // out of line: off the hot path
   double GravityAt(double z) const {
     return veh_.gravity_inverse_square ? isa::Gravity(veh_.site_elevation_m + z, true) : kG0;
   }

@@ -3,8 +3,9 @@
 //
 //   m(t) a_W = F_thrust + D + m g,  g = (0, 0, -g0)
 //   F_thrust = s F((t - t_ign)) along the rocket axis;  m(t) = m_dry + m_p - min(s I(t - t_ign) /
-//   v_e, m_p) (mass_model.hpp);  D = axial drag on the air-relative velocity (aero.hpp), air
-//   density from ISA at site elevation + z (atmosphere.hpp).
+//   v_e, m_p) (mass_model.hpp);  D = axial drag on the air-relative velocity (aero.hpp) with
+//   C_d(M) = C_d r(M) (drag_curve.hpp; r = 1 without a curve), air density and speed of sound
+//   from ISA at site elevation + z (atmosphere.hpp).
 // The rocket axis comes from the caller: a logged attitude, or the flight-path direction.
 // This is the same thrust, mass and drag law the 6-DoF RocketSim uses, without normal force and
 // rotation.
@@ -12,6 +13,7 @@
 
 #include "tvc/core/aero.hpp"
 #include "tvc/core/atmosphere.hpp"
+#include "tvc/core/drag_curve.hpp"
 #include "tvc/core/mass_model.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/thrust_curve.hpp"
@@ -24,7 +26,8 @@ struct TranslationalModel {
   MassModel mass;
   double reference_area = 0.0;
   double site_elevation_m = 0.0;
-  bool gravity_inverse_square = false;  // seed eq. 5.8; false: constant g0
+  bool gravity_inverse_square = false;    // seed eq. 5.8; false: constant g0
+  const DragCurve* drag_curve = nullptr;  // nullptr or empty: constant C_d
 };
 
 // The parameters a fit may estimate.
@@ -46,7 +49,16 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
   const T mass = model.mass.Mass(impulse, prm.exhaust_velocity);
   const T rho = AirDensity(T(model.site_elevation_m) + p_W.z());
   const Vec3<T> v_air = v_W - wind_W;
-  const Vec3<T> drag = AxialDrag(rho, v_air, axis_W, T(prm.cd * model.reference_area));
+  T cd = prm.cd;
+  if (model.drag_curve != nullptr && !model.drag_curve->empty()) {
+    using std::sqrt;
+    const T h = T(model.site_elevation_m) + p_W.z();
+    // |v_air| through its square: sqrt(0) has no derivative.
+    const T speed2 = v_air.squaredNorm();
+    const T mach = speed2 > 0.0 ? T(sqrt(speed2) / SpeedOfSound(h)) : T(0.0);
+    cd = cd * model.drag_curve->Ratio(mach);
+  }
+  const Vec3<T> drag = AxialDrag(rho, v_air, axis_W, T(cd * model.reference_area));
   Vec3<T> a = (thrust * axis_W + drag) / mass;
   a.z() -= isa::Gravity(T(model.site_elevation_m) + p_W.z(), model.gravity_inverse_square);
   return a;

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "tvc/core/barrowman.hpp"
+#include "tvc/core/drag_curve.hpp"
 #include "tvc/core/mass_model.hpp"
 #include "tvc/core/params.hpp"
 #include "tvc/core/thrust_curve.hpp"
@@ -25,7 +26,8 @@ struct Vehicle {
 
   double reference_area = 0.0;
   double reference_diameter = 0.0;
-  double cd = 0.0;  // axial, scaled
+  double cd = 0.0;       // axial, at low Mach; scaled by the variation
+  DragCurve drag_curve;  // C_d(M) / C_d (empty: constant)
   double cn_alpha = 0.0;
   double cp_m = 0.0;
   // Damping sums over the lifting components: sum(CNa_i), sum(CNa_i x_i), sum(CNa_i x_i^2).
@@ -55,7 +57,7 @@ struct Vehicle {
 
   // The point-mass model of this vehicle (for fits and quick checks).
   TranslationalModel Translational() const {
-    return {&curve, mass, reference_area, site_elevation_m, gravity_inverse_square};
+    return {&curve, mass, reference_area, site_elevation_m, gravity_inverse_square, &drag_curve};
   }
 };
 

@@ -72,6 +72,7 @@ struct FitArgs {
   std::optional<std::string> report;
   std::optional<std::string> write_airframe;
   bool fit_thrust_scale = false;
+  bool fit_baro_port = false;
   bool no_axial_accel = false;          // altitude (and mapped speed) only
   std::optional<double> rail_tilt_deg;  // rail from vertical; default: the airframe's
   bool quiet = false;

@@ -11,7 +11,7 @@
 //
 // Parameters, all in one templated trajectory functor differentiated with ceres::Jet
 // (DynamicAutoDiffCostFunction, residual count set at run time; nothing is differentiated
-// numerically): x = (ln C_d, ln v_e, ln s, t_ign, b_a, h_0). The logarithms keep the physical
+// numerically): x = (ln C_d, ln v_e, ln s, t_ign, b_a, h_0, C_p). The logarithms keep the physical
 // parameters positive. Priors from the airframe and motor files enter as soft residuals
 // (x - x0) / w with w = 0.30 (C_d, about +-30 %), 0.15 (v_e), 0.05 (s) and 0.2 s (t_ign): stated
 // in the report. Two nuisance parameters carry the error of what the fit measures on the pad
@@ -19,7 +19,9 @@
 // the altitude of the model's pad in the log's altitude (whose zero is a mean of noisy pad
 // samples); each has the standard error of its pad mean as its prior width. Held at zero instead,
 // their errors are constants over the whole flight, which the data average down further than the
-// pad did, and would bias v_e beyond its sigma.
+// pad did, and would bias v_e beyond its sigma. C_p (on request) is the static port's pressure
+// coefficient: the modelled altitude is z + h_0 - C_p |v|^2 / (2 g0). With a C_d(Mach) curve in
+// the airframe (drag_curve.hpp) the fitted C_d scales the curve.
 //
 // Residuals r = (model - logged) / sigma, each under a Huber loss rho (scale huber_k, in sigmas).
 // A Ceres LossFunction acts on a whole residual block, and the trajectory is one block, so the
@@ -60,6 +62,10 @@ namespace tvc::tuner {
 
 struct FitOptions {
   bool fit_thrust_scale = false;
+  // The barometer's static-port error: the altitude reads C_p V^2 / (2 g0) low (a port in a
+  // pressure field p + C_p q; core SensorScenario::baro_port_cp), C_p fitted from a prior 0 +-
+  // prior_baro_port_cp. For fast flights, where it is the barometer's largest error.
+  bool fit_baro_port = false;
   bool fit_time_offset = true;
   bool use_axial_accel = true;  // when the log has it
   // The logged q_WB for the axis. Off by default: a fused attitude (BNO055 NDOF, the own log's)
@@ -82,6 +88,7 @@ struct FitOptions {
   double prior_ve_rel = 0.15;
   double prior_scale_rel = 0.05;
   double prior_ignition_s = 0.2;
+  double prior_baro_port_cp = 0.1;
   double huber_k = 3.0;  // Huber loss scale, in sigmas
   int substeps = 2;      // RK4 steps per log interval
   int max_iterations = 100;
