@@ -52,6 +52,8 @@ inline constexpr double kThrustCurve_n[] = {0.0, 0.357, 138.571, 150.0, 147.857,
     171.786, 168.571, 146.429, 125.714, 100.357, 80.357, 60.357, 53.571, 48.571, 45.357, 43.214,
     40.714, 40.714, 38.929, 37.5, 36.429, 33.929, 31.429, 33.571, 30.714, 22.5, 17.5, 9.643, 4.643,
     0.0};
+inline constexpr double kDragCurveMach[] = {0.0};
+inline constexpr double kDragCurveRatio[] = {1.0};
 
 inline constexpr char kProvenanceTool[] = "tvc-tune 0.1.0";
 inline constexpr char kProvenanceRevision[] = "hand-chosen default";

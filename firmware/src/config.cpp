@@ -57,6 +57,16 @@ Config DefaultConfig() {
     c.thrust_curve_n[i] = F(g::kThrustCurve_n[i]);
   }
   c.thrust_curve_count = static_cast<uint32_t>(kCurvePoints);
+  constexpr std::size_t kDragPoints = std::size(g::kDragCurveMach);
+  static_assert(kDragPoints == std::size(g::kDragCurveRatio),
+                "tvc_gains.h: the drag curve's Mach and ratio arrays differ in length");
+  static_assert(kDragPoints <= static_cast<std::size_t>(kMaxDragCurvePoints),
+                "tvc_gains.h: the drag curve has more points than Config holds");
+  for (std::size_t i = 0; i < kDragPoints; ++i) {
+    c.drag_curve_mach[i] = F(g::kDragCurveMach[i]);
+    c.drag_curve_ratio[i] = F(g::kDragCurveRatio[i]);
+  }
+  c.drag_curve_count = static_cast<uint32_t>(kDragPoints);
   // The BNO055 accelerometer's 4 g, less and plus 0.1 m/s^2: 8x its 0.012 m/s^2 rms noise,
   // 10 LSB. A reading clipped at the range sits within one LSB of it (noise and bias are added
   // before the clip), and an unclipped reading this close differs from the truth by under 0.3 %.

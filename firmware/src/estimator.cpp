@@ -66,6 +66,26 @@ void Estimator::Reset() {
   UpdateMassProperties();
 }
 
+float Estimator::SpeedOfSound(float altitude_asl_m) {
+  float h = std::isfinite(altitude_asl_m) ? altitude_asl_m : 0.0f;
+  h = h < -500.0f ? -500.0f : (h > 11000.0f ? 11000.0f : h);
+  return std::sqrt(1.4f * 287.05287f * (288.15f - 0.0065f * h));
+}
+
+float Estimator::DragRatio(const Config& c, float mach) {
+  const uint32_t n = c.drag_curve_count;
+  if (n < 2 || !std::isfinite(mach)) return n >= 1 ? c.drag_curve_ratio[0] : 1.0f;
+  if (mach <= c.drag_curve_mach[0]) return c.drag_curve_ratio[0];
+  for (uint32_t i = 1; i < n; ++i) {
+    if (mach < c.drag_curve_mach[i]) {
+      const float w =
+          (mach - c.drag_curve_mach[i - 1]) / (c.drag_curve_mach[i] - c.drag_curve_mach[i - 1]);
+      return c.drag_curve_ratio[i - 1] + w * (c.drag_curve_ratio[i] - c.drag_curve_ratio[i - 1]);
+    }
+  }
+  return c.drag_curve_ratio[n - 1];
+}
+
 float Estimator::AirDensity(float altitude_asl_m) {
   // ISA: T = T0 - L h, rho = rho0 (T / T0)^(g / (R L) - 1).
   constexpr float kRho0 = 1.225f;
@@ -101,7 +121,12 @@ void Estimator::Update(const Quat& q_WB, const Vec3& f_B, float altitude_asl_m, 
   }
   v_B_ = RotateInverse(q_WB, v_W_);
   const float rho = AirDensity(altitude_asl_m);
-  drag_n_ = 0.5f * rho * Dot(v_B_, v_B_) * config_.cd * config_.reference_area_m2;
+  const float v2 = Dot(v_B_, v_B_);
+  float cd = config_.cd;
+  if (config_.drag_curve_count >= 2) {
+    cd *= DragRatio(config_, std::sqrt(v2) / SpeedOfSound(altitude_asl_m));
+  }
+  drag_n_ = 0.5f * rho * v2 * cd * config_.reference_area_m2;
   if (!std::isfinite(drag_n_)) drag_n_ = 0.0f;
   if (!powered) {
     thrust_n_ = 0.0f;

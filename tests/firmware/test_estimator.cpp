@@ -70,6 +70,32 @@ TEST(Estimator, DragIsAddedToThrustAndUsesTheBodyVelocity) {
   EXPECT_NEAR(e.thrust_n(), m_before * f + drag, 1e-4);
 }
 
+TEST(Estimator, DragFollowsTheMachCurve) {
+  // A curve doubling C_d from Mach 0.05 to 0.15; vertical, after 1 s at f = g + 40 m/s^2 the
+  // speed is 40 m/s, Mach 0.120 at 1500 m (a = sqrt(1.4 R (288.15 - 9.75)) = 334.5 m/s):
+  // r = 1 + (0.120 - 0.05) / 0.1 = 1.70.
+  Config c = DefaultConfig();
+  c.drag_curve_count = 3;
+  const float mach[] = {0.05f, 0.15f, 1.0f}, ratio[] = {1.0f, 2.0f, 2.0f};
+  for (int i = 0; i < 3; ++i) {
+    c.drag_curve_mach[i] = mach[i];
+    c.drag_curve_ratio[i] = ratio[i];
+  }
+  Estimator curved(c);
+  Estimator flat(DefaultConfig());
+  const float h = 1500.0f;
+  for (int i = 0; i < 100; ++i) {
+    curved.Update(Quat{}, {0, 0, 49.80665f}, h, 0.01f);
+    flat.Update(Quat{}, {0, 0, 49.80665f}, h, 0.01f);
+  }
+  const double speed = curved.v_B().z;
+  EXPECT_NEAR(speed, 40.0, 1e-3);
+  const double a = std::sqrt(1.4 * 287.05287 * (288.15 - 0.0065 * h));
+  EXPECT_NEAR(Estimator::SpeedOfSound(h), a, 1e-3);
+  const double r = 1.0 + (speed / a - 0.05) / 0.1;
+  EXPECT_NEAR(curved.drag_n() / flat.drag_n(), r, 1e-4);
+}
+
 TEST(Estimator, ThrustIsNeverNegativeAndPropellantNeverBelowZero) {
   Config c = DefaultConfig();
   Estimator e(c);

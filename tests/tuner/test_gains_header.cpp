@@ -1,10 +1,13 @@
 // The generated header: exact round trip, the committed default's layout, and bad input.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "io_test_util.hpp"
 #include "tvc/fw/config.hpp"
+#include "tvc/fw/estimator.hpp"
 #include "tvc/tuner/config_files.hpp"
 #include "tvc/tuner/gains.hpp"
 #include "tvc/tuner/gains_header.hpp"
@@ -221,9 +224,49 @@ TEST(GainsHeader, ThrustCurveIsSimplifiedAndCarriedIntoTheConfig) {
   t[3] = t[2];
   bad.SetArray("kThrustCurveTime_s", t);
   EXPECT_TRUE(ErrorOf([&] { ConfigFromHeader(bad); }).find("time [3]") != std::string::npos);
-  bad.arrays.pop_back();
+  std::erase_if(bad.arrays, [](const auto& arr) { return arr.first == "kThrustCurve_n"; });
   EXPECT_EQ(ErrorOf([&] { ConfigFromHeader(bad); }),
             "b.h: kThrustCurveTime_s and kThrustCurve_n come together");
+}
+
+TEST(GainsHeader, DragCurveIsCarriedAsMultipliersOfCd) {
+  // Without a curve: one point (0, 1), and the estimator's C_d is constant.
+  const Airframe plain = LoadAirframe(TVC_DATA_DIR "/airframes/default.toml");
+  const fw::Config constant = ConfigForAirframe(plain, {100.0, 50.0, 15.0, 15.0});
+  EXPECT_EQ(constant.drag_curve_count, 1u);
+  EXPECT_EQ(constant.drag_curve_ratio[0], 1.0f);
+  EXPECT_EQ(fw::DefaultConfig().drag_curve_count, 1u);  // the committed header
+  // With one: the ratios to its first C_d, and kCd the airframe's C_d at that first point.
+  const Airframe a =
+      LoadAirframe(TVC_DATA_DIR "/airframes/default.toml",
+                   {"aero.cd=0.5", "aero.cd_mach=[[0, 0.4], [0.8, 0.3], [1.1, 0.6]]"});
+  GainsHeader h = MakeGainsHeader(a, {100.0, 50.0, 15.0, 15.0}, {});
+  const fw::Config c = ConfigFromHeader(ParseGainsHeader(FormatGainsHeader(h), "test"));
+  ASSERT_EQ(c.drag_curve_count, 3u);
+  EXPECT_EQ(c.cd, 0.5f);
+  EXPECT_EQ(c.drag_curve_mach[1], 0.8f);
+  EXPECT_FLOAT_EQ(c.drag_curve_ratio[1], 0.75f);
+  EXPECT_FLOAT_EQ(c.drag_curve_ratio[2], 1.5f);
+  // The firmware's lookup: linear between points, held beyond the ends.
+  EXPECT_FLOAT_EQ(fw::Estimator::DragRatio(c, 0.4f), 0.875f);
+  EXPECT_FLOAT_EQ(fw::Estimator::DragRatio(c, 0.95f), 1.125f);
+  EXPECT_FLOAT_EQ(fw::Estimator::DragRatio(c, 3.0f), 1.5f);
+  EXPECT_FLOAT_EQ(fw::Estimator::DragRatio(constant, 3.0f), 1.0f);
+  // Malformed: refused, naming the header.
+  h.source = "d.h";
+  h.SetArray("kDragCurveRatio", {1.0, 0.0, 1.5});
+  EXPECT_EQ(ErrorOf([&] { ConfigFromHeader(h); }), "d.h: drag curve: ratio [1] = 0 must be > 0");
+  h.SetArray("kDragCurveRatio", {1.0, 1.5});
+  EXPECT_EQ(ErrorOf([&] { ConfigFromHeader(h); }), "d.h: drag curve: 3 Mach numbers but 2 ratios");
+  // More points than the flight computer holds: refused when the header is made.
+  std::string many = "aero.cd_mach=[";
+  for (int i = 0; i <= fw::kMaxDragCurvePoints; ++i) many += fmt::format("[{}, 0.4],", 0.1 * i);
+  many.back() = ']';
+  const Airframe big = LoadAirframe(TVC_DATA_DIR "/airframes/default.toml", {many});
+  EXPECT_NE(ErrorOf([&] {
+              MakeGainsHeader(big, {100.0, 50.0, 15.0, 15.0}, {});
+            }).find("aero.cd_mach: 17 points; the flight computer holds at most 16"),
+            std::string::npos);
 }
 
 TEST(GainsHeader, SimplifyKeepsTheImpulseOnAFineCurve) {

@@ -52,6 +52,29 @@ void SetThrustCurve(fw::Config& c, const std::vector<double>& t, const std::vect
   c.thrust_curve_count = static_cast<uint32_t>(t.size());
 }
 
+// The same for the drag curve: 1 to kMaxDragCurvePoints points, Mach from >= 0 increasing,
+// ratios > 0.
+void SetDragCurve(fw::Config& c, const std::vector<double>& mach, const std::vector<double>& ratio,
+                  const std::string& where) {
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error(where + ": drag curve: " + what);
+  };
+  if (mach.size() != ratio.size()) {
+    fail(fmt::format("{} Mach numbers but {} ratios", mach.size(), ratio.size()));
+  }
+  if (mach.empty() || mach.size() > static_cast<std::size_t>(fw::kMaxDragCurvePoints)) {
+    fail(fmt::format("{} points, expected 1 to {}", mach.size(), fw::kMaxDragCurvePoints));
+  }
+  for (std::size_t i = 0; i < mach.size(); ++i) {
+    if (!(mach[i] >= 0.0) || (i > 0 && !(mach[i] > mach[i - 1])))
+      fail(fmt::format("Mach [{}] = {} not >= 0 and above the one before", i, mach[i]));
+    if (!(ratio[i] > 0.0)) fail(fmt::format("ratio [{}] = {} must be > 0", i, ratio[i]));
+    c.drag_curve_mach[i] = F(mach[i]);
+    c.drag_curve_ratio[i] = F(ratio[i]);
+  }
+  c.drag_curve_count = static_cast<uint32_t>(mach.size());
+}
+
 }  // namespace
 
 FirmwareThrustCurve SimplifyThrustCurve(const std::vector<double>& time_s,
@@ -158,6 +181,16 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
   } else {
     c.thrust_curve_count = 0;
   }
+  const bool has_mach = h.HasArray("kDragCurveMach");
+  if (has_mach != h.HasArray("kDragCurveRatio")) {
+    throw std::runtime_error((h.source.empty() ? std::string("gains header") : h.source) +
+                             ": kDragCurveMach and kDragCurveRatio come together");
+  }
+  c.drag_curve_count = 0;
+  if (has_mach) {
+    SetDragCurve(c, h.Array("kDragCurveMach"), h.Array("kDragCurveRatio"),
+                 h.source.empty() ? std::string("gains header") : h.source);
+  }
   return c;
 }
 
@@ -219,6 +252,25 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   const FirmwareThrustCurve curve = FirmwareCurveForAirframe(a);
   h.arrays.emplace_back("kThrustCurveTime_s", curve.time_s);
   h.arrays.emplace_back("kThrustCurve_n", curve.thrust_n);
+  // The drag curve as multipliers of kCd; one point (0, 1) when C_d is constant.
+  std::vector<double> mach = {0.0};
+  std::vector<double> ratio = {1.0};
+  if (!a.aero.cd_mach.empty()) {
+    if (a.aero.cd_mach.size() > static_cast<std::size_t>(fw::kMaxDragCurvePoints)) {
+      throw std::runtime_error(
+          fmt::format("{}: aero.cd_mach: {} points; the flight computer holds "
+                      "at most {}",
+                      a.source, a.aero.cd_mach.size(), fw::kMaxDragCurvePoints));
+    }
+    mach.clear();
+    ratio.clear();
+    for (const auto& [m, cd] : a.aero.cd_mach) {
+      mach.push_back(m);
+      ratio.push_back(cd / a.aero.cd_mach.front()[1]);
+    }
+  }
+  h.arrays.emplace_back("kDragCurveMach", mach);
+  h.arrays.emplace_back("kDragCurveRatio", ratio);
   auto str = [&](const char* name, std::string value) {
     h.strings.emplace_back(name, std::move(value));
   };

@@ -14,6 +14,7 @@ namespace tvc::fw {
 
 // Capacity of the nominal thrust curve in the Config (the header carries at most this many).
 inline constexpr int kMaxThrustCurvePoints = 32;
+inline constexpr int kMaxDragCurvePoints = 16;
 
 struct Config {
   // Loop.
@@ -43,6 +44,12 @@ struct Config {
   float propellant_radius_m = 0.0f;
   float pivot_m = 0.0f;  // gimbal pivot station
   float cd = 0.0f;
+  // C_d against Mach as multipliers of cd: (Mach, ratio) points, Mach increasing, piecewise
+  // linear, held beyond the ends (the airframe's aero.cd_mach over its first C_d); a count
+  // under 2: C_d is constant.
+  float drag_curve_mach[kMaxDragCurvePoints] = {};
+  float drag_curve_ratio[kMaxDragCurvePoints] = {};
+  uint32_t drag_curve_count = 0;
   float reference_area_m2 = 0.0f;
   float exhaust_velocity_mps = 0.0f;
   float site_elevation_m = 0.0f;  // air density before the barometer reports

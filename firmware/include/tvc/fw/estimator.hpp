@@ -4,7 +4,8 @@
 //                                                     accelerometer's specific force)
 //   v_W += a_W dt                                     Euler integration (3.2)
 //   v_B = q_WB* (x) v_W (x) q_WB                      body-frame velocity (3.3)
-//   D = 1/2 rho(h) |v|^2 Cd A                         drag, ISA troposphere density (3.4)
+//   D = 1/2 rho(h) |v|^2 Cd r(M) A                    drag, ISA troposphere density (3.4);
+//                                                     r(M) the optional C_d(Mach) curve
 //   T = max(0, m f_z,B + D)                           thrust from Newton's law (3.5, fixed)
 //   m_p -= T / v_e dt                                 propellant burnt (3.6)
 //   m, x_cg, I' about the moving CG (parallel axis)   mass properties (3.7)
@@ -65,6 +66,10 @@ class Estimator {
 
   // ISA troposphere density [kg/m^3] at geopotential altitude h (clamped to -500 m .. 11 km).
   static float AirDensity(float altitude_asl_m);
+  // ISA troposphere speed of sound, sqrt(gamma R T) with T = T0 - L h (h clamped as above).
+  static float SpeedOfSound(float altitude_asl_m);
+  // The config's C_d multiplier at `mach` (1 without a curve).
+  static float DragRatio(const Config& c, float mach);
 
   const Vec3& a_W() const { return a_W_; }
   const Vec3& v_W() const { return v_W_; }
