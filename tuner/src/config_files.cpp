@@ -312,17 +312,23 @@ class Reader {
       Fail(key, "expected a two-element array [lo, hi], got " +
                     (a ? "an array of " + std::to_string(a->size()) : TypeName(*n)));
     }
+    return PairOf(key, *a, "", "in [lo, hi]");
+  }
+
+  // The two finite numbers of a two-element array; `at` and `what` word the messages.
+  std::array<double, 2> PairOf(const std::string& key, const toml::array& a, const std::string& at,
+                               const std::string& what) const {
     std::array<double, 2> out{};
     for (std::size_t i = 0; i < 2; ++i) {
-      const toml::node& e = *a->get(i);
+      const toml::node& e = *a.get(i);
       if (const auto* iv = e.as_integer()) {
         out[i] = static_cast<double>(iv->get());
       } else if (const auto* fv = e.as_floating_point()) {
         out[i] = fv->get();
       } else {
-        Fail(key, "expected numbers in [lo, hi], got " + TypeName(e));
+        Fail(key, at + "expected numbers " + what + ", got " + TypeName(e));
       }
-      if (!std::isfinite(out[i])) Fail(key, "must be finite, got " + Num(out[i]));
+      if (!std::isfinite(out[i])) Fail(key, at + "must be finite, got " + Num(out[i]));
     }
     return out;
   }
@@ -342,19 +348,7 @@ class Reader {
       const auto* p = a->get(i)->as_array();
       const std::string at = "point " + std::to_string(i + 1) + ": ";
       if (p == nullptr || p->size() != 2) Fail(key, at + "expected a pair [" + what + "]");
-      std::array<double, 2> xy{};
-      for (std::size_t k = 0; k < 2; ++k) {
-        const toml::node& e = *p->get(k);
-        if (const auto* iv = e.as_integer()) {
-          xy[k] = static_cast<double>(iv->get());
-        } else if (const auto* fv = e.as_floating_point()) {
-          xy[k] = fv->get();
-        } else {
-          Fail(key, at + "expected numbers [" + what + "], got " + TypeName(e));
-        }
-        if (!std::isfinite(xy[k])) Fail(key, at + "must be finite, got " + Num(xy[k]));
-      }
-      out.push_back(xy);
+      out.push_back(PairOf(key, *p, at, "[" + what + "]"));
     }
     return out;
   }
