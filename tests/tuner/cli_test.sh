@@ -100,7 +100,17 @@ else
 fi
 # With a drag curve and the static-port error fitted.
 "$tool" fit --log "$log" --set 'aero.cd_mach=[[0, 0.45], [0.3, 0.5]]' --fit-baro-port \
-  --report "$work/fit_curve.json" --quiet || fail "fit with a drag curve and --fit-baro-port"
+  --report "$work/fit_curve.json" --residuals "$work/residuals.csv" --quiet ||
+  fail "fit with a drag curve and --fit-baro-port"
+/usr/bin/python3 - "$work/residuals.csv" <<'PY' || fail "residuals CSV"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert {r["channel"] for r in rows} == {"altitude", "axial_accel"}, rows[:3]
+for r in rows:
+    assert abs(float(r["model"]) - float(r["logged"]) - float(r["residual"])) < 1e-9, r
+alt = [float(r["residual"]) for r in rows if r["channel"] == "altitude"]
+assert len(alt) > 500 and (sum(x * x for x in alt) / len(alt)) ** 0.5 < 0.5, len(alt)
+PY
 grep -q '"name": "baro_port_cp"' "$work/fit_curve.json" || fail "no baro_port_cp in the report"
 # Bad logs: one line naming the file (and line), non-zero exit, no report or airframe written.
 head -c 0 "$log" >"$work/empty.csv"

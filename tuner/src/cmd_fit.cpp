@@ -7,6 +7,7 @@
 
 #include "tvc/tuner/commands.hpp"
 #include "tvc/tuner/config_files.hpp"
+#include "tvc/tuner/csv_writer.hpp"
 #include "tvc/tuner/fit.hpp"
 #include "tvc/tuner/fs_util.hpp"
 #include "tvc/tuner/json_writer.hpp"
@@ -137,6 +138,11 @@ int RunFit(const FitArgs& args) {
 
   // Build every output before writing any.
   const std::string report = ReportJson(args, airframe_path, r).Dump(2);
+  CsvWriter residuals({"time_s", "channel", "logged", "model", "residual", "sigma"});
+  for (const FitSample& s : r.samples) {
+    residuals.Cell(s.t_s).Cell(s.channel).Cell(s.logged).Cell(s.model).Cell(s.model - s.logged);
+    residuals.Cell(s.sigma).EndRow();
+  }
   std::string updated;
   if (args.write_airframe) {
     updated = UpdatedAirframe(args, airframe_path, airframe, r);
@@ -174,6 +180,7 @@ int RunFit(const FitArgs& args) {
     for (const std::string& n : r.notes) fmt::print("  note: {}\n", n);
   }
   if (args.report) WriteFileAtomic(*args.report, report);
+  if (args.residuals) residuals.WriteAtomic(*args.residuals);
   if (args.write_airframe) {
     WriteFileAtomic(*args.write_airframe, updated);
     if (!args.quiet) fmt::print("wrote {}\n", *args.write_airframe);

@@ -88,6 +88,7 @@ struct Observation {
   int channel;
   double value;
   double weight;  // 1 / sigma
+  int row;        // the log row it comes from
 };
 
 // Everything the trajectory functor reads: the fixed model, the time base and the observations.
@@ -656,7 +657,8 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
         // A lagging sensor's row i shows the state `lag` rows earlier.
         const std::size_t lag = c == kAxialAccel ? accel_lag : 0;
         if (i < i0 + lag) continue;
-        d.obs.push_back({static_cast<int>(i - i0 - lag), c, (*values[cu])[i], 1.0 / sigma[cu]});
+        d.obs.push_back({static_cast<int>(i - i0 - lag), c, (*values[cu])[i], 1.0 / sigma[cu],
+                         static_cast<int>(i)});
       }
     }
     std::stable_sort(d.obs.begin(), d.obs.end(),
@@ -726,9 +728,15 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   outcome = Solve(pb, options.max_iterations);
   iterations += outcome.iterations;
 
-  // Residual RMS per channel at the solution.
+  // Residual RMS per channel at the solution, and every sample against the model.
   {
     const std::vector<double> r = RawResiduals(pb);
+    res.samples.reserve(r.size());
+    for (std::size_t j = 0; j < r.size(); ++j) {
+      const Observation& o = d.obs[j];
+      res.samples.push_back({t[static_cast<std::size_t>(o.row)], kChannelNames[o.channel], o.value,
+                             o.value + r[j], 1.0 / o.weight});
+    }
     std::array<double, kChannelCount> sq{};
     std::array<int, kChannelCount> cnt{};
     for (std::size_t j = 0; j < r.size(); ++j) {

@@ -113,6 +113,9 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--columns", fit.columns,
                       "Generic CSV mapping, e.g. time=t:s,altitude=alt:ft,axial_accel=ax:g");
   fit_cmd->add_option("--report", fit.report, "JSON report file");
+  fit_cmd->add_option(
+      "--residuals", fit.residuals,
+      "CSV of every fitted sample: time_s, channel, logged, model, residual, sigma");
   fit_cmd->add_option("--write-airframe", fit.write_airframe,
                       "Write a copy of the airframe file with the fitted C_d and v_e");
   fit_cmd->add_flag("--fit-thrust-scale", fit.fit_thrust_scale, "Also fit a thrust scale");

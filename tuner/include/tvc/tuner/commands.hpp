@@ -71,6 +71,7 @@ struct FitArgs {
   std::optional<std::string> columns;  // generic CSV column mapping
   std::optional<std::string> report;
   std::optional<std::string> write_airframe;
+  std::optional<std::string> residuals;  // CSV of every sample against the model
   bool fit_thrust_scale = false;
   bool fit_baro_port = false;
   bool no_axial_accel = false;          // altitude (and mapped speed) only

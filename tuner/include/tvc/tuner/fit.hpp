@@ -116,6 +116,15 @@ struct FitChannel {
   double rms = 0.0;          // residual RMS at the solution (units of the channel)
 };
 
+// One logged sample against the fitted model.
+struct FitSample {
+  double t_s = 0.0;          // log time of the row
+  const char* channel = "";  // a FitChannel name
+  double logged = 0.0;       // as fitted (the accelerometer's pad offset removed)
+  double model = 0.0;        // the fitted model there (nuisance offsets included)
+  double sigma = 0.0;        // the channel's sigma in the final solve
+};
+
 struct FitResult {
   // cd, exhaust_velocity_mps, thrust_scale, ignition_time_s, accel_offset_mps2, pad_altitude_m
   std::vector<FitParameter> parameters;
@@ -124,7 +133,8 @@ struct FitResult {
   std::vector<std::vector<double>> correlation;
   bool covariance_ok = false;
   std::vector<FitChannel> channels;
-  int iterations = 0;  // Ceres iterations, all solves
+  std::vector<FitSample> samples;  // every observation, by model time (a lagging sensor's later)
+  int iterations = 0;              // Ceres iterations, all solves
   double solve_time_s = 0.0;
   bool converged = false;
   std::string termination;  // Ceres' message of the final solve
