@@ -96,6 +96,10 @@ Config DefaultConfig() {
   c.apogee_decreasing_count = 9;  // the seed's nine readings
   c.apogee_min_drop_m = 0.5f;
   c.apogee_backup_s = 25.0f;  // nominal apogee about 17 s after launch
+  // 5 m: 20x the barometer's noise before the 2 Hz filter; the default rocket climbs it in 0.9 s,
+  // a rocket of thrust-to-weight 1.5 in 1.4 s, so 3 s never undoes a real launch.
+  c.launch_confirm_agl_m = 5.0f;
+  c.launch_confirm_s = 3.0f;
   c.main_altitude_m = F(g::kMainAltitude_m);
   c.main_delay_s = 2.0f;  // as AltOS does when apogee is below the main altitude
   c.ground_altitude_m = F(2.0 * kFoot_m);

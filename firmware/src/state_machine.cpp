@@ -74,6 +74,12 @@ void StateMachine::Enter(FlightState next, uint32_t now_us) {
   }
 }
 
+bool StateMachine::FalseLaunch(const StateMachineInputs& in, float since_launch_s) const {
+  // The barometer works now and the rocket never got up to the confirming altitude.
+  return since_launch_s >= config_.launch_confirm_s && in.altitude_valid &&
+         std::isfinite(in.altitude_agl_m) && !(peak_agl_m_ >= config_.launch_confirm_agl_m);
+}
+
 void StateMachine::SampleAltitude(const StateMachineInputs& in) {
   if (!in.altitude_valid || !std::isfinite(in.altitude_agl_m)) {
     have_sample_ = false;  // a gap breaks the run of decreasing readings
@@ -107,6 +113,10 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
       break;
     case FlightState::kAscent: {
       const float since = Elapsed(launch_us_, now);
+      if (FalseLaunch(in, since)) {
+        *this = StateMachine(config_);
+        return state_;
+      }
       const bool low = burnout_.Update(in.thrust_n < c.burnout_thrust_n, now, c.burnout_hold_s);
       const bool failed = cato_.Update(in.thrust_n < c.cato_thrust_n, now, c.cato_hold_s);
       if ((low && since >= min_burnout_s_) || failed || since >= c.max_burn_s)
@@ -114,9 +124,14 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
       break;
     }
     case FlightState::kCruise: {
+      if (FalseLaunch(in, Elapsed(launch_us_, now))) {
+        *this = StateMachine(config_);
+        return state_;
+      }
       const bool unlocked = Elapsed(burnout_us_, now) >= c.apogee_lockout_s;
       const bool descending = decreasing_ >= c.apogee_decreasing_count &&
-                              peak_agl_m_ - last_sample_m_ >= c.apogee_min_drop_m;
+                              peak_agl_m_ - last_sample_m_ >= c.apogee_min_drop_m &&
+                              peak_agl_m_ >= c.launch_confirm_agl_m;
       if ((unlocked && descending) || Elapsed(launch_us_, now) >= c.apogee_backup_s)
         Enter(FlightState::kDrogue, now);
       break;

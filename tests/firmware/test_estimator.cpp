@@ -258,6 +258,7 @@ TEST(StateMachine, BurnoutWaitsForTheNominalTailOffUnlessTheMotorFailed) {
       sm.Update(in);
     }
     ASSERT_EQ(sm.state(), FlightState::kAscent);
+    in.altitude_agl_m = 2.0f * c.launch_confirm_agl_m;  // climbing: a confirmed launch
     in.thrust_n = failed ? 0.5f * c.cato_thrust_n : 0.5f * (c.cato_thrust_n + c.burnout_thrust_n);
     float cruise_at = -1.0f;
     for (int i = 0; i < 1000 && cruise_at < 0.0f; ++i, t += 10000) {

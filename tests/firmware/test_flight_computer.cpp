@@ -158,13 +158,14 @@ TEST(FlightComputer, DeadBarometerFallsBackToTheTimers) {
 TEST(FlightComputer, LowApogeeFiresTheMainShortlyAfterTheDrogue) {
   Config c = DefaultConfig();
   FlightComputer fc(c);
-  VerticalFlight v;
+  VerticalFlight v;  // 60 N for 1.2 s: about 30 m, above the launch confirmation's 5 m
   v.boost_n = 60.0;
-  v.boost_end_s = 0.4;
+  v.boost_end_s = 1.2;
   v.sustain_n = 0.0;
-  v.burn_end_s = 0.6;
+  v.burn_end_s = 1.4;
   const FlightResult r = test::Fly(fc, v, Faults{});
   ExpectAllStatesInOrder(r);
+  EXPECT_GT(r.apogee_m, 2.0 * c.launch_confirm_agl_m);
   EXPECT_LT(r.apogee_m, c.main_altitude_m);
   ASSERT_TRUE(r.drogue_fired && r.main_fired);
   EXPECT_GE(r.drogue_first_s, r.apogee_s);
@@ -280,6 +281,68 @@ TEST(StateMachine, ApogeeIsLockedOutRightAfterBurnout) {
     ASSERT_EQ(sm.state(), FlightState::kCruise) << i;
     ASSERT_FALSE(sm.pyro_drogue());
   }
+}
+
+TEST(StateMachine, AKnockOnThePadIsNotALaunch) {
+  // A 0.2 s jolt on the pad passes the launch test; the barometer (working) sees no climb, so
+  // launch_confirm_s after the launch the state machine is back in INITIAL, and no pyro fires in
+  // the minute after (before this rule the apogee backup timer fired the drogue at 25 s).
+  const Config c = DefaultConfig();
+  StateMachine sm(c);
+  StateMachineInputs in;
+  in.imu_valid = true;
+  in.altitude_valid = true;
+  in.altitude_agl_m = 0.3f;
+  in.accel_mps2 = 9.80665f;
+  in.thrust_n = 2.4f * 9.80665f;  // what the estimator makes of the rocket's weight on the pad
+  uint32_t t = 0;
+  float back_at = -1.0f;
+  bool launched = false, pyro = false;
+  for (int i = 0; i < 6000; ++i, t += 10000) {
+    in.time_us = t;
+    in.lin_accel_mps2 = i >= 100 && i < 120 ? 5.0f : 0.1f;
+    const FlightState s = sm.Update(in);
+    if (s == FlightState::kAscent) launched = true;
+    if (launched && back_at < 0.0f && s == FlightState::kInitial)
+      back_at = 0.01f * static_cast<float>(i);
+    pyro = pyro || sm.pyro_drogue() || sm.pyro_main();
+    ASSERT_NE(s, FlightState::kDrogue) << i;
+  }
+  EXPECT_TRUE(launched);
+  EXPECT_NEAR(back_at, 1.0f + c.launch_confirm_s, 0.011f);  // the run-up began at 1.0 s
+  EXPECT_FALSE(pyro);
+  EXPECT_EQ(sm.state(), FlightState::kInitial);
+  // A real launch afterwards: the altitude climbs past 5 m, and the flight goes on.
+  in.lin_accel_mps2 = 30.0f;
+  in.thrust_n = 100.0f;
+  for (int i = 0; i < 500; ++i, t += 10000) {
+    in.time_us = t;
+    const float ts = 0.01f * static_cast<float>(i);
+    in.altitude_agl_m = 0.3f + 0.5f * 20.0f * ts * ts;
+    sm.Update(in);
+  }
+  EXPECT_EQ(sm.state(), FlightState::kAscent);
+}
+
+TEST(StateMachine, WithoutABarometerALaunchStandsAndTheBackupFires) {
+  // No working barometer: nothing can confirm or refute the launch, so the flight goes on and
+  // the backup timer fires the drogue apogee_backup_s after launch.
+  Config c = DefaultConfig();
+  StateMachine sm(c);
+  StateMachineInputs in;
+  in.imu_valid = true;
+  in.altitude_valid = false;
+  in.lin_accel_mps2 = 30.0f;
+  in.thrust_n = 100.0f;
+  uint32_t t = 0;
+  float drogue_at = -1.0f;
+  for (int i = 0; i < 4000 && drogue_at < 0.0f; ++i, t += 10000) {
+    in.time_us = t;
+    if (i == 100) in.thrust_n = 0.0f;
+    if (sm.Update(in) == FlightState::kDrogue) drogue_at = sm.TimeSinceLaunch(t);
+  }
+  EXPECT_NEAR(drogue_at, c.apogee_backup_s, 0.011f);
+  EXPECT_TRUE(sm.pyro_drogue());
 }
 
 TEST(StateMachine, NanInputsNeverTrigger) {

@@ -88,15 +88,20 @@ struct Config {
   uint32_t apogee_decreasing_count = 0;  // consecutive decreasing readings for apogee
   float apogee_min_drop_m = 0.0f;        // and at least this far below the highest reading
   float apogee_backup_s = 0.0f;          // apogee at the latest this long after launch
-  float main_altitude_m = 0.0f;          // main at this height above the pad ...
-  float main_delay_s = 0.0f;             // ... or this long after the drogue if apogee was lower
-  float ground_altitude_m = 0.0f;        // ground below this height (2 ft) ...
-  float ground_hold_s = 0.0f;            // ... held this long
-  float still_accel_mps2 = 0.0f;         // or still: ||f| - g| below this,
-  float still_rate_radps = 0.0f;         // |w| below this,
-  float still_altitude_m = 0.0f;         // altitude within this band,
-  float still_hold_s = 0.0f;             // for this long
-  float pyro_on_s = 0.0f;                // each pyro channel fires once, for this long
+  // A launch the barometer does not confirm (a knock on the pad): if the filtered altitude has
+  // not reached launch_confirm_agl_m launch_confirm_s after launch while the barometer works,
+  // the flight computer goes back to INITIAL; apogee detection waits for that altitude too.
+  float launch_confirm_agl_m = 0.0f;
+  float launch_confirm_s = 0.0f;
+  float main_altitude_m = 0.0f;    // main at this height above the pad ...
+  float main_delay_s = 0.0f;       // ... or this long after the drogue if apogee was lower
+  float ground_altitude_m = 0.0f;  // ground below this height (2 ft) ...
+  float ground_hold_s = 0.0f;      // ... held this long
+  float still_accel_mps2 = 0.0f;   // or still: ||f| - g| below this,
+  float still_rate_radps = 0.0f;   // |w| below this,
+  float still_altitude_m = 0.0f;   // altitude within this band,
+  float still_hold_s = 0.0f;       // for this long
+  float pyro_on_s = 0.0f;          // each pyro channel fires once, for this long
 };
 
 // The defaults: tuned values and vehicle figures from tvc_gains.h, thresholds as documented in

@@ -1,5 +1,6 @@
 // The flight's six states (seed section 3.2) and their triggers, with DESIGN.md section 4's
-// fixes (items 7 to 9). States only move forward; each pyro channel fires once, for a set time.
+// fixes (items 7 to 9). States only move forward, but for a false launch; each pyro channel fires
+// once, for a set time.
 //
 //   INITIAL -> ASCENT   |linear acceleration| > launch_accel held launch_hold_s
 //   ASCENT  -> CRUISE   estimated thrust < burnout_thrust (5 lbf) held burnout_hold_s, not
@@ -8,8 +9,13 @@
 //                       time; or max_burn_s after launch
 //   CRUISE  -> DROGUE   apogee: apogee_decreasing_count consecutive decreasing filtered-altitude
 //                       readings at apogee_sample_hz and apogee_min_drop_m below the highest one,
-//                       not before apogee_lockout_s after burnout; or apogee_backup_s after
-//                       launch. Fires the drogue.
+//                       not before apogee_lockout_s after burnout, and only once the rocket
+//                       has been launch_confirm_agl_m up; or apogee_backup_s after launch.
+//                       Fires the drogue.
+//   ASCENT, CRUISE -> INITIAL  a false launch (a knock on the pad): launch_confirm_s after launch
+//                       the barometer works and the filtered altitude never reached
+//                       launch_confirm_agl_m. Without a working barometer the flight goes on
+//                       (the backup timer is then the drogue's only trigger).
 //   DROGUE  -> MAIN     filtered altitude below main_altitude (AGL); if the highest altitude was
 //                       already below it, main_delay_s after the drogue. Fires the main.
 //   MAIN    -> GROUND   filtered altitude below ground_altitude held ground_hold_s, or still
@@ -61,6 +67,7 @@ class StateMachine {
 
   void Enter(FlightState next, uint32_t now_us);
   void SampleAltitude(const StateMachineInputs& in);
+  bool FalseLaunch(const StateMachineInputs& in, float since_launch_s) const;
 
   Config config_;
   FlightState state_ = FlightState::kInitial;
