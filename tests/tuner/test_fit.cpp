@@ -166,6 +166,38 @@ TEST(FitTest, BaroPortErrorIsFittedOnRequest) {
   EXPECT_FALSE(noted(r, "does not describe this flight"));
 }
 
+// The robust loss: barometer spikes (one fresh sample in 50 reading 40 m high, 160 sigma, as a
+// gust on the static port or a bad conversion gives) leave the fit where the clean log puts it,
+// within a sigma, with sigmas within 10 % of the clean fit's: the Huber loss discounts them and
+// the channel's scale is taken from the clipped residuals. A plain least-squares fit of the same
+// log moves further.
+TEST(FitTest, BarometerSpikesDoNotPullTheFit) {
+  LoggedFlight log = SilLog(6);
+  const FitResult clean = FitFlight(LoadAirframe(kAirframe), log);
+  int fresh = 0, spikes = 0;
+  const std::vector<double> original = log.altitude_agl_m;
+  for (std::size_t i = 1; i < log.altitude_agl_m.size(); ++i) {
+    if (original[i] == original[i - 1]) {
+      log.altitude_agl_m[i] = log.altitude_agl_m[i - 1];  // a held copy keeps its spike
+    } else if (++fresh % 50 == 0) {
+      log.altitude_agl_m[i] += 40.0;
+      ++spikes;
+    }
+  }
+  ASSERT_GT(spikes, 15);
+  const FitResult spiked = FitFlight(LoadAirframe(kAirframe), log);
+  FitOptions plain;
+  plain.huber_k = 1e9;
+  const FitResult ls = FitFlight(LoadAirframe(kAirframe), log, plain);
+  for (const char* name : {"cd", "exhaust_velocity_mps"}) {
+    const FitParameter& c = clean.Get(name);
+    const FitParameter& p = spiked.Get(name);
+    EXPECT_LT(std::abs(p.value - c.value), c.sigma) << name;
+    EXPECT_NEAR(p.sigma, c.sigma, 0.1 * c.sigma) << name;
+    EXPECT_GT(std::abs(ls.Get(name).value - c.value), std::abs(p.value - c.value)) << name;
+  }
+}
+
 TEST(FitTest, RejectsLogWithoutAscent) {
   LoggedFlight log = SilLog(1);
   for (double& a : log.altitude_agl_m) a = 0.0;

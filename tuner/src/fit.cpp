@@ -698,30 +698,33 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   std::array<double, kChannelCount> sigma = noise;
   {
     const std::vector<double> r = RawResiduals(pb);
-    std::array<double, kChannelCount> sq{};
-    std::array<int, kChannelCount> cnt{};
-    for (std::size_t j = 0; j < r.size(); ++j) {
-      const auto c = static_cast<std::size_t>(d.obs[j].channel);
-      sq[c] += r[j] * r[j];
-      ++cnt[c];
-    }
-    // Correlated residuals carry less information than their count says: with a lag-one
-    // autocorrelation rho the effective sample count is n (1 - rho) / (1 + rho) (AR(1)), so the
-    // sigma is raised by sqrt((1 + rho) / (1 - rho)).
-    std::array<double, kChannelCount> lag1{};
-    std::array<double, kChannelCount> last{};
-    std::array<bool, kChannelCount> seen{};
-    for (std::size_t j = 0; j < r.size(); ++j) {
-      const auto c = static_cast<std::size_t>(d.obs[j].channel);
-      if (seen[c]) lag1[c] += r[j] * last[c];
-      last[c] = r[j];
-      seen[c] = true;
-    }
+    // Outliers are the robust loss's business, not the scale's: each channel's residuals are
+    // clipped at huber_k times a robust scale (the larger of the noise and 1.4826 times their
+    // median absolute value) before their RMS and lag-one correlation are taken.
+    std::array<std::vector<double>, kChannelCount> per;
+    for (std::size_t j = 0; j < r.size(); ++j)
+      per[static_cast<std::size_t>(d.obs[j].channel)].push_back(r[j]);
     for (std::size_t c = 0; c < kChannelCount; ++c) {
-      if (cnt[c] == 0) continue;
-      const double rho = sq[c] > 0.0 ? std::clamp(lag1[c] / sq[c], 0.0, 0.99) : 0.0;
-      sigma[c] =
-          std::max(noise[c], std::sqrt(sq[c] / cnt[c])) * std::sqrt((1.0 + rho) / (1.0 - rho));
+      std::vector<double>& rc = per[c];
+      if (rc.empty()) continue;
+      std::vector<double> abs_r(rc.size());
+      std::transform(rc.begin(), rc.end(), abs_r.begin(), [](double x) { return std::abs(x); });
+      const auto mid = abs_r.begin() + static_cast<std::ptrdiff_t>(abs_r.size() / 2);
+      std::nth_element(abs_r.begin(), mid, abs_r.end());
+      const double cut = options.huber_k * std::max(noise[c], 1.4826 * *mid);
+      for (double& x : rc) x = std::clamp(x, -cut, cut);
+      double sq = 0.0;
+      double lag1 = 0.0;
+      for (std::size_t j = 0; j < rc.size(); ++j) {
+        sq += rc[j] * rc[j];
+        if (j > 0) lag1 += rc[j] * rc[j - 1];
+      }
+      // Correlated residuals carry less information than their count says: with a lag-one
+      // autocorrelation rho the effective sample count is n (1 - rho) / (1 + rho) (AR(1)), so
+      // the sigma is raised by sqrt((1 + rho) / (1 - rho)).
+      const double rho = sq > 0.0 ? std::clamp(lag1 / sq, 0.0, 0.99) : 0.0;
+      sigma[c] = std::max(noise[c], std::sqrt(sq / static_cast<double>(rc.size()))) *
+                 std::sqrt((1.0 + rho) / (1.0 - rho));
     }
   }
   build_obs(sigma, 1e300);

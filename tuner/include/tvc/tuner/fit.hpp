@@ -39,7 +39,9 @@
 // residual of each sample against the linear interpolation of its neighbours, whose variance is
 // sigma^2 (1 + w1^2 + w2^2); median absolute value for robustness), then after a first solve
 // raised to the channel's residual RMS where that is larger (model error counted as noise, so the
-// covariance is not overconfident), and the problem is solved again.
+// covariance is not overconfident; the residuals clipped at huber_k times their robust scale
+// first, so outliers do not dilute the channel), times sqrt((1 + rho) / (1 - rho)) for their
+// lag-one correlation rho, and the problem is solved again.
 //
 // Ignition time: first guessed from the altitude (the time the log first exceeds 5 m, less the
 // prior model's time to climb 5 m), then refined by a fit of t_ign alone on the first 1.5 s of
