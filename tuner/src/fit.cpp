@@ -390,17 +390,23 @@ struct SolveOutcome {
   std::string message;
 };
 
-SolveOutcome Solve(Problem& pb, int max_iterations) {
-  ceres::Problem problem;
+// The trajectory and the priors as a Ceres problem on pb.x (the held parameters constant);
+// returns the parameter blocks.
+std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& problem) {
   std::array<double*, kParamCount> blocks{};
-  for (int i = 0; i < kParamCount; ++i)
-    blocks[static_cast<std::size_t>(i)] = &pb.x[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < kParamCount; ++i) blocks[i] = &pb.x[i];
   problem.AddResidualBlock(TrajectoryResidual::Create(&pb.data), nullptr,
                            std::vector<double*>(blocks.begin(), blocks.end()));
   for (std::size_t i = 0; i < kParamCount; ++i) {
     problem.AddResidualBlock(PriorResidual::Create(pb.x0[i], pb.w[i]), nullptr, blocks[i]);
     if (!pb.free[i]) problem.SetParameterBlockConstant(blocks[i]);
   }
+  return blocks;
+}
+
+SolveOutcome Solve(Problem& pb, int max_iterations) {
+  ceres::Problem problem;
+  BuildProblem(pb, problem);
   ceres::Solver::Summary summary;
   ceres::Solve(SolverOptions(max_iterations), &problem, &summary);
   SolveOutcome out;
@@ -451,6 +457,172 @@ double ModelTimeToGuessAltitude(const FitData& base, const TranslationalParams<d
   }
   throw std::runtime_error("fit: the airframe's model does not climb " +
                            std::to_string(kGuessAltitude) + " m within 20 s of ignition");
+}
+
+// Each channel's sigma for the final solve from the residuals at pb.x: the larger of its noise
+// level and its residual RMS (model error counted as noise, so the covariance is not
+// overconfident), raised for the residuals' lag-one correlation. Outliers are the robust loss's
+// business, not the scale's: the residuals are clipped at huber_k times a robust scale (the
+// larger of the noise and 1.4826 times their median absolute value) first.
+std::array<double, kChannelCount> ChannelSigmas(const Problem& pb,
+                                                const std::array<double, kChannelCount>& noise,
+                                                double huber_k) {
+  std::array<double, kChannelCount> sigma = noise;
+  const std::vector<double> r = RawResiduals(pb);
+  std::array<std::vector<double>, kChannelCount> per;
+  for (std::size_t j = 0; j < r.size(); ++j)
+    per[static_cast<std::size_t>(pb.data.obs[j].channel)].push_back(r[j]);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    std::vector<double>& rc = per[c];
+    if (rc.empty()) continue;
+    std::vector<double> abs_r(rc.size());
+    std::transform(rc.begin(), rc.end(), abs_r.begin(), [](double x) { return std::abs(x); });
+    const auto mid = abs_r.begin() + static_cast<std::ptrdiff_t>(abs_r.size() / 2);
+    std::nth_element(abs_r.begin(), mid, abs_r.end());
+    const double cut = huber_k * std::max(noise[c], 1.4826 * *mid);
+    for (double& x : rc) x = std::clamp(x, -cut, cut);
+    double sq = 0.0;
+    double lag1 = 0.0;
+    for (std::size_t j = 0; j < rc.size(); ++j) {
+      sq += rc[j] * rc[j];
+      if (j > 0) lag1 += rc[j] * rc[j - 1];
+    }
+    // Correlated residuals carry less information than their count says: with a lag-one
+    // autocorrelation rho the effective sample count is n (1 - rho) / (1 + rho) (AR(1)), so
+    // the sigma is raised by sqrt((1 + rho) / (1 - rho)).
+    const double rho = sq > 0.0 ? std::clamp(lag1 / sq, 0.0, 0.99) : 0.0;
+    sigma[c] = std::max(noise[c], std::sqrt(sq / static_cast<double>(rc.size()))) *
+               std::sqrt((1.0 + rho) / (1.0 - rho));
+  }
+  return sigma;
+}
+
+// The pad mean of y over the rows `idx` and its standard error (the sample standard deviation,
+// at least `floor`, over the square root of the count); count 0 when idx is empty.
+struct PadMean {
+  double mean = 0.0;
+  double standard_error = 0.0;
+  int count = 0;
+};
+PadMean MeanOfPadRows(const std::vector<double>& y, const std::vector<std::size_t>& idx,
+                      double floor) {
+  PadMean m;
+  double sum = 0.0;
+  double sum_sq = 0.0;
+  for (const std::size_t i : idx) {
+    sum += y[i];
+    sum_sq += y[i] * y[i];
+    ++m.count;
+  }
+  if (m.count < 2) return m;
+  m.mean = sum / m.count;
+  const double var = std::max(0.0, sum_sq / m.count - m.mean * m.mean) * m.count / (m.count - 1);
+  m.standard_error = std::max(std::sqrt(var), floor) / std::sqrt(m.count);
+  return m;
+}
+
+// Covariance of the parameters in `fitted` at pb.x (dense SVD); zero where not computed, with a
+// note when it is rank deficient.
+Eigen::MatrixXd FittedCovariance(Problem& pb, const std::vector<int>& fitted, FitResult& res) {
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(kParamCount, kParamCount);
+  ceres::Problem problem;
+  const std::array<double*, kParamCount> blocks = BuildProblem(pb, problem);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (int a : fitted)
+    for (int b : fitted)
+      if (a <= b)
+        pairs.emplace_back(blocks[static_cast<std::size_t>(a)],
+                           blocks[static_cast<std::size_t>(b)]);
+  res.covariance_ok = covariance.Compute(pairs, &problem);
+  if (!res.covariance_ok) {
+    res.notes.push_back("covariance rank deficient: no parameter is identifiable as posed");
+    return cov;
+  }
+  for (int a : fitted) {
+    for (int b : fitted) {
+      if (a > b) continue;
+      double v = 0.0;
+      covariance.GetCovarianceBlock(blocks[static_cast<std::size_t>(a)],
+                                    blocks[static_cast<std::size_t>(b)], &v);
+      cov(a, b) = cov(b, a) = v;
+    }
+  }
+  return cov;
+}
+
+// Residual RMS per channel at pb.x, every sample against the model, and a note for a channel
+// whose residual is well above its noise (model error: the sigmas carry it, raised to the
+// residual RMS in the final solve, but a parameter may absorb it).
+void SummariseResiduals(const Problem& pb, const std::vector<double>& t,
+                        const std::array<double, kChannelCount>& noise,
+                        const std::array<double, kChannelCount>& sigma, FitResult& res) {
+  const FitData& d = pb.data;
+  const std::vector<double> r = RawResiduals(pb);
+  res.samples.reserve(r.size());
+  for (std::size_t j = 0; j < r.size(); ++j) {
+    const Observation& o = d.obs[j];
+    res.samples.push_back({t[static_cast<std::size_t>(o.row)], kChannelNames[o.channel], o.value,
+                           o.value + r[j], 1.0 / o.weight});
+  }
+  std::array<double, kChannelCount> sq{};
+  std::array<int, kChannelCount> cnt{};
+  for (std::size_t j = 0; j < r.size(); ++j) {
+    const auto c = static_cast<std::size_t>(d.obs[j].channel);
+    sq[c] += r[j] * r[j];
+    ++cnt[c];
+  }
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    if (cnt[c] == 0) continue;
+    const double rms = std::sqrt(sq[c] / cnt[c]);
+    res.channels.push_back({kChannelNames[c], cnt[c], noise[c], sigma[c], rms});
+    if (rms > kMisfitRatio * noise[c]) {
+      res.notes.push_back(std::string(kChannelNames[c]) + " residual " + FormatFigure(rms) + " " +
+                          kChannelUnits[c] + " RMS is " + FormatFigure(rms / noise[c]) +
+                          " times its noise: the model does not describe this flight fully" +
+                          (c == kAltitude && !pb.free[kBaroPortCp]
+                               ? " (a fast flight's barometer: try --fit-baro-port)"
+                               : ""));
+    }
+  }
+}
+
+// The parameters in physical units with their priors and one-sigma values, identifiability and
+// the correlation of the fitted ones.
+void ReportParameters(const Problem& pb, const Vehicle& vehicle, double t_ign_prior,
+                      const std::vector<int>& fitted, const Eigen::MatrixXd& cov, FitResult& res) {
+  const std::array<double, kParamCount> prior_value = {
+      vehicle.cd, vehicle.exhaust_velocity, 1.0, t_ign_prior, 0.0, pb.x0[kAltitudeOffset], 0.0};
+  for (std::size_t i = 0; i < kParamCount; ++i) {
+    FitParameter fp;
+    fp.name = kParamNames[i];
+    const bool is_log = i == kCd || i == kVe || i == kScale;
+    fp.prior = prior_value[i];
+    fp.value = is_log ? std::exp(pb.x[i]) : pb.x[i];
+    fp.prior_sigma = is_log ? prior_value[i] * pb.w[i] : pb.w[i];
+    fp.fitted = pb.free[i];
+    if (fp.fitted) {
+      const double s_log = std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))));
+      fp.sigma = is_log ? fp.value * s_log : s_log;
+      fp.nuisance = i == kAccelOffset || i == kAltitudeOffset;
+      // A nuisance parameter is there to carry its prior's uncertainty into the others' sigmas;
+      // the data need not improve on it.
+      fp.identifiable = res.covariance_ok && (fp.nuisance || s_log < 0.5 * pb.w[i]);
+    }
+    res.parameters.push_back(fp);
+  }
+  for (int a : fitted) res.correlation_names.emplace_back(kParamNames[static_cast<std::size_t>(a)]);
+  for (int a : fitted) {
+    std::vector<double> row;
+    for (int b : fitted) {
+      const double den = std::sqrt(cov(a, a) * cov(b, b));
+      row.push_back(den > 0.0 ? cov(a, b) / den : (a == b ? 1.0 : 0.0));
+    }
+    res.correlation.push_back(row);
+  }
 }
 
 }  // namespace
@@ -562,20 +734,13 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   // prior. Held at zero, its error (e.g. 0.25 m / sqrt(100) = 0.025 m against a flight's 800
   // samples, which pin a constant to 0.009 m) would bias v_e beyond its sigma.
   {
-    double sum = 0.0;
-    double sum_sq = 0.0;
-    int count = 0;
-    for (std::size_t i = 0; i < i0; ++i) {
-      if (i > 0 && alt[i] == alt[i - 1]) continue;  // a held barometer sample
-      sum += alt[i];
-      sum_sq += alt[i] * alt[i];
-      ++count;
-    }
-    if (count >= kMinPadRows) {
-      const double mean = sum / count;
-      const double var = std::max(0.0, sum_sq / count - mean * mean) * count / (count - 1);
-      pb.x0[kAltitudeOffset] = pb.x[kAltitudeOffset] = mean;
-      pb.w[kAltitudeOffset] = std::max(std::sqrt(var), kSigmaFloor[kAltitude]) / std::sqrt(count);
+    std::vector<std::size_t> pad;
+    for (std::size_t i = 0; i < i0; ++i)
+      if (i == 0 || alt[i] != alt[i - 1]) pad.push_back(i);  // fresh barometer samples
+    const PadMean m = MeanOfPadRows(alt, pad, kSigmaFloor[kAltitude]);
+    if (m.count >= kMinPadRows) {
+      pb.x0[kAltitudeOffset] = pb.x[kAltitudeOffset] = m.mean;
+      pb.w[kAltitudeOffset] = m.standard_error;
     } else {
       // Too few pad samples to measure: the zero is as good as one sample (or the log's reader
       // took it from a few): the altitude noise, estimated below.
@@ -588,24 +753,17 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     accel = *log.axial_accel_mps2;
     // The accelerometer's offset: the pad rows (before the window's ignition guess less
     // kLeadTime / 2, while the rocket surely sits still) read g0 plus the bias.
-    double sum = 0.0;
-    double sum_sq = 0.0;
-    int count = 0;
-    for (std::size_t i = 0; i < n && t[i] < t_ign_guess - 0.5 * kLeadTime; ++i) {
-      sum += accel[i];
-      sum_sq += accel[i] * accel[i];
-      ++count;
-    }
-    if (count >= kMinPadRows) {
-      const double mean = sum / count;
-      accel_bias = mean - kG0;
+    std::vector<std::size_t> pad;
+    for (std::size_t i = 0; i < n && t[i] < t_ign_guess - 0.5 * kLeadTime; ++i) pad.push_back(i);
+    const PadMean m = MeanOfPadRows(accel, pad, kSigmaFloor[kAxialAccel]);
+    if (m.count >= kMinPadRows) {
+      accel_bias = m.mean - kG0;
       for (double& a : accel) a -= accel_bias;
       // The offset is measured, not known: the pad mean's standard error (white sensor noise,
       // the rocket still) is the prior width of the remaining offset, a nuisance parameter of
       // the fit. Held fixed, its error (about noise / sqrt(pad rows), e.g. 0.012 / sqrt(270) =
       // 7e-4 m/s^2 over a thousand flight rows) would bias C_d and v_e beyond their sigmas.
-      const double var = std::max(0.0, sum_sq / count - mean * mean) * count / (count - 1);
-      pb.w[kAccelOffset] = std::max(std::sqrt(var), kSigmaFloor[kAxialAccel]) / std::sqrt(count);
+      pb.w[kAccelOffset] = m.standard_error;
       res.notes.push_back(
           "axial accelerometer offset from the pad rows: " + std::to_string(accel_bias) +
           " m/s^2 +- " + std::to_string(pb.w[kAccelOffset]) + ", removed");
@@ -695,145 +853,20 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   build_obs(noise, 1e300);
   SolveOutcome outcome = Solve(pb, options.max_iterations);
   iterations += outcome.iterations;
-  std::array<double, kChannelCount> sigma = noise;
-  {
-    const std::vector<double> r = RawResiduals(pb);
-    // Outliers are the robust loss's business, not the scale's: each channel's residuals are
-    // clipped at huber_k times a robust scale (the larger of the noise and 1.4826 times their
-    // median absolute value) before their RMS and lag-one correlation are taken.
-    std::array<std::vector<double>, kChannelCount> per;
-    for (std::size_t j = 0; j < r.size(); ++j)
-      per[static_cast<std::size_t>(d.obs[j].channel)].push_back(r[j]);
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
-      std::vector<double>& rc = per[c];
-      if (rc.empty()) continue;
-      std::vector<double> abs_r(rc.size());
-      std::transform(rc.begin(), rc.end(), abs_r.begin(), [](double x) { return std::abs(x); });
-      const auto mid = abs_r.begin() + static_cast<std::ptrdiff_t>(abs_r.size() / 2);
-      std::nth_element(abs_r.begin(), mid, abs_r.end());
-      const double cut = options.huber_k * std::max(noise[c], 1.4826 * *mid);
-      for (double& x : rc) x = std::clamp(x, -cut, cut);
-      double sq = 0.0;
-      double lag1 = 0.0;
-      for (std::size_t j = 0; j < rc.size(); ++j) {
-        sq += rc[j] * rc[j];
-        if (j > 0) lag1 += rc[j] * rc[j - 1];
-      }
-      // Correlated residuals carry less information than their count says: with a lag-one
-      // autocorrelation rho the effective sample count is n (1 - rho) / (1 + rho) (AR(1)), so
-      // the sigma is raised by sqrt((1 + rho) / (1 - rho)).
-      const double rho = sq > 0.0 ? std::clamp(lag1 / sq, 0.0, 0.99) : 0.0;
-      sigma[c] = std::max(noise[c], std::sqrt(sq / static_cast<double>(rc.size()))) *
-                 std::sqrt((1.0 + rho) / (1.0 - rho));
-    }
-  }
+  const std::array<double, kChannelCount> sigma = ChannelSigmas(pb, noise, options.huber_k);
   build_obs(sigma, 1e300);
   outcome = Solve(pb, options.max_iterations);
   iterations += outcome.iterations;
 
-  // Residual RMS per channel at the solution, and every sample against the model.
-  {
-    const std::vector<double> r = RawResiduals(pb);
-    res.samples.reserve(r.size());
-    for (std::size_t j = 0; j < r.size(); ++j) {
-      const Observation& o = d.obs[j];
-      res.samples.push_back({t[static_cast<std::size_t>(o.row)], kChannelNames[o.channel], o.value,
-                             o.value + r[j], 1.0 / o.weight});
-    }
-    std::array<double, kChannelCount> sq{};
-    std::array<int, kChannelCount> cnt{};
-    for (std::size_t j = 0; j < r.size(); ++j) {
-      const auto c = static_cast<std::size_t>(d.obs[j].channel);
-      sq[c] += r[j] * r[j];
-      ++cnt[c];
-    }
-    for (std::size_t c = 0; c < kChannelCount; ++c) {
-      if (cnt[c] == 0) continue;
-      const double rms = std::sqrt(sq[c] / cnt[c]);
-      res.channels.push_back({kChannelNames[c], cnt[c], noise[c], sigma[c], rms});
-      // Model adequacy: a residual well above the sensor's noise is model error (the sigmas
-      // carry it, raised to the residual RMS in the final solve, but a parameter may absorb it).
-      if (rms > kMisfitRatio * noise[c]) {
-        res.notes.push_back(std::string(kChannelNames[c]) + " residual " + FormatFigure(rms) + " " +
-                            kChannelUnits[c] + " RMS is " + FormatFigure(rms / noise[c]) +
-                            " times its noise: the model does not describe this flight fully" +
-                            (c == kAltitude && !pb.free[kBaroPortCp]
-                                 ? " (a fast flight's barometer: try --fit-baro-port)"
-                                 : ""));
-      }
-    }
-  }
+  SummariseResiduals(pb, t, noise, sigma, res);
 
   // Covariance of the fitted parameters, priors included.
   std::vector<int> fitted;
   for (int i = 0; i < kParamCount; ++i)
     if (pb.free[static_cast<std::size_t>(i)]) fitted.push_back(i);
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(kParamCount, kParamCount);
-  {
-    ceres::Problem problem;
-    std::array<double*, kParamCount> blocks{};
-    for (std::size_t i = 0; i < kParamCount; ++i) blocks[i] = &pb.x[i];
-    problem.AddResidualBlock(TrajectoryResidual::Create(&pb.data), nullptr,
-                             std::vector<double*>(blocks.begin(), blocks.end()));
-    for (std::size_t i = 0; i < kParamCount; ++i) {
-      problem.AddResidualBlock(PriorResidual::Create(pb.x0[i], pb.w[i]), nullptr, blocks[i]);
-      if (!pb.free[i]) problem.SetParameterBlockConstant(blocks[i]);
-    }
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.num_threads = 1;
-    ceres::Covariance covariance(co);
-    std::vector<std::pair<const double*, const double*>> pairs;
-    for (int a : fitted)
-      for (int b : fitted)
-        if (a <= b)
-          pairs.emplace_back(blocks[static_cast<std::size_t>(a)],
-                             blocks[static_cast<std::size_t>(b)]);
-    res.covariance_ok = covariance.Compute(pairs, &problem);
-    if (res.covariance_ok) {
-      for (int a : fitted) {
-        for (int b : fitted) {
-          if (a > b) continue;
-          double v = 0.0;
-          covariance.GetCovarianceBlock(blocks[static_cast<std::size_t>(a)],
-                                        blocks[static_cast<std::size_t>(b)], &v);
-          cov(a, b) = cov(b, a) = v;
-        }
-      }
-    } else {
-      res.notes.push_back("covariance rank deficient: no parameter is identifiable as posed");
-    }
-  }
+  const Eigen::MatrixXd cov = FittedCovariance(pb, fitted, res);
 
-  const std::array<double, kParamCount> prior_value = {
-      vehicle.cd, vehicle.exhaust_velocity, 1.0, t_ign_prior, 0.0, pb.x0[kAltitudeOffset], 0.0};
-  for (std::size_t i = 0; i < kParamCount; ++i) {
-    FitParameter fp;
-    fp.name = kParamNames[i];
-    const bool is_log = i == kCd || i == kVe || i == kScale;
-    fp.prior = prior_value[i];
-    fp.value = is_log ? std::exp(pb.x[i]) : pb.x[i];
-    fp.prior_sigma = is_log ? prior_value[i] * pb.w[i] : pb.w[i];
-    fp.fitted = pb.free[i];
-    if (fp.fitted) {
-      const double s_log = std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))));
-      fp.sigma = is_log ? fp.value * s_log : s_log;
-      fp.nuisance = i == kAccelOffset || i == kAltitudeOffset;
-      // A nuisance parameter is there to carry its prior's uncertainty into the others' sigmas;
-      // the data need not improve on it.
-      fp.identifiable = res.covariance_ok && (fp.nuisance || s_log < 0.5 * pb.w[i]);
-    }
-    res.parameters.push_back(fp);
-  }
-  for (int a : fitted) res.correlation_names.emplace_back(kParamNames[static_cast<std::size_t>(a)]);
-  for (int a : fitted) {
-    std::vector<double> row;
-    for (int b : fitted) {
-      const double den = std::sqrt(cov(a, a) * cov(b, b));
-      row.push_back(den > 0.0 ? cov(a, b) / den : (a == b ? 1.0 : 0.0));
-    }
-    res.correlation.push_back(row);
-  }
+  ReportParameters(pb, vehicle, t_ign_prior, fitted, cov, res);
 
   res.predicted_apogee_m = ModelApogee(d, ParamsOf(pb.x));
   std::array<double, kParamCount> xp = pb.x0;
