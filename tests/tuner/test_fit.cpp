@@ -80,6 +80,10 @@ TEST(FitTest, RecoversDragAndExhaustVelocityFromSilLog) {
   // Apogee: the model's apogee and the logged maximum differ by the barometer noise at apogee
   // (a few sigma of 0.25 m) plus the sample spacing: 2 m.
   EXPECT_NEAR(r.predicted_apogee_m, r.logged_apogee_m, 2.0);
+  // The model describes this flight: no misfit note (residuals within 3 times their noise,
+  // measured quantities within 4 prior sigmas).
+  for (const std::string& note : r.notes)
+    EXPECT_EQ(note.find("does not describe"), std::string::npos) << note;
 }
 
 TEST(FitTest, AltitudeOnlyStillRecoversDrag) {

@@ -62,8 +62,11 @@ constexpr double kAlignWindow = 1.5;
 constexpr double kLeadTime = 0.5;
 // The own log's IMU values lag the world by one 10 ms fusion period (DESIGN.md section 6).
 constexpr double kOwnLogImuLatency = 0.01;
-// A channel whose residual RMS exceeds this many times its noise level gets a note.
+// A channel whose residual RMS exceeds this many times its noise level gets a note; so does a
+// measured quantity (ignition time, pad offsets) fitted this many prior sigmas from its value
+// (a normal posterior lands there once in 16 000).
 constexpr double kMisfitRatio = 3.0;
+constexpr double kMisfitPull = 4.0;
 // Pad rows needed to measure the accelerometer's offset there.
 constexpr int kMinPadRows = 20;
 // Prior width of the accelerometer's offset when the log has too few pad rows to measure it: the
@@ -611,6 +614,17 @@ void ReportParameters(const Problem& pb, const Vehicle& vehicle, double t_ign_pr
       // A nuisance parameter is there to carry its prior's uncertainty into the others' sigmas;
       // the data need not improve on it.
       fp.identifiable = res.covariance_ok && (fp.nuisance || s_log < 0.5 * pb.w[i]);
+    }
+    // Measured quantities (the ignition from the early climb, the pad offsets) that end far
+    // outside what was measured point at a model that misses something.
+    const bool measured = i == kIgnition || i == kAccelOffset || i == kAltitudeOffset;
+    if (fp.fitted && measured && fp.prior_sigma > 0.0) {
+      const double pull = std::abs(fp.value - fp.prior) / fp.prior_sigma;
+      if (pull > kMisfitPull) {
+        res.notes.push_back(fp.name + " ended " + FormatFigure(pull) +
+                            " prior sigmas from its measured value: the model does not describe "
+                            "this flight fully");
+      }
     }
     res.parameters.push_back(fp);
   }
