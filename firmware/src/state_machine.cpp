@@ -103,6 +103,11 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
   const uint32_t now = in.time_us;
   const Config& c = config_;
   if (state_ != FlightState::kInitial) SampleAltitude(in);
+  if ((state_ == FlightState::kAscent || state_ == FlightState::kCruise) &&
+      FalseLaunch(in, Elapsed(launch_us_, now))) {
+    *this = StateMachine(config_);  // back on the pad, as at power-up
+    return state_;
+  }
   switch (state_) {
     case FlightState::kInitial:
       if (launch_.Update(in.imu_valid && in.lin_accel_mps2 > c.launch_accel_mps2, now,
@@ -113,10 +118,6 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
       break;
     case FlightState::kAscent: {
       const float since = Elapsed(launch_us_, now);
-      if (FalseLaunch(in, since)) {
-        *this = StateMachine(config_);
-        return state_;
-      }
       const bool low = burnout_.Update(in.thrust_n < c.burnout_thrust_n, now, c.burnout_hold_s);
       const bool failed = cato_.Update(in.thrust_n < c.cato_thrust_n, now, c.cato_hold_s);
       if ((low && since >= min_burnout_s_) || failed || since >= c.max_burn_s)
@@ -124,10 +125,6 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
       break;
     }
     case FlightState::kCruise: {
-      if (FalseLaunch(in, Elapsed(launch_us_, now))) {
-        *this = StateMachine(config_);
-        return state_;
-      }
       const bool unlocked = Elapsed(burnout_us_, now) >= c.apogee_lockout_s;
       const bool descending = decreasing_ >= c.apogee_decreasing_count &&
                               peak_agl_m_ - last_sample_m_ >= c.apogee_min_drop_m &&

@@ -18,13 +18,6 @@ namespace tvc::tuner {
 
 namespace {
 
-std::string Trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return std::string(s.substr(b, e - b + 1));
-}
-
 std::string Num(double v) { return FormatDouble(v); }
 
 // The keys each file may hold. Spread-valued scenario keys appear twice: "x" and "x_sigma".
@@ -454,8 +447,8 @@ std::pair<std::string, std::string> SplitSetOption(const std::string& set) {
   if (eq == std::string::npos) {
     throw std::runtime_error("--set " + set + ": expected section.key=value");
   }
-  std::string key = Trim(std::string_view(set).substr(0, eq));
-  std::string value = Trim(std::string_view(set).substr(eq + 1));
+  std::string key(Trim(std::string_view(set).substr(0, eq)));
+  std::string value(Trim(std::string_view(set).substr(eq + 1)));
   if (key.empty()) throw std::runtime_error("--set " + set + ": empty key");
   return {key, value};
 }

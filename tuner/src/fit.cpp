@@ -1,12 +1,12 @@
 #include "tvc/tuner/fit.hpp"
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -74,11 +74,7 @@ constexpr int kMinPadRows = 20;
 constexpr double kAccelOffsetPriorNoPad = 3.0e-3 * kG0;
 
 // Three significant figures, for notes.
-std::string FormatFigure(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
+std::string FormatFigure(double x) { return fmt::format("{:.3g}", x); }
 
 inline double Val(double x) { return x; }
 template <class T, int N>
@@ -742,25 +738,6 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     if (i > 0 && alt[i] == alt[i - 1]) continue;  // a held barometer sample
     rows[kAltitude].push_back(static_cast<int>(i));
   }
-  // The logged altitude's zero: the pad reading the log (or its reader) subtracted is a mean of
-  // noisy samples, so the model's pad sits at an offset h_0 from it, known to the standard error
-  // of the pad samples before the window (fresh samples only): a nuisance parameter with that
-  // prior. Held at zero, its error (e.g. 0.25 m / sqrt(100) = 0.025 m against a flight's 800
-  // samples, which pin a constant to 0.009 m) would bias v_e beyond its sigma.
-  {
-    std::vector<std::size_t> pad;
-    for (std::size_t i = 0; i < i0; ++i)
-      if (i == 0 || alt[i] != alt[i - 1]) pad.push_back(i);  // fresh barometer samples
-    const PadMean m = MeanOfPadRows(alt, pad, kSigmaFloor[kAltitude]);
-    if (m.count >= kMinPadRows) {
-      pb.x0[kAltitudeOffset] = pb.x[kAltitudeOffset] = m.mean;
-      pb.w[kAltitudeOffset] = m.standard_error;
-    } else {
-      // Too few pad samples to measure: the zero is as good as one sample (or the log's reader
-      // took it from a few): the altitude noise, estimated below.
-      pb.w[kAltitudeOffset] = -1.0;
-    }
-  }
   double accel_bias = 0.0;
   std::vector<double> accel;
   if (options.use_axial_accel && log.axial_accel_mps2) {
@@ -814,7 +791,25 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     noise[cu] = std::max({kSigmaFloor[cu], ResolutionSigma(*values[cu], rows[cu]),
                           HighFrequencySigma(t, *values[cu], rows[cu])});
   }
-  if (pb.w[kAltitudeOffset] < 0.0) pb.w[kAltitudeOffset] = noise[kAltitude];
+  // The logged altitude's zero: the pad reading the log (or its reader) subtracted is a mean of
+  // noisy samples, so the model's pad sits at an offset h_0 from it, known to the standard error
+  // of the pad samples before the window (fresh samples only): a nuisance parameter with that
+  // prior. Held at zero, its error (e.g. 0.25 m / sqrt(100) = 0.025 m against a flight's 800
+  // samples, which pin a constant to 0.009 m) would bias v_e beyond its sigma.
+  {
+    std::vector<std::size_t> pad;
+    for (std::size_t i = 0; i < i0; ++i)
+      if (i == 0 || alt[i] != alt[i - 1]) pad.push_back(i);  // fresh barometer samples
+    const PadMean m = MeanOfPadRows(alt, pad, kSigmaFloor[kAltitude]);
+    if (m.count >= kMinPadRows) {
+      pb.x0[kAltitudeOffset] = pb.x[kAltitudeOffset] = m.mean;
+      pb.w[kAltitudeOffset] = m.standard_error;
+    } else {
+      // Too few pad samples to measure: the zero is as good as one sample (or the log's reader
+      // took it from a few): the altitude noise.
+      pb.w[kAltitudeOffset] = noise[kAltitude];
+    }
+  }
   const double latency = options.accel_latency_s >= 0.0
                              ? options.accel_latency_s
                              : (log.format == "tvc-flight-log 1" ? kOwnLogImuLatency : 0.0);

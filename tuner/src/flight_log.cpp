@@ -5,22 +5,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/fs_util.hpp"
 
 namespace tvc::tuner {
 
 namespace {
 
-constexpr double kG0 = 9.80665;    // standard gravity, m/s^2
 constexpr double kFoot = 0.3048;   // m
 constexpr double kImuClipG = 4.0;  // BNO055 accelerometer range in fusion modes (DESIGN.md 6)
-
-std::string_view Trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
 
 std::string Lower(std::string_view s) {
   std::string out(s);

@@ -136,6 +136,13 @@ std::string HexHash(std::uint64_t hash) {
   return buf;
 }
 
+std::string_view Trim(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string_view::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
 std::string FormatDouble(double value) {
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof buf, value);

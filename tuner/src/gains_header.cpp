@@ -15,13 +15,6 @@ constexpr std::string_view kDoublePrefix = "inline constexpr double ";
 constexpr std::string_view kCharPrefix = "inline constexpr char ";
 const char* const kRequired[] = {"kKp_per_s2", "kKi_per_s3", "kKd_per_s", "kCutoff_hz"};
 
-std::string_view Trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
 bool IsIdentifier(std::string_view s) {
   if (s.empty() || std::isdigit(static_cast<unsigned char>(s.front()))) return false;
   for (const char c : s) {

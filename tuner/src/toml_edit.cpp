@@ -7,16 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tvc/tuner/fs_util.hpp"
+
 namespace tvc::tuner {
 
 namespace {
-
-std::string_view Trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
 
 // "a . b" -> "a.b", "\"x\"" -> "x" (simple quoted segments).
 std::string NormaliseKey(std::string_view key) {

@@ -6,7 +6,6 @@
 // C_d scales the whole curve, and the per-flight C_d spread scales it as well.
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -26,26 +25,22 @@ class DragCurve {
 
   bool empty() const { return mach_.empty(); }
 
-  // r(M) for any scalar (double or ceres::Jet: the slope carries the derivative).
+  // r(M) for any scalar (double or ceres::Jet: the slope carries the derivative). A linear scan:
+  // a drag table has a dozen points.
   template <class T>
   T Ratio(const T& mach) const {
     if (mach_.empty()) return T(1.0);
-    const double m = Value(mach);
-    if (!(m > mach_.front())) return T(ratio_.front());
-    if (m >= mach_.back()) return T(ratio_.back());
-    const auto it = std::upper_bound(mach_.begin(), mach_.end(), m);
-    const auto i = static_cast<std::size_t>(it - mach_.begin()) - 1;
-    const double slope = (ratio_[i + 1] - ratio_[i]) / (mach_[i + 1] - mach_[i]);
-    return T(ratio_[i]) + slope * (mach - T(mach_[i]));
+    if (!(mach > mach_.front())) return T(ratio_.front());
+    for (std::size_t i = 1; i < mach_.size(); ++i) {
+      if (mach < mach_[i]) {
+        const double slope = (ratio_[i] - ratio_[i - 1]) / (mach_[i] - mach_[i - 1]);
+        return T(ratio_[i - 1]) + slope * (mach - T(mach_[i - 1]));
+      }
+    }
+    return T(ratio_.back());
   }
 
  private:
-  static double Value(double x) { return x; }
-  template <class J>
-  static double Value(const J& x) {
-    return x.a;
-  }
-
   std::vector<double> mach_;
   std::vector<double> ratio_;
 };

@@ -1,4 +1,5 @@
-// File helpers for the tuner: whole-file reads, atomic writes, content hashes, number formatting.
+// File helpers for the tuner: whole-file reads, atomic writes, content hashes, text trimming and
+// number formatting.
 //
 // Every generated file (header, reports, CSVs) goes through WriteFileAtomic so that a failed or
 // interrupted run never leaves a partial file: the content goes to a temporary file in the same
@@ -30,6 +31,9 @@ inline std::uint64_t Fnv1a64(std::string_view bytes) {
   return Fnv1a64Update(kFnvOffsetBasis, bytes);
 }
 std::string HexHash(std::uint64_t hash);  // 16 lower-case hex digits
+
+// `s` without leading and trailing blanks (space, tab, CR, LF).
+std::string_view Trim(std::string_view s);
 
 // The shortest decimal text that reads back as exactly `value` (std::to_chars), e.g. "0.45",
 // "1e-05", "16". Non-finite values give "nan", "inf", "-inf".
