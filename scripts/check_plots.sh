@@ -46,8 +46,19 @@ run "$tool" sim --out "$work/sim"
 run "$tool" evaluate --flights 8 --threads 1 --flights-csv "$work/on.csv" --report "$work/on.json"
 run "$tool" evaluate --flights 8 --threads 1 --control off --flights-csv "$work/off.csv" \
   --report "$work/off.json"
-run "$tool" --dry-run --max-evals 12 --flights 4 --validation-flights 4 --threads 1 \
-  --trace "$work/trace.csv" --report "$work/tune.json"
+# A tiny tuning run may be refused on validation (exit 3); the trace is written all the same.
+set +e
+"$tool" --dry-run --max-evals 12 --flights 4 --validation-flights 4 --threads 1 \
+  --trace "$work/trace.csv" --report "$work/tune.json" >"$work/last.log" 2>&1
+rc=$?
+set -e
+if [[ $rc -ne 0 && $rc -ne 3 ]]; then
+  cat "$work/last.log" >&2
+  echo "$0: the tuning run failed ($rc)" >&2
+  exit 1
+fi
+run "$tool" margins --report "$work/margins.json"
+run "$tool" robustness --flights 4 --threads 1 --csv "$work/robustness.csv"
 
 run "$python" "$scripts/plot_flight.py" "$work/sim"
 run "$python" "$scripts/plot_flight.py" "$work/sim" --ascent -o "$work/ascent.png"
@@ -55,9 +66,12 @@ run "$python" "$scripts/plot_montecarlo.py" "$work/on.csv" "$work/off.csv" --lab
   -o "$work/montecarlo.png"
 run "$python" "$scripts/plot_montecarlo.py" "$work/on.csv" -o "$work/montecarlo_one.png"
 run "$python" "$scripts/plot_tuning.py" "$work/trace.csv" -o "$work/tuning.png"
+run "$python" "$scripts/plot_margins.py" "$work/margins.json" -o "$work/margins.png"
+run "$python" "$scripts/plot_robustness.py" "$work/robustness.csv" -o "$work/robustness.png"
 
 status=0
-for png in sim/flight.png ascent.png montecarlo.png montecarlo_one.png tuning.png; do
+for png in sim/flight.png ascent.png montecarlo.png montecarlo_one.png tuning.png margins.png \
+  robustness.png; do
   if [[ ! -s "$work/$png" ]]; then
     echo "$0: $png missing or empty" >&2
     status=1

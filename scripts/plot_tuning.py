@@ -45,8 +45,11 @@ def main():
     score = table.floats("score")
     best = table.floats("best")
     ok = np.isfinite(score)
+    if "margin_shortfall" in table.header:
+        # Only candidates that meet the stability-margin limits (shortfall <= 0) can be the best.
+        ok &= table.floats("margin_shortfall") <= 0.0
     if not ok.any():
-        raise InputError(f"{args.trace}: no finite score")
+        raise InputError(f"{args.trace}: no finite score of a candidate that meets the margins")
 
     # The best-so-far candidate, recomputed from the scores, so the gains' path can be drawn and
     # the trace's own 'best' column checked against it.

@@ -66,6 +66,9 @@ struct FlightLoop {
   double tick_s;
   double pad_time_s;
   int substeps;
+  // SilOptions::extra_delay_s: the nozzle angles of the last steps, a ring buffer.
+  std::vector<std::array<double, 2>> delay_line;
+  size_t delay_next = 0;
   bool drogue = false;
   bool main = false;
   fw::FlightState last_state = fw::FlightState::kInitial;
@@ -102,6 +105,26 @@ struct FlightLoop {
     substeps = static_cast<int>(std::lround(tick_s / sim.step()));
     if (substeps < 1 || std::abs(substeps * sim.step() - tick_s) > 1e-9)
       throw std::runtime_error("SIL: the physics step must divide the control tick");
+    if (!(o.extra_delay_s >= 0.0 && o.extra_delay_s <= 1.0) || !std::isfinite(o.command_gain))
+      throw std::runtime_error("SIL: extra_delay_s must lie in [0, 1] s, command_gain be finite");
+    const long delay_steps = std::lround(o.extra_delay_s / sim.step());
+    if (delay_steps > 0)
+      delay_line.assign(static_cast<size_t>(delay_steps), gimbal.angles_rad());
+  }
+
+  // The nozzle angles the airframe sees this step: the physics step holds the gimbal constant,
+  // at its mean over the step (after SilOptions::extra_delay_s).
+  std::array<double, 2> AppliedGimbal() {
+    const std::array<double, 2> now = gimbal.mean_angles_rad();
+    if (delay_line.empty()) return now;
+    const std::array<double, 2> old = delay_line[delay_next];
+    delay_line[delay_next] = now;
+    delay_next = (delay_next + 1) % delay_line.size();
+    return old;
+  }
+
+  void CommandGimbal(const fw::Outputs& out, double t) {
+    gimbal.Command(opt.command_gain * out.gimbal_x_rad, opt.command_gain * out.gimbal_y_rad, t);
   }
 
   double AirSpeed() const { return (sim.v_W() - wind.wind_W()).norm(); }
@@ -249,7 +272,7 @@ struct FlightLoop {
       const double delay = LoopDelay();
       const fw::Outputs out = ControlTick(t_fc0 + t, delay, truth, sim.p_W().z(), airspeed);
       Judge(out, t);
-      gimbal.Command(out.gimbal_x_rad, out.gimbal_y_rad, t + delay);
+      CommandGimbal(out, t + delay);
       Accumulate(t, out);
       Record(t, out);
 
@@ -278,11 +301,10 @@ struct FlightLoop {
         const double ts = sim.time();
         wind.Step(sim.step(), std::max(sim.p_W().z(), 0.0), AirSpeed());
         gimbal.Step(sim.step(), ts);
+        const std::array<double, 2> applied = AppliedGimbal();
         SimInputs in;
-        // The physics step holds the gimbal constant: at its mean over the step.
-        const std::array<double, 2> g = gimbal.mean_angles_rad();
-        in.gimbal_x_rad = g[0];
-        in.gimbal_y_rad = g[1];
+        in.gimbal_x_rad = applied[0];
+        in.gimbal_y_rad = applied[1];
         in.wind_W = wind.wind_W();
         in.drogue = drogue;
         in.main = main;

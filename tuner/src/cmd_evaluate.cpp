@@ -50,6 +50,9 @@ int RunEvaluate(const EvaluateArgs& args) {
   }
   report["objectives"] = std::move(objectives);
   report["evaluation"] = EvaluationJson(e);
+  const MarginReport margins =
+      MarginsAtKeyConditions(world.airframe, world.scenario, config, args.world.step_s);
+  report["margins"] = MarginsJson(margins, world.airframe.margin_limits);
   report["seconds"] = seconds;
   report["flights_per_s"] = static_cast<double>(args.flights) / seconds;
   const std::string report_text = DumpJson(report);
@@ -92,6 +95,9 @@ int RunEvaluate(const EvaluateArgs& args) {
   fmt::print("  failures {} of {} (loss of control {}, non-finite {}, pyro {}, no liftoff {})\n",
              e.failures, e.flights, e.loss_of_control, e.non_finite, e.pyro_faults, e.no_liftoff);
   fmt::print("  objectives (deg, lower is better): {}\n", objectives_line);
+  fmt::print("  stability margins (nominal flight, limits {}):\n",
+             margins.meets(world.airframe.margin_limits) ? "met" : "NOT met");
+  for (const std::string& line : MarginLines(margins)) fmt::print("    {}\n", line);
   fmt::print("  {:.2f} s, {:.0f} flights/s\n", seconds,
              static_cast<double>(args.flights) / seconds);
   return 0;

@@ -27,10 +27,11 @@ void PrintProgress(const Progress& p) {
 }
 
 std::string TraceCsv(const std::vector<TraceEntry>& trace) {
-  CsvWriter csv({"evaluation", "kp_per_s2", "ki_per_s3", "kd_per_s", "cutoff_hz", "score", "best"});
+  CsvWriter csv({"evaluation", "kp_per_s2", "ki_per_s3", "kd_per_s", "cutoff_hz", "score", "best",
+                 "margin_shortfall"});
   for (const TraceEntry& t : trace)
     csv.AddRow({static_cast<double>(t.evaluation), t.gains.kp_per_s2, t.gains.ki_per_s3,
-                t.gains.kd_per_s, t.gains.cutoff_hz, t.score, t.best});
+                t.gains.kd_per_s, t.gains.cutoff_hz, t.score, t.best, t.shortfall});
   return csv.str();
 }
 
@@ -51,6 +52,7 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   o.algorithm = args.algorithm;
   o.threads = args.threads;
   o.bounds = world.scenario.tuning ? *world.scenario.tuning : world.airframe.tuning;
+  o.margin_limits = world.airframe.margin_limits;
   o.sil = MakeSilOptions(args.world, StopAt::kApogee);
   CheckAlgorithm(o.algorithm);
   CheckBounds(o.bounds);
@@ -75,6 +77,8 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   std::string refusal;
   if (was_interrupted) {
     refusal = "the run was interrupted";
+  } else if (!r.best_feasible) {
+    refusal = "no candidate met the margin limits (see tvc-tune margins)";
   } else if (!std::isfinite(r.best_validation)) {
     refusal = "the winner's validation score is not finite";
   } else if (r.best_validation_eval.failures > r.start_validation_eval.failures) {
@@ -99,6 +103,13 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   p.validation_score = r.best_validation;
   p.start_validation_score = r.start_validation;
   p.validation_failures = r.best_validation_eval.failures;
+  const MarginLimits& lim = o.margin_limits;
+  p.notes.push_back(fmt::format(
+      "stability margins of these gains (nominal flight; limits GM >= {:g} dB both ways, PM >= {:g} "
+      "deg, DM >= {:g} ticks: {}):",
+      lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+      r.best_margins.meets(lim) ? "met" : "NOT met"));
+  for (const std::string& line : MarginLines(r.best_margins)) p.notes.push_back("  " + line);
   const std::string header_text = FormatGainsHeader(MakeGainsHeader(world.airframe, r.best, p));
 
   Json report = Json::object();
@@ -132,6 +143,11 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
     validation["best_evaluation"] = EvaluationJson(r.best_validation_eval);
     report["validation"] = std::move(validation);
   }
+  Json margins = Json::object();
+  margins["start"] = MarginsJson(r.start_margins, o.margin_limits);
+  margins["best"] = MarginsJson(r.best_margins, o.margin_limits);
+  report["margins"] = std::move(margins);
+  report["infeasible_skipped"] = r.infeasible_skipped;
   report["validation_passed"] = refusal.empty();
   if (!refusal.empty()) report["refusal"] = refusal;
   const bool write = !args.dry_run && !was_interrupted && (refusal.empty() || args.force);
@@ -166,6 +182,10 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
         "{:+.1f} %\n",
         p.objective, r.start_validation, r.start_validation_eval.failures, r.best_validation,
         r.best_validation_eval.failures, -100.0 * (1.0 - r.best_validation / r.start_validation));
+  fmt::print("  margins of the best (limits GM >= {:g} dB, PM >= {:g} deg, DM >= {:g} ticks: {}):\n",
+             lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+             r.best_margins.meets(lim) ? "met" : "NOT met");
+  for (const std::string& line : MarginLines(r.best_margins)) fmt::print("    {}\n", line);
   if (!published) {
     fmt::print("  interrupted: nothing written, every old output as it was\n");
     return 130;

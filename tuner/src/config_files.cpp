@@ -69,6 +69,9 @@ const std::vector<std::string> kAirframeKeys = {
     "tuning.ki",
     "tuning.kd",
     "tuning.cutoff_hz",
+    "tuning.min_gain_margin_db",
+    "tuning.min_phase_margin_deg",
+    "tuning.min_delay_margin_ticks",
 };
 
 const std::vector<std::string> kScenarioSpreads = {
@@ -718,6 +721,19 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   a.tuning.kd = r.Bounds("tuning.kd", a.tuning.kd);
   a.tuning.cutoff_hz = r.Bounds("tuning.cutoff_hz", a.tuning.cutoff_hz);
   r.BelowNyquist("tuning.cutoff_hz", a.tuning.cutoff_hz);
+  // Least stability margins the tuner must keep at every flight condition (0: not required).
+  const std::pair<const char*, double*> margin_keys[] = {
+      {"tuning.min_gain_margin_db", &a.margin_limits.gain_margin_db},
+      {"tuning.min_phase_margin_deg", &a.margin_limits.phase_margin_deg},
+      {"tuning.min_delay_margin_ticks", &a.margin_limits.delay_margin_ticks}};
+  for (const auto& [key, value] : margin_keys) {
+    *value = r.NumberOr(key, *value);
+    r.NonNegative(key, *value);
+  }
+  if (a.margin_limits.phase_margin_deg >= 180.0) {
+    r.Fail("tuning.min_phase_margin_deg",
+           "must be below 180 deg, got " + Num(a.margin_limits.phase_margin_deg));
+  }
 
   std::uint64_t h = HashWithSets(text, sets);
   h = Fnv1a64Update(h, std::string_view("\n--motor\n", 9));

@@ -282,6 +282,7 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
       "Kp, Ki, Kd act on the tilt error (rad) and give a desired angular acceleration (rad/s^2);",
       "the biquad is the 2nd-order Butterworth low-pass at the cutoff for the control rate.",
   };
+  for (const std::string& note : p.notes) h.comment_lines.push_back(note);
   auto num = [&](const char* name, double value) { h.numbers.emplace_back(name, value); };
   num("kKp_per_s2", g.kp_per_s2);
   num("kKi_per_s3", g.ki_per_s3);

@@ -112,7 +112,7 @@ int Run(int argc, char** argv) {
       ->default_val(200);
   app.add_option("--max-evals", tune.max_evals, "Evaluation budget")->default_val(200);
   app.add_option("--algorithm", tune.algorithm, "Search:\n" + AlgorithmHelp())
-      ->default_val("direct+bobyqa");
+      ->default_val("direct+cobyla");
   app.add_option("--threads", tune.threads, "OpenMP threads, >= 1 (default: all cores)")
       ->check(kThreadsCheck);
   app.add_option("--out", tune.out, "Header to write (default: firmware/generated/tvc_gains.h)");
@@ -157,6 +157,27 @@ int Run(int argc, char** argv) {
   eval_cmd->add_option("--report", eval.report, "JSON report file ('-': standard output)");
   eval_cmd->add_option("--flights-csv", eval.flights_csv,
                        "CSV of every flight's figures ('-': standard output)");
+
+  MarginsArgs margins;
+  CLI::App* margins_cmd = app.add_subcommand(
+      "margins",
+      "Stability margins of the attitude loop at rail exit, max dynamic pressure and burnout");
+  AddWorldOptions(*margins_cmd, margins.world, true);
+  margins_cmd->add_option("--gains", margins.gains, "Gains header (default: the committed one)");
+  margins_cmd->add_option("--report", margins.report,
+                          "JSON report with the frequency and step responses");
+
+  RobustnessArgs robust;
+  CLI::App* robust_cmd = app.add_subcommand(
+      "robustness", "Fly two headers on the same flights under one plant change at a time");
+  AddWorldOptions(*robust_cmd, robust.world, true);
+  robust_cmd->add_option("--gains", robust.gains, "Gains header A (default: the committed one)");
+  robust_cmd->add_option("--against", robust.against,
+                         "Gains header B (default: firmware/reference/tvc_gains.h)");
+  robust_cmd->add_option("--flights", robust.flights, "Flights per row")->default_val(200);
+  robust_cmd->add_option("--threads", robust.threads, "OpenMP threads (default: all cores)");
+  robust_cmd->add_option("--report", robust.report, "JSON report file");
+  robust_cmd->add_option("--csv", robust.csv, "The table as CSV (for scripts/plot_robustness.py)");
 
   FitArgs fit;
   CLI::App* fit_cmd = app.add_subcommand("fit", "Fit C_d and v_e to a logged flight (Ceres)");
@@ -223,6 +244,8 @@ int Run(int argc, char** argv) {
       return RunEvaluate(eval);
     }
     if (fit_cmd->parsed()) return RunFit(fit);
+    if (margins_cmd->parsed()) return RunMargins(margins);
+    if (robust_cmd->parsed()) return RunRobustness(robust);
     return RunTune(tune, StopRequested());
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "tvc-tune: error: out of memory\n");

@@ -9,10 +9,15 @@
 #include <limits>
 #include <stdexcept>
 
+#include "tvc/tuner/margins.hpp"
+
 namespace tvc::tuner {
 
 namespace {
 
+// Every stage keeps the margin constraints through NLopt's own support: the original DIRECT-L
+// (Jones) and COBYLA take inequality constraints directly; any other algorithm runs inside AUGLAG
+// (an augmented Lagrangian around it, NLopt's wrapper for algorithms without constraints).
 struct AlgorithmSpec {
   const char* name;
   nlopt_algorithm global;  // NLOPT_NUM_ALGORITHMS: no global stage
@@ -21,17 +26,27 @@ struct AlgorithmSpec {
 };
 
 constexpr AlgorithmSpec kAlgorithms[] = {
-    {"direct+bobyqa", NLOPT_GN_DIRECT_L, NLOPT_LN_BOBYQA,
-     "DIRECT-L over the bounds (60 % of the budget), then BOBYQA from its best (default)"},
+    {"direct+cobyla", NLOPT_GN_ORIG_DIRECT_L, NLOPT_LN_COBYLA,
+     "DIRECT-L (Jones's, with constraints) over the bounds (60 % of the budget), then COBYLA "
+     "from its best (default)"},
+    {"direct+bobyqa", NLOPT_GN_ORIG_DIRECT_L, NLOPT_LN_BOBYQA,
+     "DIRECT-L, then BOBYQA inside AUGLAG from its best"},
     {"crs+subplex", NLOPT_GN_CRS2_LM, NLOPT_LN_SBPLX,
-     "controlled random search (CRS2-LM), then Subplex from its best"},
-    {"direct", NLOPT_GN_DIRECT_L, NLOPT_NUM_ALGORITHMS, "DIRECT-L only"},
-    {"crs", NLOPT_GN_CRS2_LM, NLOPT_NUM_ALGORITHMS, "CRS2-LM only"},
-    {"bobyqa", NLOPT_NUM_ALGORITHMS, NLOPT_LN_BOBYQA, "BOBYQA from the starting gains only"},
-    {"subplex", NLOPT_NUM_ALGORITHMS, NLOPT_LN_SBPLX, "Subplex from the starting gains only"},
+     "controlled random search (CRS2-LM), then Subplex, each inside AUGLAG"},
+    {"direct", NLOPT_GN_ORIG_DIRECT_L, NLOPT_NUM_ALGORITHMS, "DIRECT-L only"},
+    {"crs", NLOPT_GN_CRS2_LM, NLOPT_NUM_ALGORITHMS, "CRS2-LM inside AUGLAG only"},
+    {"cobyla", NLOPT_NUM_ALGORITHMS, NLOPT_LN_COBYLA, "COBYLA from the starting gains only"},
+    {"bobyqa", NLOPT_NUM_ALGORITHMS, NLOPT_LN_BOBYQA,
+     "BOBYQA inside AUGLAG from the starting gains only"},
+    {"subplex", NLOPT_NUM_ALGORITHMS, NLOPT_LN_SBPLX,
+     "Subplex inside AUGLAG from the starting gains only"},
     {"neldermead", NLOPT_NUM_ALGORITHMS, NLOPT_LN_NELDERMEAD,
-     "Nelder-Mead from the starting gains only"},
+     "Nelder-Mead inside AUGLAG from the starting gains only"},
 };
+
+bool TakesConstraints(nlopt_algorithm a) {
+  return a == NLOPT_GN_ORIG_DIRECT_L || a == NLOPT_GN_ORIG_DIRECT || a == NLOPT_LN_COBYLA;
+}
 
 const AlgorithmSpec& FindAlgorithm(const std::string& name) {
   for (const AlgorithmSpec& a : kAlgorithms)
@@ -50,7 +65,11 @@ Gains FromX(const double* x) {
   return {std::exp(x[0]), std::exp(x[1]), std::exp(x[2]), std::exp(x[3])};
 }
 
-// State shared with NLopt's callback (a captureless function with a void*, as NLopt 2.7 needs).
+// Stop value of the DIRECT stage, and what the objective returns to reach it.
+constexpr double kDirectStopVal = -1e300;
+constexpr double kDirectStop = -2e300;
+
+// State shared with NLopt's callbacks (captureless functions with a void*, as NLopt 2.7 needs).
 struct SearchState {
   const Airframe* airframe;
   const FlightSet* set;
@@ -59,22 +78,75 @@ struct SearchState {
   const std::function<void(const Progress&)>* progress;
   std::chrono::steady_clock::time_point t0;
   TuneResult* result;
-  int budget_left = 0;  // evaluations this stage may still spend
+  const std::vector<FlightCondition>* conditions;
+  LoopTiming timing;
+  int budget_left = 0;     // flown evaluations this stage may still spend
+  long calls_left = 0;     // callback calls, flown or not (a stop for a search stuck outside)
+  bool skip_infeasible = false;  // this stage treats infeasible points as undefined (DIRECT)
   nlopt_opt current = nullptr;
   double best = std::numeric_limits<double>::infinity();
+  // The constraints of the last point asked about (NLopt asks for the objective and the
+  // constraints of the same point one after the other).
+  std::array<double, 4> cached_x{};
+  bool have_cache = false;
+  std::vector<double> cached_shortfalls = {};
 };
+
+const std::vector<double>& Shortfalls(SearchState& s, const double* x) {
+  const std::array<double, 4> key = {x[0], x[1], x[2], x[3]};
+  if (!s.have_cache || key != s.cached_x) {
+    const fw::Config config = ConfigForAirframe(*s.airframe, FromX(x));
+    std::vector<Margins> m;
+    for (const FlightCondition& c : *s.conditions) m.push_back(ComputeMargins(config, c, s.timing));
+    s.cached_shortfalls =
+        MarginShortfalls(m, s.options->margin_limits, s.timing.control_rate_hz);
+    s.cached_x = key;
+    s.have_cache = true;
+  }
+  return s.cached_shortfalls;
+}
+
+double MaxShortfall(const std::vector<double>& v) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (double x : v) worst = std::max(worst, x);
+  return worst;
+}
+
+void NloptConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                      void* data) {
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  SearchState& s = *static_cast<SearchState*>(data);
+  const std::vector<double>& v = Shortfalls(s, x);
+  for (unsigned i = 0; i < m; ++i) result[i] = v[i];
+}
 
 double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
   (void)n;
   (void)grad;  // derivative-free algorithms only
   SearchState& s = *static_cast<SearchState*>(data);
-  if ((s.stop && s.stop->load()) || s.budget_left <= 0) {
+  if ((s.stop && s.stop->load()) || s.budget_left <= 0 || s.calls_left <= 0) {
     if (s.stop && s.stop->load()) s.result->interrupted = true;
-    nlopt_force_stop(s.current);
-    return s.best;
+    // NLopt 2.7's original DIRECT can crash when forced to stop (inside direct_direct_, seen
+    // when stopped during its first sampling): it is stopped through its stop value instead,
+    // which it checks at the end of each iteration (the values are not kept: the best so far
+    // is tracked here).
+    if (s.skip_infeasible) return kDirectStop;
+    if (s.current) nlopt_force_stop(s.current);
+    return std::isfinite(s.best) ? s.best : s.options->objective.failure_penalty_deg;
+  }
+  --s.calls_left;
+  const Gains g = FromX(x);
+  const double shortfall = MaxShortfall(Shortfalls(s, x));
+  const bool feasible = shortfall <= 0.0;
+  TuneResult& r = *s.result;
+  if (!feasible && s.skip_infeasible) {
+    // DIRECT takes an undefined value (NaN) as a hidden constraint, as it takes a point whose
+    // constraints fail: no flights needed to learn that.
+    ++r.infeasible_skipped;
+    return std::nan("");
   }
   --s.budget_left;
-  const Gains g = FromX(x);
   double score = std::numeric_limits<double>::infinity();
   try {
     score = ScoreGains(*s.airframe, g, *s.set, *s.options);
@@ -82,15 +154,15 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
     score = s.options->objective.failure_penalty_deg;
   }
   if (!std::isfinite(score)) score = s.options->objective.failure_penalty_deg;
-  TuneResult& r = *s.result;
   ++r.evaluations;
   r.flights_flown += static_cast<long long>(s.set->draws.size());
-  if (score < s.best) {
+  if (feasible && score < s.best) {
     s.best = score;
     r.best = g;
     r.best_training = score;
+    r.best_feasible = true;
   }
-  r.trace.push_back({r.evaluations, g, score, s.best});
+  r.trace.push_back({r.evaluations, g, score, s.best, shortfall});
   if (*s.progress) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - s.t0).count();
@@ -100,18 +172,32 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
   return score;
 }
 
-// One NLopt stage from x (updated to the stage's best).
+// One NLopt stage from x (updated to the stage's best feasible point).
 void RunStage(nlopt_algorithm algorithm, SearchState& s, std::array<double, 4>& x,
               const std::array<double, 4>& lo, const std::array<double, 4>& hi) {
-  nlopt_opt opt = nlopt_create(algorithm, 4);
+  const bool native = TakesConstraints(algorithm);
+  nlopt_opt opt = nlopt_create(native ? algorithm : NLOPT_AUGLAG, 4);
+  nlopt_opt inner = nullptr;
+  std::array<double, 4> step;
+  for (int i = 0; i < 4; ++i) step[i] = (hi[i] - lo[i]) / 8.0;
+  if (!native) {
+    inner = nlopt_create(algorithm, 4);
+    nlopt_set_xtol_rel(inner, 1e-4);
+    nlopt_set_initial_step(inner, step.data());
+    nlopt_set_local_optimizer(opt, inner);
+  }
   s.current = opt;
+  s.skip_infeasible = algorithm == NLOPT_GN_ORIG_DIRECT_L || algorithm == NLOPT_GN_ORIG_DIRECT;
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, NloptObjective, &s);
-  nlopt_set_maxeval(opt, s.budget_left + 1);
+  const unsigned m = static_cast<unsigned>(s.conditions->size() * 4);
+  const std::vector<double> tol(m, 0.0);
+  nlopt_add_inequality_mconstraint(opt, m, NloptConstraints, &s, tol.data());
+  // The flown budget is counted in the callback; NLopt's own count includes the skipped points.
+  nlopt_set_maxeval(opt, static_cast<int>(std::min<long>(s.calls_left + 1, 1L << 30)));
+  if (s.skip_infeasible) nlopt_set_stopval(opt, kDirectStopVal);
   nlopt_set_xtol_rel(opt, 1e-4);
-  std::array<double, 4> step;
-  for (int i = 0; i < 4; ++i) step[i] = (hi[i] - lo[i]) / 8.0;
   nlopt_set_initial_step(opt, step.data());
   double f = 0.0;
   const nlopt_result rc = nlopt_optimize(opt, x.data(), &f);
@@ -119,8 +205,36 @@ void RunStage(nlopt_algorithm algorithm, SearchState& s, std::array<double, 4>& 
   if (rc < 0 && rc != NLOPT_ROUNDOFF_LIMITED && rc != NLOPT_FORCED_STOP)
     s.result->stop_reason = std::string("NLopt: ") + nlopt_result_to_string(rc);
   nlopt_destroy(opt);
+  if (inner) nlopt_destroy(inner);
   s.current = nullptr;
-  x = ToX(s.result->best);
+  if (s.result->best_feasible) x = ToX(s.result->best);
+}
+
+// The largest margin shortfall at x, for the restoration below.
+double NloptWorstShortfall(unsigned n, const double* x, double* grad, void* data) {
+  (void)n;
+  (void)grad;
+  return MaxShortfall(Shortfalls(*static_cast<SearchState*>(data), x));
+}
+
+// Restoration: from x (infeasible), the nearest gains that meet the margin limits with a little
+// to spare, found by Nelder-Mead on the worst shortfall alone (margins only, no flights: a few
+// hundred cheap evaluations). Leaves x where it ended.
+void RestoreFeasibility(SearchState& s, std::array<double, 4>& x, const std::array<double, 4>& lo,
+                        const std::array<double, 4>& hi) {
+  nlopt_opt opt = nlopt_create(NLOPT_LN_NELDERMEAD, 4);
+  nlopt_set_lower_bounds(opt, lo.data());
+  nlopt_set_upper_bounds(opt, hi.data());
+  nlopt_set_min_objective(opt, NloptWorstShortfall, &s);
+  nlopt_set_stopval(opt, -0.05);  // 5 % inside every limit
+  nlopt_set_maxeval(opt, 600);
+  nlopt_set_xtol_rel(opt, 1e-6);
+  std::array<double, 4> step;
+  for (int i = 0; i < 4; ++i) step[i] = (hi[i] - lo[i]) / 16.0;
+  nlopt_set_initial_step(opt, step.data());
+  double f = 0.0;
+  nlopt_optimize(opt, x.data(), &f);
+  nlopt_destroy(opt);
 }
 
 }  // namespace
@@ -180,10 +294,28 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   std::array<double, 4> x = ToX(start);
   for (int i = 0; i < 4; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
 
-  SearchState s{&airframe, &training, &options, stop, &progress, t0, &r};
+  CheckMarginLimits(options.margin_limits, airframe.source);
+  // The flight conditions do not depend on the gains: found once, from the nominal flight.
+  const fw::Config base = ConfigForAirframe(airframe, start);
+  const LoopTiming timing = TimingFor(airframe, scenario, base, options.sil.step_s);
+  const std::vector<FlightCondition> conditions =
+      KeyConditions(NominalConditions(airframe, base));
+
+  SearchState s{&airframe, &training, &options, stop, &progress, t0, &r, &conditions, timing};
   s.budget_left = options.max_evals;
-  NloptObjective(4, x.data(), nullptr, &s);
-  r.start_training = r.best_training;
+  s.calls_left = 2000L + 50L * options.max_evals;
+  r.start_training = NloptObjective(4, x.data(), nullptr, &s);
+  if (!r.best_feasible) r.best_training = r.start_training;
+  // Starting gains that miss the margins: the nearest ones that meet them are the second
+  // candidate, and the local stage's start unless the global stage finds better.
+  if (!r.best_feasible && !r.interrupted) {
+    std::array<double, 4> xr = x;
+    RestoreFeasibility(s, xr, lo, hi);
+    if (MaxShortfall(Shortfalls(s, xr.data())) <= 0.0) {
+      NloptObjective(4, xr.data(), nullptr, &s);
+      x = xr;
+    }
+  }
 
   const bool two_stage =
       algorithm.global != NLOPT_NUM_ALGORITHMS && algorithm.local != NLOPT_NUM_ALGORITHMS;
@@ -198,6 +330,10 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
     RunStage(algorithm.local, s, x, lo, hi);
   if (r.stop_reason.empty())
     r.stop_reason = r.interrupted ? "interrupted" : "evaluation budget or tolerance reached";
+  r.start_margins = MarginsAtKeyConditions(airframe, scenario, ConfigForAirframe(airframe, start),
+                                           options.sil.step_s);
+  r.best_margins = MarginsAtKeyConditions(airframe, scenario,
+                                          ConfigForAirframe(airframe, r.best), options.sil.step_s);
 
   if (!r.interrupted) {
     const FlightSet validation =

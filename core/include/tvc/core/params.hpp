@@ -113,6 +113,14 @@ struct TuningBounds {
   std::array<double, 2> cutoff_hz{2.0, 45.0};
 };
 
+// The least stability margins the tuner accepts at every flight condition (the [tuning] table's
+// min_gain_margin_db, min_phase_margin_deg, min_delay_margin_ticks; 0 turns one off).
+struct MarginLimits {
+  double gain_margin_db = 6.0;
+  double phase_margin_deg = 40.0;
+  double delay_margin_ticks = 2.0;  // control ticks
+};
+
 struct Airframe {
   std::string name = "default";
   BodyParams body;
@@ -126,6 +134,7 @@ struct Airframe {
   RecoveryParams recovery;
   SiteParams site;
   TuningBounds tuning;
+  MarginLimits margin_limits;
   MotorData motor_data;      // the .eng the [motor] file names (or --motor), already read
   std::string source;        // airframe file path, for messages and provenance
   std::string content_hash;  // FNV-1a 64 (hex) of the file, its --set overrides and the motor file

@@ -75,6 +75,12 @@ struct SilOptions {
   // this after it.
   double drogue_early_s = 1.5;
   double drogue_late_s = 2.0;
+  // Stability-margin hooks (tvc-tune margins, tests/tuner/test_margins.cpp): the airframe sees
+  // the nozzle angle of extra_delay_s ago (rounded to whole physics steps: a pure delay added to
+  // the loop), and the flight computer's gimbal commands reach the actuator multiplied by
+  // command_gain (a loop-gain change). 0 and 1: the flight as flown.
+  double extra_delay_s = 0.0;
+  double command_gain = 1.0;
   // Test hooks: start in free flight (off the rail) at this speed along the body axis, tilted
   // from vertical by this angle toward this azimuth, with the motor already burning this long.
   struct FreeStart {

@@ -53,7 +53,7 @@ struct TuneArgs {
   int flights = 48;
   int validation_flights = 200;
   int max_evals = 200;
-  std::string algorithm = "direct+bobyqa";
+  std::string algorithm = "direct+cobyla";
   int threads = 0;
   std::optional<std::string> out;  // header to write; default: the committed header's path
   std::optional<std::string> report;
@@ -79,7 +79,25 @@ struct FitArgs {
   bool quiet = false;
 };
 
+struct MarginsArgs {
+  WorldArgs world;
+  std::optional<std::string> gains;
+  std::optional<std::string> report;  // JSON with the responses, for scripts/plot_margins.py
+};
+
+struct RobustnessArgs {
+  WorldArgs world;
+  std::optional<std::string> gains;    // default: the committed header
+  std::optional<std::string> against;  // default: the hand-chosen reference header
+  int flights = 200;
+  int threads = 0;
+  std::optional<std::string> report;
+  std::optional<std::string> csv;  // the table, for scripts/plot_robustness.py
+};
+
 int RunSim(const SimArgs& args);
+int RunRobustness(const RobustnessArgs& args);
+int RunMargins(const MarginsArgs& args);
 int RunEvaluate(const EvaluateArgs& args);
 int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted);
 int RunFit(const FitArgs& args);

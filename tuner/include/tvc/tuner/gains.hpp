@@ -71,6 +71,7 @@ struct Provenance {
   double validation_score = 0.0;
   double start_validation_score = 0.0;
   int validation_failures = 0;
+  std::vector<std::string> notes;  // further comment lines (the stability margins)
 };
 
 // The header for `gains` on `airframe`: gains, the biquad for the control rate, the estimator's

@@ -19,6 +19,7 @@
 #include "tvc/core/params.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/gains.hpp"
+#include "tvc/tuner/margins.hpp"
 #include "tvc/tuner/montecarlo.hpp"
 #include "tvc/tuner/objective.hpp"
 
@@ -30,9 +31,10 @@ struct TuneOptions {
   int validation_flights = 200;
   uint64_t seed = 1;
   int max_evals = 200;
-  std::string algorithm = "direct+bobyqa";
+  std::string algorithm = "direct+cobyla";
   int threads = 0;  // <= 0: OpenMP's default
   TuningBounds bounds;
+  MarginLimits margin_limits;  // constraints at rail exit, max dynamic pressure and burnout
   SilOptions sil;  // stop at apogee by default (set by the caller)
 };
 
@@ -48,6 +50,7 @@ struct TraceEntry {
   Gains gains;
   double score = 0.0;
   double best = 0.0;
+  double shortfall = 0.0;  // the worst margin constraint (<= 0: all met)
 };
 
 struct Progress {
@@ -72,6 +75,10 @@ struct TuneResult {
   long long flights_flown = 0;
   bool interrupted = false;
   bool validated = false;  // the validation stage ran
+  bool best_feasible = false;  // `best` meets the margin limits (else it is the start)
+  long infeasible_skipped = 0;  // points DIRECT learnt were infeasible without flying them
+  MarginReport start_margins;
+  MarginReport best_margins;
   std::string stop_reason;
   double seconds = 0.0;
 };

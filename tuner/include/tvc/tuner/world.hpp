@@ -14,6 +14,7 @@
 #include "tvc/tuner/gains.hpp"
 #include "tvc/tuner/gains_header.hpp"
 #include "tvc/tuner/json_writer.hpp"
+#include "tvc/tuner/margins.hpp"
 #include "tvc/tuner/montecarlo.hpp"
 
 namespace tvc::tuner {
@@ -74,6 +75,8 @@ Json LandingJson(const LandingDispersion& d);
 // Direction of (x East, y North) from the pad, clockwise from North, 0-360 deg.
 double BearingDeg(double x_east_m, double y_north_m);
 Json GainsJson(const Gains& g);
+// The limits, whether they are met and each condition's figures and margins.
+Json MarginsJson(const MarginReport& report, const MarginLimits& limits);
 
 // The truth trajectory as CSV (one row per control tick).
 std::string TruthCsv(const std::vector<TruthRow>& rows);
