@@ -2,10 +2,11 @@
 // the closed loop's eigenvalues, and the linear margins against the SIL's first loss of control.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -17,7 +18,6 @@
 #include "tvc/tuner/margins.hpp"
 #include "tvc/tuner/montecarlo.hpp"
 #include "tvc/tuner/objective.hpp"
-#include <algorithm>
 
 namespace tvc::tuner {
 namespace {
@@ -28,9 +28,11 @@ Scenario DefaultScenario() { return LoadScenario(TVC_DATA_DIR "/scenarios/defaul
 fw::Config DefaultGains() { return ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath())); }
 
 // A rigid body with no aerodynamics, an instant actuator, no sensor delay, no filter and pure
-// proportional-derivative control on the rate: the loop has a closed form. The airframe over a
-// tick with the angle held is q_{k+1} = q_k + B T d_k, so P(z) = B T / (z - 1); with the
-// command gain I'/(T l) = 1 / B, L(z) = T / (z - 1) (Kp T / (1 - z^-1) + Kd).
+// proportional-derivative control on the rate: the loop has a closed form. The SIL's airframe sees
+// the nozzle's mean angle over each physics step h, so the first step of a tick sees
+// (d_{k-1} + d_k) / 2 and the others d_k: q_{k+1} = q_k + B (T d_k - h/2 (d_k - d_{k-1})), so
+// P(z) = B (T - h/2 (1 - z^-1)) / (z - 1); with the command gain I'/(T l) = 1 / B,
+// L(z) = (T - h/2 (1 - z^-1)) / (z - 1) (Kp T / (1 - z^-1) + Kd).
 TEST(Margins, OpenLoopOfARigidBodyHasTheClosedForm) {
   FlightCondition c;
   c.speed_mps = 50.0;
@@ -52,7 +54,8 @@ TEST(Margins, OpenLoopOfARigidBodyHasTheClosedForm) {
   for (double w : {0.3, 3.0, 30.0, 200.0}) {
     const std::complex<double> z = std::polar(1.0, w * T);
     const std::complex<double> expected =
-        T / (z - 1.0) * (double{config.kp_per_s2} * T / (1.0 - 1.0 / z) + double{config.kd_per_s});
+        (T - 0.5 * t.step_s * (1.0 - 1.0 / z)) / (z - 1.0) *
+        (double{config.kp_per_s2} * T / (1.0 - 1.0 / z) + double{config.kd_per_s});
     const std::complex<double> got = OpenLoop(config, c, t, w);
     EXPECT_LT(std::abs(got - expected), 1e-9 * std::abs(expected)) << "w " << w;
   }
@@ -125,8 +128,9 @@ TEST(Margins, ShortfallsAreNegativeOnlyWhenEveryLimitIsMet) {
 }
 
 TEST(Margins, BadLimitsNameTheFileAndKey) {
-  for (const char* set : {"tuning.min_gain_margin_db=-1", "tuning.min_phase_margin_deg=nan",
-                          "tuning.min_delay_margin_ticks=-0.5", "tuning.min_phase_margin_deg=200"}) {
+  for (const char* set :
+       {"tuning.min_gain_margin_db=-1", "tuning.min_phase_margin_deg=nan",
+        "tuning.min_delay_margin_ticks=-0.5", "tuning.min_phase_margin_deg=200"}) {
     try {
       LoadAirframe(TVC_DATA_DIR "/airframes/default.toml", {set});
       ADD_FAILURE() << set << " was accepted";

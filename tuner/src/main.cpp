@@ -112,7 +112,7 @@ int Run(int argc, char** argv) {
       ->default_val(200);
   app.add_option("--max-evals", tune.max_evals, "Evaluation budget")->default_val(200);
   app.add_option("--algorithm", tune.algorithm, "Search:\n" + AlgorithmHelp())
-      ->default_val("direct+cobyla");
+      ->default_val("cobyla");
   app.add_option("--threads", tune.threads, "OpenMP threads, >= 1 (default: all cores)")
       ->check(kThreadsCheck);
   app.add_option("--out", tune.out, "Header to write (default: firmware/generated/tvc_gains.h)");

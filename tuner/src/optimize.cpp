@@ -26,16 +26,18 @@ struct AlgorithmSpec {
 };
 
 constexpr AlgorithmSpec kAlgorithms[] = {
+    {"cobyla", NLOPT_NUM_ALGORITHMS, NLOPT_LN_COBYLA,
+     "COBYLA (constraints native) from the starting gains, or from the nearest gains that meet "
+     "the margins when the start does not (default)"},
     {"direct+cobyla", NLOPT_GN_ORIG_DIRECT_L, NLOPT_LN_COBYLA,
      "DIRECT-L (Jones's, with constraints) over the bounds (60 % of the budget), then COBYLA "
-     "from its best (default)"},
+     "from its best"},
     {"direct+bobyqa", NLOPT_GN_ORIG_DIRECT_L, NLOPT_LN_BOBYQA,
      "DIRECT-L, then BOBYQA inside AUGLAG from its best"},
     {"crs+subplex", NLOPT_GN_CRS2_LM, NLOPT_LN_SBPLX,
      "controlled random search (CRS2-LM), then Subplex, each inside AUGLAG"},
     {"direct", NLOPT_GN_ORIG_DIRECT_L, NLOPT_NUM_ALGORITHMS, "DIRECT-L only"},
     {"crs", NLOPT_GN_CRS2_LM, NLOPT_NUM_ALGORITHMS, "CRS2-LM inside AUGLAG only"},
-    {"cobyla", NLOPT_NUM_ALGORITHMS, NLOPT_LN_COBYLA, "COBYLA from the starting gains only"},
     {"bobyqa", NLOPT_NUM_ALGORITHMS, NLOPT_LN_BOBYQA,
      "BOBYQA inside AUGLAG from the starting gains only"},
     {"subplex", NLOPT_NUM_ALGORITHMS, NLOPT_LN_SBPLX,
@@ -80,8 +82,8 @@ struct SearchState {
   TuneResult* result;
   const std::vector<FlightCondition>* conditions;
   LoopTiming timing;
-  int budget_left = 0;     // flown evaluations this stage may still spend
-  long calls_left = 0;     // callback calls, flown or not (a stop for a search stuck outside)
+  int budget_left = 0;           // flown evaluations this stage may still spend
+  long calls_left = 0;           // callback calls, flown or not (a stop for a search stuck outside)
   bool skip_infeasible = false;  // this stage treats infeasible points as undefined (DIRECT)
   nlopt_opt current = nullptr;
   double best = std::numeric_limits<double>::infinity();
@@ -98,8 +100,7 @@ const std::vector<double>& Shortfalls(SearchState& s, const double* x) {
     const fw::Config config = ConfigForAirframe(*s.airframe, FromX(x));
     std::vector<Margins> m;
     for (const FlightCondition& c : *s.conditions) m.push_back(ComputeMargins(config, c, s.timing));
-    s.cached_shortfalls =
-        MarginShortfalls(m, s.options->margin_limits, s.timing.control_rate_hz);
+    s.cached_shortfalls = MarginShortfalls(m, s.options->margin_limits, s.timing.control_rate_hz);
     s.cached_x = key;
     s.have_cache = true;
   }
@@ -194,7 +195,10 @@ void RunStage(nlopt_algorithm algorithm, SearchState& s, std::array<double, 4>& 
   const unsigned m = static_cast<unsigned>(s.conditions->size() * 4);
   const std::vector<double> tol(m, 0.0);
   nlopt_add_inequality_mconstraint(opt, m, NloptConstraints, &s, tol.data());
-  // The flown budget is counted in the callback; NLopt's own count includes the skipped points.
+  // The flown budget is counted in the callback; NLopt's own count includes the skipped points,
+  // which cost a margin computation each (about 3 ms): a stage may ask about ten points per
+  // flown evaluation it may still spend (DIRECT in a box that is mostly infeasible stops there).
+  s.calls_left = 100L + 10L * s.budget_left;
   nlopt_set_maxeval(opt, static_cast<int>(std::min<long>(s.calls_left + 1, 1L << 30)));
   if (s.skip_infeasible) nlopt_set_stopval(opt, kDirectStopVal);
   nlopt_set_xtol_rel(opt, 1e-4);
@@ -298,12 +302,11 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   // The flight conditions do not depend on the gains: found once, from the nominal flight.
   const fw::Config base = ConfigForAirframe(airframe, start);
   const LoopTiming timing = TimingFor(airframe, scenario, base, options.sil.step_s);
-  const std::vector<FlightCondition> conditions =
-      KeyConditions(NominalConditions(airframe, base));
+  const std::vector<FlightCondition> conditions = KeyConditions(NominalConditions(airframe, base));
 
   SearchState s{&airframe, &training, &options, stop, &progress, t0, &r, &conditions, timing};
   s.budget_left = options.max_evals;
-  s.calls_left = 2000L + 50L * options.max_evals;
+  s.calls_left = 2;  // the start and the restored start
   r.start_training = NloptObjective(4, x.data(), nullptr, &s);
   if (!r.best_feasible) r.best_training = r.start_training;
   // Starting gains that miss the margins: the nearest ones that meet them are the second
@@ -332,8 +335,8 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
     r.stop_reason = r.interrupted ? "interrupted" : "evaluation budget or tolerance reached";
   r.start_margins = MarginsAtKeyConditions(airframe, scenario, ConfigForAirframe(airframe, start),
                                            options.sil.step_s);
-  r.best_margins = MarginsAtKeyConditions(airframe, scenario,
-                                          ConfigForAirframe(airframe, r.best), options.sil.step_s);
+  r.best_margins = MarginsAtKeyConditions(airframe, scenario, ConfigForAirframe(airframe, r.best),
+                                          options.sil.step_s);
 
   if (!r.interrupted) {
     const FlightSet validation =

@@ -53,7 +53,7 @@ struct TuneArgs {
   int flights = 48;
   int validation_flights = 200;
   int max_evals = 200;
-  std::string algorithm = "direct+cobyla";
+  std::string algorithm = "cobyla";
   int threads = 0;
   std::optional<std::string> out;  // header to write; default: the committed header's path
   std::optional<std::string> report;

@@ -31,7 +31,7 @@ struct TuneOptions {
   int validation_flights = 200;
   uint64_t seed = 1;
   int max_evals = 200;
-  std::string algorithm = "direct+cobyla";
+  std::string algorithm = "cobyla";
   int threads = 0;  // <= 0: OpenMP's default
   TuningBounds bounds;
   MarginLimits margin_limits;  // constraints at rail exit, max dynamic pressure and burnout
