@@ -119,7 +119,7 @@ def read_csv(path, version_line=None):
     rows = []
     for k, row in enumerate(reader):
         line_no = start + 2 + k
-        if not row:
+        if not row or row[0].lstrip().startswith("#"):  # blank, or a comment (the log's gains line)
             continue
         if len(row) != len(header):
             raise InputError(

@@ -53,7 +53,7 @@ for tool in arm-none-eabi-gcc arm-none-eabi-g++ arm-none-eabi-objcopy arm-none-e
 done
 
 # Libraries, by folder name, and where to look for each.
-libs=(Wire SPI Servo SdFat Adafruit_BusIO Adafruit_Sensor Adafruit_BNO055 Adafruit_BMP3XX)
+libs=(Wire SPI SdFat Adafruit_BusIO Adafruit_Sensor Adafruit_BNO055 Adafruit_BMP3XX)
 lib_roots=("$sdk/libraries" "$repo/firmware/teensy/.pio/libdeps/teensy41" "$HOME/Arduino/libraries")
 declare -A lib_dir=()
 for lib in "${libs[@]}"; do

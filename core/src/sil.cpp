@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "tvc/core/gimbal_actuator.hpp"
@@ -10,6 +11,8 @@
 #include "tvc/core/vehicle.hpp"
 #include "tvc/core/wind.hpp"
 #include "tvc/fw/flight_computer.hpp"
+#include "tvc/fw/log_format.hpp"
+#include "tvc/fw/persist.hpp"
 
 namespace tvc {
 
@@ -21,7 +24,14 @@ constexpr double kRadToDeg = 180.0 / kPi;
 class StringSink final : public fw::LogSink {
  public:
   explicit StringSink(std::string& out) : out_(out) {}
-  void Write(const char* data, size_t n) override { out_.append(data, n); }
+  void Write(const char* data, size_t n) override {
+    // After a reset the new flight computer starts its log again: one log, one header.
+    if (skip_header && (data == fw::kLogVersionLine || data == fw::kLogColumns ||
+                        (n > 9 && std::memcmp(data, "# gains: ", 9) == 0)))
+      return;
+    out_.append(data, n);
+  }
+  bool skip_header = false;
 
  private:
   std::string& out_;
@@ -58,6 +68,8 @@ struct FlightLoop {
   GimbalActuator gimbal;
   Rng loop_rng;
   double loop_jitter_s;
+  const fw::Config& config;
+  fw::MemoryFlightStore store;  // outlives every FlightComputer of the flight
   fw::FlightComputer fc;
   FlightRecord& record;
   std::string log_text;
@@ -78,6 +90,10 @@ struct FlightLoop {
   double main_fire_t = -1.0;
   bool pyro_on_pad = false;
   bool apogee_seen = false;
+  long fc_tick = 0;           // the flight computer's control ticks so far (pad included)
+  long down_until_tick = -1;  // reset: no Update before this tick
+  bool reset_event = false;
+  fw::Outputs held{};
   double last_cmd[2] = {0.0, 0.0};
   bool have_last_cmd = false;
   // Powered-ascent sums.
@@ -87,7 +103,7 @@ struct FlightLoop {
   long powered_ticks = 0;
   long saturated_ticks = 0;
 
-  FlightLoop(const Airframe& a, const fw::Config& config, const Disturbances& d,
+  FlightLoop(const Airframe& a, const fw::Config& config_in, const Disturbances& d,
              const SilOptions& o, const Vehicle& v, FlightRecord& r)
       : opt(o),
         vehicle(v),
@@ -98,10 +114,12 @@ struct FlightLoop {
         gimbal(MakeGimbalActuator(a.gimbal, d)),
         loop_rng(Rng::FromKey(d.loop_key)),
         loop_jitter_s(d.loop_jitter_s),
-        fc(config),
+        config(config_in),
+        fc(config_in, &store),
         record(r),
-        tick_s(1.0 / static_cast<double>(config.control_rate_hz)),
-        pad_time_s(PadTime(config, d, o)) {
+        tick_s(1.0 / static_cast<double>(config_in.control_rate_hz)),
+        pad_time_s(PadTime(config_in, d, o)) {
+    fc.SetArmed(true);  // the SIL flies armed; a reset keeps it (the saved flight)
     substeps = static_cast<int>(std::lround(tick_s / sim.step()));
     if (substeps < 1 || std::abs(substeps * sim.step() - tick_s) > 1e-9)
       throw std::runtime_error("SIL: the physics step must divide the control tick");
@@ -145,14 +163,30 @@ struct FlightLoop {
     const double t_read = t_fc + delay;
     const ImuReading imu_r = imu.Sample(truth, t_read);
     const BaroReading baro_r = baro.Sample(t_read, height, airspeed);
+    const long tick = fc_tick++;
+    if (tick == opt.reset_at_tick) {
+      down_until_tick = tick + std::lround(opt.reset_down_s / tick_s);
+      held.pyro_drogue = held.pyro_main = false;  // the gates drop with the processor
+      reset_event = true;
+    }
+    if (tick < down_until_tick) return held;  // the sensors run on; nobody reads them
+    if (tick == down_until_tick) {
+      fc = fw::FlightComputer(config, &store);
+      sink.skip_header = true;
+    }
     fw::Inputs in{};
     in.time_us = static_cast<uint32_t>(std::llround(t_read * 1e6));
     in.imu = ToFirmware(imu_r);
     in.baro = {static_cast<float>(baro_r.altitude_m), baro_r.fresh, baro_r.valid};
-    return fc.Update(in, opt.record_log ? &sink : nullptr);
+    held = fc.Update(in, opt.record_log ? &sink : nullptr);
+    return held;
   }
 
   void Judge(const fw::Outputs& out, double t) {
+    if (reset_event) {
+      AddEvent("RESET", t);
+      reset_event = false;
+    }
     if (out.state != last_state) {
       AddEvent(fw::StateName(out.state), t);
       last_state = out.state;

@@ -38,6 +38,7 @@ inline constexpr double kCd = 0.45;
 inline constexpr double kReferenceArea_m2 = 0.00456036731187748;
 inline constexpr double kExhaustVelocity_mps = 1789.3585974264706;
 inline constexpr double kMaxGimbal_deg = 5.0;
+inline constexpr double kServoUpdate_hz = 100.0;
 inline constexpr double kSiteElevation_m = 0.0;
 inline constexpr double kMainAltitude_m = 61.0;
 inline constexpr double kProvenanceSeed = 1.0;

@@ -3,6 +3,8 @@
 
 #include <iterator>
 
+#include "tvc/fw/log_format.hpp"
+
 #include "tvc_gains.h"
 
 namespace tvc::fw {
@@ -13,6 +15,13 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kFoot_m = 0.3048;
 
 }  // namespace
+
+void SetProvenance(Config& config, const char* text) {
+  size_t i = 0;
+  for (; text != nullptr && text[i] != '\0' && i + 1 < sizeof(config.provenance); ++i)
+    config.provenance[i] = text[i];
+  config.provenance[i] = '\0';
+}
 
 Config DefaultConfig() {
   namespace g = tvc::gains;
@@ -30,6 +39,7 @@ Config DefaultConfig() {
   // to cancel a few degrees of thrust misalignment, not enough to hold a wound-up saturation.
   c.integral_limit_radps2 = 8.0f;
   c.max_gimbal_rad = F(g::kMaxGimbal_deg * kPi / 180.0);
+  c.servo_update_hz = F(g::kServoUpdate_hz);
   c.thrust_floor_n = 20.0f;  // a little under the burnout threshold
   c.moment_arm_floor_m = 0.05f;
 
@@ -109,6 +119,20 @@ Config DefaultConfig() {
   c.still_altitude_m = 1.0f;  // the main descends about 5 m/s: 10 m over the hold
   c.still_hold_s = 2.0f;
   c.pyro_on_s = 1.0f;
+  char text[kProvenanceCapacity];
+  TextBuffer b(text, sizeof(text) - 1);
+  b.Append("tool=");
+  b.Append(g::kProvenanceTool);
+  b.Append("; revision=");
+  b.Append(g::kProvenanceRevision);
+  b.Append("; airframe=");
+  b.Append(g::kProvenanceAirframeHash);
+  b.Append("; scenario=");
+  b.Append(g::kProvenanceScenarioHash);
+  b.Append("; objective=");
+  b.Append(g::kProvenanceObjective);
+  text[b.size()] = '\0';
+  SetProvenance(c, text);
   return c;
 }
 

@@ -15,8 +15,9 @@ Vec3 ToVec3(const float* v) { return {v[0], v[1], v[2]}; }
 
 }  // namespace
 
-FlightComputer::FlightComputer(const Config& config)
+FlightComputer::FlightComputer(const Config& config, FlightStore* store)
     : config_(config),
+      store_(store),
       state_machine_(config),
       estimator_(config),
       controller_(config),
@@ -31,6 +32,24 @@ FlightComputer::FlightComputer(const Config& config)
   altitude_filter_.Design(rate_hz, config.altitude_cutoff_hz);
   pad_altitude_m_ = config.site_elevation_m;
   altitude_asl_m_ = config.site_elevation_m;
+  uint32_t words[kPersistWords] = {};
+  if (store_ != nullptr && store_->Load(words) && UnpackFlight(words, &resume_)) {
+    armed_ = resume_.armed;
+    // On the pad: a fresh start. A disarmed board never resumes a flight (a stale record on
+    // the bench, a board flown without pyros).
+    resume_pending_ = resume_.armed && resume_.state != FlightState::kInitial;
+  }
+}
+
+void FlightComputer::SaveFlight(uint32_t now_us) {
+  if (store_ == nullptr) return;
+  PersistedFlight p;
+  state_machine_.Save(&p, now_us);
+  p.armed = armed_;
+  p.pad_altitude_m = pad_altitude_m_;
+  uint32_t words[kPersistWords];
+  PackFlight(p, words);
+  store_->Save(words);
 }
 
 void FlightComputer::ProcessImu(const ImuSample& imu) {
@@ -76,7 +95,7 @@ void FlightComputer::ProcessBaro(const BaroSample& baro, uint32_t now_us) {
     baro_median_m_ = sorted[baro_count_ / 2];
     if (!have_baro_) {
       altitude_filter_.Reset(baro_median_m_);
-      pad_altitude_m_ = baro_median_m_;
+      if (!resumed_) pad_altitude_m_ = baro_median_m_;  // resumed: the saved pad altitude
     }
     have_baro_ = true;
     last_baro_us_ = now_us;
@@ -100,6 +119,12 @@ Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {
     if (measured > 0.0f && measured < 5.0f * nominal_dt_s_) dt = measured;
   }
   last_time_us_ = in.time_us;
+  if (resume_pending_) {
+    state_machine_.Resume(resume_, in.time_us);
+    pad_altitude_m_ = resume_.pad_altitude_m;
+    resumed_ = true;
+    resume_pending_ = false;
+  }
 
   ProcessImu(in.imu);
   ProcessBaro(in.baro, in.time_us);
@@ -107,6 +132,10 @@ Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {
   // Attitude: the fusion's on the pad; from the start of the launch run-up, the gyro's.
   const FlightState before = state();
   const bool flying = before != FlightState::kInitial || state_machine_.launch_pending();
+  if (resumed_ && !attitude_seeded_ && have_fused_) {
+    q_WB_ = q_fused_WB_;  // the gyro attitude was lost: start again from the fusion's
+    attitude_seeded_ = true;
+  }
   if (flying && config_.use_gyro_attitude) {
     q_WB_ = Normalized(q_WB_ * FromRotationVector(dt * w_B_));
   } else if (have_fused_) {
@@ -146,7 +175,7 @@ Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {
 
   Outputs out{};
   out.state = now;
-  if (now == FlightState::kAscent && config_.control_enabled) {
+  if (now == FlightState::kAscent && config_.control_enabled && !resumed_) {
     const GimbalCommand cmd = controller_.Update(
         error_filtered_B_, rate_filtered_B_, estimator_.inertia_transverse_kgm2(),
         estimator_.thrust_n(), estimator_.moment_arm_m(), dt);
@@ -162,6 +191,7 @@ Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {
     WriteLog(in, out, log);
     if (now != before) log->Flush();
   }
+  SaveFlight(in.time_us);
   return out;
 }
 
@@ -169,7 +199,26 @@ void FlightComputer::WriteLog(const Inputs& in, const Outputs& out, LogSink* log
   if (!header_written_) {
     log->Write(kLogVersionLine, sizeof(kLogVersionLine) - 1);
     log->Write(kLogColumns, sizeof(kLogColumns) - 1);
+    if (config_.provenance[0] != '\0') {
+      char line[kProvenanceCapacity + 16];
+      TextBuffer b(line, sizeof(line));
+      b.Append("# gains: ");
+      b.Append(config_.provenance);
+      b.Append('\n');
+      log->Write(line, b.size());
+    }
     header_written_ = true;
+  }
+  if (resumed_ && !resume_logged_) {
+    char line[96];
+    TextBuffer b(line, sizeof(line));
+    b.Append("# resumed after a reset: ");
+    b.Append(StateName(resume_.state));
+    b.Append(", ");
+    b.AppendFixed(static_cast<float>(resume_.since_launch_ms) * 1e-3f, 3);
+    b.Append(" s after launch\n");
+    log->Write(line, b.size());
+    resume_logged_ = true;
   }
   LogRow row{};
   row.time_us = in.time_us;

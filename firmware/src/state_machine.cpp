@@ -55,6 +55,38 @@ float StateMachine::TimeSinceLaunch(uint32_t now_us) const {
   return launch_.active ? Elapsed(launch_.since_us, now_us) : -1.0f;
 }
 
+void StateMachine::Save(PersistedFlight* p, uint32_t now_us) const {
+  p->state = state_;
+  p->drogue_fired = drogue_fired_;
+  p->main_fired = main_fired_;
+  const bool flying = state_ != FlightState::kInitial;
+  p->since_launch_ms = flying ? (now_us - launch_us_) / 1000u : 0u;
+  const auto cs = [this](uint32_t t_us) {
+    const uint32_t v = (t_us - launch_us_) / 10000u;
+    return v < kNoTime ? v : kNoTime - 1u;
+  };
+  const bool burnt = flying && state_ != FlightState::kAscent;
+  p->burnout_cs = burnt ? cs(burnout_us_) : kNoTime;
+  p->drogue_cs = drogue_fired_ ? cs(drogue_us_) : kNoTime;
+}
+
+void StateMachine::Resume(const PersistedFlight& p, uint32_t now_us) {
+  *this = StateMachine(config_);
+  if (p.state == FlightState::kInitial) return;
+  state_ = p.state;
+  launch_us_ = now_us - p.since_launch_ms * 1000u;
+  if (state_ != FlightState::kAscent)
+    burnout_us_ = p.burnout_cs != kNoTime ? launch_us_ + p.burnout_cs * 10000u : now_us;
+  drogue_fired_ = p.drogue_fired;
+  main_fired_ = p.main_fired;
+  const uint32_t pulse_us = static_cast<uint32_t>(config_.pyro_on_s * 1e6f) + 1u;
+  if (drogue_fired_)
+    drogue_us_ = p.drogue_cs != kNoTime ? launch_us_ + p.drogue_cs * 10000u : now_us - pulse_us;
+  if (main_fired_) main_us_ = now_us - pulse_us;  // the main's pulse is not resumed
+  resume_hold_ = true;
+  resumed_us_ = now_us;
+}
+
 void StateMachine::Enter(FlightState next, uint32_t now_us) {
   state_ = next;
   switch (next) {
@@ -102,6 +134,10 @@ void StateMachine::SampleAltitude(const StateMachineInputs& in) {
 FlightState StateMachine::Update(const StateMachineInputs& in) {
   const uint32_t now = in.time_us;
   const Config& c = config_;
+  if (resume_hold_) {
+    if (!in.altitude_valid && Elapsed(resumed_us_, now) < 1.0f) return state_;
+    resume_hold_ = false;
+  }
   if (state_ != FlightState::kInitial) SampleAltitude(in);
   if ((state_ == FlightState::kAscent || state_ == FlightState::kCruise) &&
       FalseLaunch(in, Elapsed(launch_us_, now))) {

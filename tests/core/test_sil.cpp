@@ -169,7 +169,8 @@ TEST(Sil, FlightLogHasAVersionLineAndOneRowPerTick) {
   for (char c : r.log) lines += c == '\n';
   const size_t pad_ticks =
       static_cast<size_t>(std::lround(PadTime(fw::DefaultConfig(), d, o) * 100.0));
-  EXPECT_EQ(lines, 2 + pad_ticks + r.truth.size());
+  // The version line, the column names, the gains' provenance ('#'), one row per tick.
+  EXPECT_EQ(lines, 3 + pad_ticks + r.truth.size());
 }
 
 // Milliseconds of each log row's time past its tick's nominal time k * 10 ms.

@@ -3,6 +3,8 @@
 // against the header's coefficients.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 
 #include "tvc/fw/config.hpp"
@@ -37,6 +39,9 @@ TEST(DefaultConfig, MatchesTheGeneratedHeader) {
   EXPECT_EQ(c.site_elevation_m, static_cast<float>(g::kSiteElevation_m));
   EXPECT_EQ(c.main_altitude_m, static_cast<float>(g::kMainAltitude_m));
   EXPECT_NEAR(c.max_gimbal_rad, g::kMaxGimbal_deg * 3.14159265358979323846 / 180.0, 1e-7);
+  EXPECT_EQ(c.servo_update_hz, static_cast<float>(g::kServoUpdate_hz));
+  EXPECT_EQ(std::string(c.provenance).rfind("tool=", 0), 0u);
+  EXPECT_NE(std::string(c.provenance).find(g::kProvenanceObjective), std::string::npos);
   EXPECT_TRUE(c.control_enabled);
   EXPECT_TRUE(c.use_gyro_attitude);
   EXPECT_NEAR(c.burnout_thrust_n, 22.24, 0.01);    // 5 lbf

@@ -185,6 +185,10 @@ TEST(FlightComputer, PyrosFireOnceForTheirTimeAndGroundIsSafe) {
   while (pos < sink.text.size()) {
     const size_t end = sink.text.find('\n', pos);
     const std::string line = sink.text.substr(pos, end - pos);
+    if (line[0] == '#') {  // the provenance comment
+      pos = end + 1;
+      continue;
+    }
     const bool on[2] = {line[line.size() - 3] == '1', line[line.size() - 1] == '1'};
     for (int i = 0; i < 2; ++i) {
       if (on[i]) ++ticks[i];

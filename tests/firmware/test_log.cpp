@@ -98,14 +98,16 @@ TEST(LogFormat, HeaderColumnsAndOneRowPerTick) {
                                              "pyro_main"};
   EXPECT_EQ(Split(lines[1], ','), expected);
   EXPECT_EQ(static_cast<int>(expected.size()), kLogColumnCount);
-  ASSERT_EQ(static_cast<int>(lines.size()) - 2, r.ticks);
+  // The gains' provenance as a comment line under the column names (the log reader skips it).
+  EXPECT_EQ(lines[2].rfind("# gains: tool=", 0), 0u) << lines[2];
+  ASSERT_EQ(static_cast<int>(lines.size()) - 3, r.ticks);
   double last_time = 0.0;
-  for (size_t i = 2; i < lines.size(); ++i) {
+  for (size_t i = 3; i < lines.size(); ++i) {
     const std::vector<std::string> f = Split(lines[i], ',');
     ASSERT_EQ(f.size(), expected.size()) << lines[i];
     const double time = std::strtod(f[0].c_str(), nullptr);
     // Every tick, in order: the first at 0.01 s, then 0.01 s apart (to the printed 1 ms).
-    EXPECT_NEAR(time, i == 2 ? 0.01 : last_time + 0.01, 1e-6) << i;
+    EXPECT_NEAR(time, i == 3 ? 0.01 : last_time + 0.01, 1e-6) << i;
     last_time = time;
     for (size_t j = 2; j < f.size(); ++j) {
       char* end = nullptr;
@@ -114,7 +116,7 @@ TEST(LogFormat, HeaderColumnsAndOneRowPerTick) {
     }
   }
   // The state column names states; the last row is on the ground.
-  EXPECT_EQ(Split(lines[2], ',')[1], "INITIAL");
+  EXPECT_EQ(Split(lines[3], ',')[1], "INITIAL");
   EXPECT_EQ(Split(lines.back(), ',')[1], "GROUND");
 }
 
@@ -126,10 +128,10 @@ TEST(LogFormat, NoSinkNoHeaderUntilOne) {
   test::StringSink sink;
   fc.Update(in, &sink);
   const std::vector<std::string> lines = Split(sink.text, '\n');
-  ASSERT_EQ(lines.size(), 3u);  // the header comes with the first row that has a sink
+  ASSERT_EQ(lines.size(), 4u);  // the header comes with the first row that has a sink
   EXPECT_EQ(lines[0], "# tvc-flight-log 1");
   fc.Update(in, &sink);
-  EXPECT_EQ(Split(sink.text, '\n').size(), 4u);
+  EXPECT_EQ(Split(sink.text, '\n').size(), 5u);
 }
 
 }  // namespace

@@ -148,6 +148,12 @@ TEST(Gains, HeaderRoundTripsToTheScoredConfig) {
   EXPECT_EQ(scored.motor_cg_m, flashed.motor_cg_m);
   EXPECT_EQ(scored.propellant_mass_kg, flashed.propellant_mass_kg);
   EXPECT_EQ(scored.max_gimbal_rad, flashed.max_gimbal_rad);
+  // One source for the servo rate: the airframe's gimbal.update_hz, through the header.
+  EXPECT_EQ(flashed.servo_update_hz, static_cast<float>(a.gimbal.update_hz));
+  Airframe analog = a;
+  analog.gimbal.update_hz = 50.0;
+  EXPECT_EQ(ConfigForAirframe(analog, g).servo_update_hz, 50.0f);
+  EXPECT_EQ(std::string(flashed.provenance).rfind("tool=tvc-tune ", 0), 0u);
 }
 
 }  // namespace

@@ -178,6 +178,19 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
   // edited by hand): signs, physical ranges, the filter below the Nyquist frequency. The ranges
   // also keep every value well inside the float range the firmware narrows it to.
   fw::Config c = fw::DefaultConfig();
+  {
+    // The provenance line the firmware prints at boot and writes at the top of each log.
+    const auto text = [&](const char* name) {
+      for (const auto& [n, v] : h.strings)
+        if (n == name) return v;
+      return std::string("unknown");
+    };
+    const std::string line = fmt::format(
+        "tool={}; revision={}; airframe={}; scenario={}; objective={}", text("kProvenanceTool"),
+        text("kProvenanceRevision"), text("kProvenanceAirframeHash"),
+        text("kProvenanceScenarioHash"), text("kProvenanceObjective"));
+    fw::SetProvenance(c, line.c_str());
+  }
   const double rate = Figure(h, "kControlRate_hz", 10.0, 1000.0, false, false,
                              "the flight computer's loop rate in Hz");
   Gains g;
@@ -209,6 +222,8 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
   c.exhaust_velocity_mps = F(Figure(h, "kExhaustVelocity_mps", 0.0, 1e4, true, false, "m/s"));
   c.max_gimbal_rad =
       F(Figure(h, "kMaxGimbal_deg", 0.0, 30.0, true, false, "deg, as an airframe's") * kDeg);
+  c.servo_update_hz = F(Figure(h, "kServoUpdate_hz", 0.0, 1000.0, true, false,
+                                "Hz, the servo PWM frame rate (gimbal.update_hz)"));
   c.site_elevation_m =
       F(Figure(h, "kSiteElevation_m", -500.0, 9000.0, false, false, "m, dry land on Earth"));
   c.main_altitude_m = F(Figure(h, "kMainAltitude_m", 0.0, 1e4, false, false, "m above the pad"));
@@ -308,6 +323,9 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   num("kReferenceArea_m2", v.reference_area);
   num("kExhaustVelocity_mps", v.exhaust_velocity);
   num("kMaxGimbal_deg", a.gimbal.max_angle_deg);
+  // The servo PWM rate: the airframe's gimbal.update_hz, the one figure the simulator's gimbal
+  // model latches commands at and the firmware drives its servos at.
+  num("kServoUpdate_hz", a.gimbal.update_hz);
   num("kSiteElevation_m", a.site.elevation_m);
   num("kMainAltitude_m", a.recovery.main_altitude_m);
   const FirmwareThrustCurve curve = FirmwareCurveForAirframe(a);

@@ -141,6 +141,11 @@ int Run(int argc, char** argv) {
   sim_cmd->add_option("--report", sim.report,
                       "JSON report (default: <out>/report.json; '-': standard output)");
   sim_cmd->add_flag("--quiet", sim.quiet, "No summary on stdout");
+  sim_cmd
+      ->add_option("--reset-trials", sim.reset_trials,
+                   "Fly N flights, each with a reset of the flight computer at a random tick, "
+                   "and count the outcomes (nothing written)")
+      ->check(CLI::Range(1, 1000000));
 
   EvaluateArgs eval;
   std::string eval_control = "on";

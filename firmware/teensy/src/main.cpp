@@ -1,21 +1,27 @@
 // Teensy 4.1 glue for the flight computer: drivers in, FlightComputer::Update at 100 Hz, servos
-// and pyro channels out, the log on the built-in SD card. Everything with logic in it lives in the
-// portable sources (firmware/src); this file only moves numbers between the hardware and them.
+// and pyro channels out, the log on the built-in SD card, the bench console on USB serial.
+// Everything with logic in it lives in the portable sources (firmware/src: the flight computer,
+// the BNO055 decoding, the log ring, the console, the saved flight); this file only moves
+// numbers between the hardware and them.
 //
 // Hardware (firmware/README.md has the wiring table): BNO055 on I2C (Wire, 0x28) in NDOF fusion
 // mode, mounted with its z axis along the rocket axis toward the nose; BMP390 on the same bus
-// (0x77); gimbal servos on pins 2 (about body x) and 3 (about body y); pyro MOSFET gates on pins 5
-// (drogue) and 6 (main); SD card in the Teensy's own slot (SDIO).
-#include <Adafruit_BMP3XX.h>
-#include <Adafruit_BNO055.h>
+// (0x77); gimbal servos on pins 2 (about body x) and 3 (about body y), driven by FlexPWM4.2 at
+// the header's kServoUpdate_hz; pyro MOSFET gates on pins 5 (drogue) and 6 (main), continuity
+// sense on A0 (pin 14) and A1 (pin 15); SD card in the Teensy's own slot (SDIO).
 #include <Arduino.h>
 #include <SdFat.h>
-#include <Servo.h>
 #include <Wire.h>
+#include <avr/eeprom.h>
+#include <bmp3.h>
 
+#include "tvc/fw/bno055.hpp"
 #include "tvc/fw/config.hpp"
+#include "tvc/fw/console.hpp"
 #include "tvc/fw/flight_computer.hpp"
 #include "tvc/fw/hal.hpp"
+#include "tvc/fw/log_ring.hpp"
+#include "tvc/fw/persist.hpp"
 
 namespace {
 
@@ -23,70 +29,296 @@ constexpr int kServoXPin = 2;
 constexpr int kServoYPin = 3;
 constexpr int kPyroDroguePin = 5;
 constexpr int kPyroMainPin = 6;
+constexpr int kSenseDroguePin = 14;  // A0
+constexpr int kSenseMainPin = 15;    // A1
 constexpr int kLedPin = LED_BUILTIN;
+constexpr uint8_t kBnoAddress = 0x28;
+constexpr uint8_t kBmpAddress = 0x77;
+constexpr uint32_t kI2cClock_hz = 400000;
 // Servo horn degrees per gimbal degree (the linkage ratio), pulse width at centre and per horn
 // degree for a standard 1000-2000 us, 120-degree servo.
 constexpr float kLinkageRatio = 4.0f;
 constexpr float kServoCentre_us = 1500.0f;
 constexpr float kServoUsPerDeg = 500.0f / 60.0f;
+constexpr int kPwmBits = 15;
 constexpr float kRadToDeg = 57.2957795f;
-constexpr float kDegToRad = 0.0174532925f;
-constexpr float kSeaLevel_hpa = 1013.25f;  // pressure altitude, as the firmware expects
+constexpr float kSeaLevel_pa = 101325.0f;  // pressure altitude, as the firmware expects
 constexpr uint32_t kTick_us = 10000;       // 100 Hz
+// Continuity: the sense divider reads the pyro battery through an intact igniter (10-bit ADC).
+constexpr int kContinuityMinCounts = 200;
+// Log: a 64 kB ring (2.6 s of 250-byte rows at 100 Hz: a card stall that long is absorbed), a
+// file pre-allocated for 60 min, a sync at most 250 ms apart.
+constexpr size_t kRingBytes = 65536;
+constexpr uint64_t kPreallocateBytes = 90ull * 1024 * 1024;
+constexpr uint32_t kSyncInterval_us = 250000;
+constexpr uint32_t kEepromMagic = 0x54564331u;  // servo settings in EEPROM from address 0
 
-Adafruit_BNO055 bno(55, 0x28, &Wire);
-Adafruit_BMP3XX bmp;
-Servo servo_x, servo_y;
+DMAMEM char ring_buffer[kRingBytes];  // in RAM2 (OCRAM), out of the tightly coupled RAM
+tvc::fw::LogRing ring(ring_buffer, kRingBytes, kSyncInterval_us);
 SdFs sd;
 FsFile log_file;
+char log_name[16] = "";
+bool sd_ok = false, imu_ok = false, baro_ok = false;
+bmp3_dev bmp{};
+uint8_t bmp_address = kBmpAddress;
+bool bmp_converting = false;
+float servo_period_us = 10000.0f;
+tvc::fw::ServoSettings servo_settings;
 
-class SdLogSink final : public tvc::fw::LogSink {
+// The i.MX RT1062's SNVS general-purpose registers: kept across a reset while the SNVS domain
+// has power (VBAT or 3.3 V), cleared on a cold start.
+class SnvsStore final : public tvc::fw::FlightStore {
  public:
-  void Write(const char* data, size_t n) override {
-    if (log_file) log_file.write(data, n);
+  bool Load(uint32_t w[tvc::fw::kPersistWords]) override {
+    w[0] = SNVS_LPGPR0;
+    w[1] = SNVS_LPGPR1;
+    w[2] = SNVS_LPGPR2;
+    w[3] = SNVS_LPGPR3;
+    return true;  // UnpackFlight checks the magic and the check byte
   }
-  void Flush() override {
-    if (log_file) log_file.flush();
+  void Save(const uint32_t w[tvc::fw::kPersistWords]) override {
+    SNVS_LPGPR0 = w[0];
+    SNVS_LPGPR1 = w[1];
+    SNVS_LPGPR2 = w[2];
+    SNVS_LPGPR3 = w[3];
   }
+  void Clear() { SNVS_LPGPR0 = 0; }
 };
+SnvsStore snvs;
 
-SdLogSink sink;
-tvc::fw::FlightComputer* computer = nullptr;  // points at the static below, built in setup()
+class SdStorage final : public tvc::fw::LogStorage {
+ public:
+  bool Busy() override { return log_file.isBusy(); }
+  size_t Write(const char* data, size_t n) override { return log_file.write(data, n); }
+  bool Sync() override { return log_file.sync(); }
+};
+SdStorage sd_storage;
+
+tvc::fw::FlightComputer* computer = nullptr;  // the statics below, built in setup()
+tvc::fw::Console* console = nullptr;
 bool safe = false;
 
-void WriteServo(Servo& servo, float gimbal_rad) {
-  const float us = kServoCentre_us + gimbal_rad * kRadToDeg * kLinkageRatio * kServoUsPerDeg;
-  servo.writeMicroseconds(static_cast<int>(us + 0.5f));
+// I2C for the Bosch BMP3 API (bmp3.c, from the Adafruit library, used without its wrapper: its
+// performReading() starts a forced conversion and reads back the previous one, 20 ms old).
+BMP3_INTF_RET_TYPE BmpRead(uint8_t reg, uint8_t* data, uint32_t n, void* intf) {
+  const uint8_t address = *static_cast<uint8_t*>(intf);
+  Wire.beginTransmission(address);
+  Wire.write(reg);
+  if (Wire.endTransmission(false) != 0) return BMP3_E_COMM_FAIL;
+  if (Wire.requestFrom(address, static_cast<uint8_t>(n)) != n) return BMP3_E_COMM_FAIL;
+  for (uint32_t i = 0; i < n; ++i) data[i] = static_cast<uint8_t>(Wire.read());
+  return BMP3_INTF_RET_SUCCESS;
+}
+BMP3_INTF_RET_TYPE BmpWrite(uint8_t reg, const uint8_t* data, uint32_t n, void* intf) {
+  Wire.beginTransmission(*static_cast<uint8_t*>(intf));
+  Wire.write(reg);
+  Wire.write(data, n);
+  return Wire.endTransmission() == 0 ? BMP3_INTF_RET_SUCCESS : BMP3_E_COMM_FAIL;
+}
+void BmpDelay(uint32_t us, void*) { delayMicroseconds(us); }
+
+bool BmpBegin() {
+  bmp.intf = BMP3_I2C_INTF;
+  bmp.intf_ptr = &bmp_address;
+  bmp.read = BmpRead;
+  bmp.write = BmpWrite;
+  bmp.delay_us = BmpDelay;
+  if (bmp3_init(&bmp) != BMP3_OK) return false;
+  bmp.settings.press_en = BMP3_ENABLE;
+  bmp.settings.temp_en = BMP3_ENABLE;
+  bmp.settings.odr_filter.press_os = BMP3_OVERSAMPLING_2X;
+  bmp.settings.odr_filter.temp_os = BMP3_NO_OVERSAMPLING;
+  bmp.settings.odr_filter.iir_filter = BMP3_IIR_FILTER_DISABLE;
+  const uint32_t sel = BMP3_SEL_PRESS_EN | BMP3_SEL_TEMP_EN | BMP3_SEL_PRESS_OS |
+                       BMP3_SEL_TEMP_OS | BMP3_SEL_IIR_FILTER;
+  return bmp3_set_sensor_settings(sel, &bmp) == BMP3_OK;
 }
 
+// Starts a forced conversion (about 6.8 ms at 2x pressure, 1x temperature oversampling; the
+// chip is back asleep by the next tick, so no wait for it).
+bool BmpStart() {
+  bmp.settings.op_mode = BMP3_MODE_FORCED;
+  return bmp3_set_op_mode(&bmp) == BMP3_OK;
+}
+
+// The conversion started one tick (10 ms) ago: its pressure is about 6 ms old when the flight
+// computer gets it. False on a failed transfer.
+bool BmpRead(float* altitude_m) {
+  bmp3_data d{};
+  if (bmp3_get_sensor_data(BMP3_ALL, &d, &bmp) != BMP3_OK) return false;
+  const float pa = static_cast<float>(d.pressure);
+  if (!(pa > 1000.0f && pa < 120000.0f)) return false;
+  *altitude_m = 44330.0f * (1.0f - powf(pa / kSeaLevel_pa, 0.190295f));
+  return true;
+}
+
+// One burst of the BNO055's data registers; a failed transfer is an invalid sample.
 tvc::fw::ImuSample ReadImu() {
-  tvc::fw::ImuSample s{};
-  const imu::Vector<3> a = bno.getVector(Adafruit_BNO055::VECTOR_ACCELEROMETER);  // m/s^2
-  const imu::Vector<3> l = bno.getVector(Adafruit_BNO055::VECTOR_LINEARACCEL);    // m/s^2
-  const imu::Vector<3> g = bno.getVector(Adafruit_BNO055::VECTOR_GYROSCOPE);      // deg/s
-  const imu::Quaternion q = bno.getQuat();
-  for (int i = 0; i < 3; ++i) {
-    s.accel_mps2[i] = static_cast<float>(a[i]);
-    s.lin_accel_mps2[i] = static_cast<float>(l[i]);
-    s.gyro_radps[i] = static_cast<float>(g[i]) * kDegToRad;
+  uint8_t raw[tvc::fw::kBno055DataBytes] = {};
+  Wire.beginTransmission(kBnoAddress);
+  Wire.write(tvc::fw::kBno055DataStart);
+  bool ok = Wire.endTransmission(false) == 0;
+  size_t n = 0;
+  if (ok) {
+    n = Wire.requestFrom(kBnoAddress, static_cast<uint8_t>(sizeof(raw)));
+    for (size_t i = 0; i < n && i < sizeof(raw); ++i) raw[i] = static_cast<uint8_t>(Wire.read());
   }
-  s.quat_wxyz[0] = static_cast<float>(q.w());
-  s.quat_wxyz[1] = static_cast<float>(q.x());
-  s.quat_wxyz[2] = static_cast<float>(q.y());
-  s.quat_wxyz[3] = static_cast<float>(q.z());
-  s.valid = true;  // the firmware rejects non-finite or non-unit values itself
-  return s;
+  return tvc::fw::DecodeBno055(raw, n, ok);
+}
+
+void WriteBnoRegister(uint8_t reg, uint8_t value) {
+  Wire.beginTransmission(kBnoAddress);
+  Wire.write(reg);
+  Wire.write(value);
+  Wire.endTransmission();
+}
+
+uint8_t ReadBnoRegister(uint8_t reg) {
+  Wire.beginTransmission(kBnoAddress);
+  Wire.write(reg);
+  if (Wire.endTransmission(false) != 0 || Wire.requestFrom(kBnoAddress, uint8_t{1}) != 1) return 0;
+  return static_cast<uint8_t>(Wire.read());
+}
+
+// BNO055 to NDOF fusion with the external crystal. resumed: after a reset of the Teensy alone the
+// chip still fuses (its own state is kept): left as it is when it already is in NDOF.
+bool BnoBegin(bool resumed) {
+  if (ReadBnoRegister(0x00) != 0xA0) {  // CHIP_ID
+    delay(700);                         // power-on: the chip boots in 650 ms
+    if (ReadBnoRegister(0x00) != 0xA0) return false;
+  }
+  if (resumed && (ReadBnoRegister(0x3D) & 0x0F) == 0x0C) return true;  // OPR_MODE already NDOF
+  WriteBnoRegister(0x3D, 0x00);  // CONFIG mode
+  delay(25);
+  WriteBnoRegister(0x3F, 0x80);  // SYS_TRIGGER: external crystal
+  delay(10);
+  WriteBnoRegister(0x3D, 0x0C);  // NDOF
+  delay(20);
+  return true;
+}
+
+void ServoBegin(float update_hz) {
+  if (!(update_hz >= 40.0f && update_hz <= 400.0f)) update_hz = 50.0f;  // a bad header
+  servo_period_us = 1e6f / update_hz;
+  analogWriteResolution(kPwmBits);
+  analogWriteFrequency(kServoXPin, update_hz);  // pins 2 and 3 share FlexPWM4.2
+  analogWriteFrequency(kServoYPin, update_hz);
+}
+
+void WriteServo(int pin, float servo_rad) {
+  float us = kServoCentre_us + servo_rad * kRadToDeg * kLinkageRatio * kServoUsPerDeg;
+  if (us < 900.0f) us = 900.0f;
+  if (us > 2100.0f) us = 2100.0f;
+  const float duty = us / servo_period_us * static_cast<float>(1 << kPwmBits);
+  analogWrite(pin, static_cast<int>(duty + 0.5f));
+}
+
+void DriveGimbal(float x_rad, float y_rad) {
+  const float limit = computer->config().max_gimbal_rad;
+  WriteServo(kServoXPin, tvc::fw::ServoAngle(servo_settings, 0, x_rad, limit));
+  WriteServo(kServoYPin, tvc::fw::ServoAngle(servo_settings, 1, y_rad, limit));
+}
+
+void SerialPrint(const char* text) {
+  if (Serial) Serial.print(text);
+}
+
+class Hardware final : public tvc::fw::ConsoleHardware {
+ public:
+  void Print(const char* text) override { SerialPrint(text); }
+  void ReadSensors(tvc::fw::ImuSample* imu, tvc::fw::BaroSample* baro) override {
+    *imu = ReadImu();
+    baro->valid = BmpStart();
+    delay(10);
+    baro->valid = baro->valid && BmpRead(&baro->altitude_m);
+    baro->fresh = baro->valid;
+    bmp_converting = false;
+  }
+  bool PyroContinuity(int channel) override {
+    return analogRead(channel == 0 ? kSenseDroguePin : kSenseMainPin) >= kContinuityMinCounts;
+  }
+  void ListLogs() override {
+    if (!sd_ok) {
+      SerialPrint("no SD card\n");
+      return;
+    }
+    char name[16];
+    for (int i = 0; i < 1000; ++i) {
+      snprintf(name, sizeof(name), "FLIGHT%03d.CSV", i);
+      if (!sd.exists(name)) continue;
+      FsFile f = sd.open(name, O_RDONLY);
+      Serial.print(name);
+      Serial.print(' ');
+      Serial.println(static_cast<uint32_t>(f.fileSize()));
+      f.close();
+    }
+  }
+  bool DumpLog(uint32_t number) override {
+    char name[16];
+    snprintf(name, sizeof(name), "FLIGHT%03u.CSV", static_cast<unsigned>(number));
+    if (!sd_ok || !sd.exists(name)) return false;
+    if (strcmp(name, log_name) == 0) ring.DrainAll(sd_storage);  // this boot's log: all of it
+    FsFile f = sd.open(name, O_RDONLY);
+    char buf[512];
+    for (int n; (n = f.read(buf, sizeof(buf))) > 0;) Serial.write(buf, static_cast<size_t>(n));
+    f.close();
+    return true;
+  }
+  void SaveServoSettings(const tvc::fw::ServoSettings& s) override {
+    eeprom_write_dword(reinterpret_cast<uint32_t*>(0), kEepromMagic);
+    eeprom_write_block(&s, reinterpret_cast<void*>(4), sizeof(s));
+  }
+  void PrintHardwareStatus() override {
+    Serial.printf("IMU %s, barometer %s, SD %s, log %s; ring %u of %u B, %llu B dropped, "
+                  "%llu B synced, %lu write errors\n",
+                  imu_ok ? "up" : "DOWN", baro_ok ? "up" : "DOWN", sd_ok ? "up" : "DOWN",
+                  log_file ? log_name : "none", static_cast<unsigned>(ring.used()),
+                  static_cast<unsigned>(ring.capacity()),
+                  static_cast<unsigned long long>(ring.dropped_bytes()),
+                  static_cast<unsigned long long>(ring.synced_bytes()),
+                  static_cast<unsigned long>(ring.write_errors()));
+  }
+};
+Hardware hardware;
+
+void LoadServoSettings() {
+  if (eeprom_read_dword(reinterpret_cast<const uint32_t*>(0)) != kEepromMagic) return;
+  tvc::fw::ServoSettings s;
+  eeprom_read_block(&s, reinterpret_cast<const void*>(4), sizeof(s));
+  for (int i = 0; i < 2; ++i) {
+    if (!std::isfinite(s.trim_rad[i]) || std::fabs(s.trim_rad[i]) > 0.1f) return;
+  }
+  servo_settings = s;
+}
+
+void OpenLog() {
+  if (!sd_ok) return;
+  for (int i = 0; i < 1000; ++i) {  // the first free FLIGHTnnn.CSV
+    snprintf(log_name, sizeof(log_name), "FLIGHT%03d.CSV", i);
+    if (sd.exists(log_name)) continue;
+    log_file = sd.open(log_name, O_RDWR | O_CREAT | O_EXCL);
+    // Pre-allocated: a sector write never searches the FAT for a free cluster.
+    if (log_file && !log_file.preAllocate(kPreallocateBytes)) {
+      SerialPrint("log: pre-allocation failed, logging without it\n");
+    }
+    return;
+  }
+  log_name[0] = '\0';
 }
 
 void EnterSafeState() {
   digitalWrite(kPyroDroguePin, LOW);
   digitalWrite(kPyroMainPin, LOW);
-  WriteServo(servo_x, 0.0f);
-  WriteServo(servo_y, 0.0f);
+  DriveGimbal(0.0f, 0.0f);
   delay(200);  // let the servos reach centre, then stop driving them
-  servo_x.detach();
-  servo_y.detach();
-  if (log_file) log_file.close();
+  analogWrite(kServoXPin, 0);
+  analogWrite(kServoYPin, 0);
+  if (log_file) {
+    ring.DrainAll(sd_storage);
+    log_file.truncate();  // give back the pre-allocated rest
+    log_file.close();
+  }
+  snvs.Clear();  // the flight is over: the next boot starts on the pad
   safe = true;
 }
 
@@ -98,61 +330,65 @@ void setup() {
   digitalWrite(kPyroDroguePin, LOW);  // pyros off before anything else
   digitalWrite(kPyroMainPin, LOW);
   pinMode(kLedPin, OUTPUT);
-  servo_x.attach(kServoXPin);
-  servo_y.attach(kServoYPin);
-  WriteServo(servo_x, 0.0f);
-  WriteServo(servo_y, 0.0f);
+  LoadServoSettings();
 
-  Wire.begin();
-  Wire.setClock(400000);
-  const bool imu_ok = bno.begin(OPERATION_MODE_NDOF);
-  bno.setExtCrystalUse(true);
-  const bool baro_ok = bmp.begin_I2C(0x77, &Wire);
-  if (baro_ok) {  // about 6 ms per forced reading: fits every other 10 ms tick
-    bmp.setTemperatureOversampling(BMP3_NO_OVERSAMPLING);
-    bmp.setPressureOversampling(BMP3_OVERSAMPLING_2X);
-    bmp.setIIRFilterCoeff(BMP3_IIR_FILTER_DISABLE);
-  }
-  if (sd.begin(SdioConfig(FIFO_SDIO))) {
-    char name[16];
-    for (int i = 0; i < 1000; ++i) {  // the first free FLIGHTnnn.CSV
-      snprintf(name, sizeof(name), "FLIGHT%03d.CSV", i);
-      if (!sd.exists(name)) {
-        log_file = sd.open(name, O_WRONLY | O_CREAT | O_EXCL);
-        break;
-      }
-    }
-  }
-  static tvc::fw::FlightComputer fc(tvc::fw::DefaultConfig());
+  static tvc::fw::Config config = tvc::fw::DefaultConfig();
+  static tvc::fw::FlightComputer fc(config, &snvs);  // resumes a saved flight after a reset
   computer = &fc;
+  static tvc::fw::Console bench(hardware, fc, servo_settings);
+  console = &bench;
+  ServoBegin(config.servo_update_hz);
+  DriveGimbal(0.0f, 0.0f);
+
+  Serial.begin(115200);  // USB: the rate is ignored
+  Wire.begin();
+  // 400 kHz after every begin(): Wire.begin() sets 100 kHz (WireIMXRT.cpp).
+  Wire.setClock(kI2cClock_hz);
+  imu_ok = BnoBegin(fc.resumed());
+  baro_ok = BmpBegin();
+  Wire.setClock(kI2cClock_hz);
+  if (baro_ok) bmp_converting = BmpStart();
+
+  sd_ok = sd.begin(SdioConfig(FIFO_SDIO));
+  OpenLog();
   // LED on: IMU, barometer and log all up. Off: something is missing, do not fly.
   digitalWrite(kLedPin, imu_ok && baro_ok && log_file ? HIGH : LOW);
+  bench.PrintBanner();
 }
 
 void loop() {
   static uint32_t next_us = micros();
   static uint32_t tick = 0;
   if (safe) return;
+  // Between ticks: the console and the SD card (whole sectors, only while the card is free).
   while (static_cast<int32_t>(micros() - next_us) < 0) {
+    while (Serial.available() > 0) console->Feed(static_cast<char>(Serial.read()), micros());
+    if (log_file) ring.Drain(sd_storage, micros());
   }
   next_us += kTick_us;
 
   tvc::fw::Inputs in{};
   in.time_us = micros();
   in.imu = ReadImu();
-  in.baro.fresh = (tick++ % 2u) == 0u;  // 50 Hz
+  // The barometer on alternate ticks (50 Hz): read the conversion started last tick, start the
+  // next one the tick after.
+  const bool baro_tick = (tick++ % 2u) == 1u;
+  in.baro.fresh = false;
   in.baro.valid = false;
-  if (in.baro.fresh && bmp.performReading()) {
-    // Pressure altitude (ISA) from this reading; readAltitude() would take a second reading.
-    const float hpa = static_cast<float>(bmp.pressure) / 100.0f;
-    in.baro.altitude_m = 44330.0f * (1.0f - powf(hpa / kSeaLevel_hpa, 0.190295f));
-    in.baro.valid = true;
+  if (baro_ok && baro_tick && bmp_converting) {
+    in.baro.valid = BmpRead(&in.baro.altitude_m);
+    in.baro.fresh = true;
+    bmp_converting = false;
+  } else if (baro_ok && !baro_tick) {
+    bmp_converting = BmpStart();
   }
 
-  const tvc::fw::Outputs out = computer->Update(in, log_file ? &sink : nullptr);
-  WriteServo(servo_x, out.gimbal_x_rad);
-  WriteServo(servo_y, out.gimbal_y_rad);
-  digitalWrite(kPyroDroguePin, out.pyro_drogue ? HIGH : LOW);
-  digitalWrite(kPyroMainPin, out.pyro_main ? HIGH : LOW);
+  const tvc::fw::Outputs out = computer->Update(in, log_file ? &ring : nullptr);
+  float x = out.gimbal_x_rad, y = out.gimbal_y_rad;
+  console->BenchGimbal(in.time_us, &x, &y);  // on the pad, disarmed: the bench commands
+  DriveGimbal(x, y);
+  const bool armed = computer->armed();
+  digitalWrite(kPyroDroguePin, armed && out.pyro_drogue ? HIGH : LOW);
+  digitalWrite(kPyroMainPin, armed && out.pyro_main ? HIGH : LOW);
   if (out.state == tvc::fw::FlightState::kGround) EnterSafeState();
 }

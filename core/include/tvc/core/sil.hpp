@@ -91,6 +91,13 @@ struct SilOptions {
     double motor_time_s = 0.5;
   };
   std::optional<FreeStart> free_start;
+  // Test hook: reset the flight computer at this control tick (counted from its first tick on
+  // the pad; -1: never). It is down for reset_down_s (no Update: the servos hold their last
+  // command, the pyro gates are off), then built again from the same Config and resumes from
+  // the flight it saved (an in-memory FlightStore standing in for the Teensy's SNVS registers).
+  // The flight log goes on in the same text after a '#' line; the event list gets a "RESET".
+  long reset_at_tick = -1;
+  double reset_down_s = 0.4;
 };
 
 // What a flight did. Tilt figures are over the powered ascent: from rail exit to burnout.

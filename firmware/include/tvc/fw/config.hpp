@@ -15,6 +15,7 @@ namespace tvc::fw {
 // Capacity of the nominal thrust curve in the Config (the header carries at most this many).
 inline constexpr int kMaxThrustCurvePoints = 32;
 inline constexpr int kMaxDragCurvePoints = 16;
+inline constexpr int kProvenanceCapacity = 256;
 
 struct Config {
   // Loop.
@@ -29,6 +30,9 @@ struct Config {
   float cutoff_hz = 0.0f;  // Butterworth cutoff on the controller's inputs (rates, tilt error)
   float integral_limit_radps2 = 0.0f;  // the most angular acceleration the integral may ask for
   float max_gimbal_rad = 0.0f;         // per axis
+  // Servo PWM frame rate (the header's kServoUpdate_hz, from the airframe's gimbal.update_hz):
+  // the Teensy glue drives the servo pins at it; the simulator's gimbal latches at it.
+  float servo_update_hz = 0.0f;
   float thrust_floor_n = 0.0f;         // K = I'/(T l) uses max(T, this): bounded as T falls
   float moment_arm_floor_m = 0.0f;     // and max(l, this)
 
@@ -102,7 +106,15 @@ struct Config {
   float still_altitude_m = 0.0f;   // altitude within this band,
   float still_hold_s = 0.0f;       // for this long
   float pyro_on_s = 0.0f;          // each pyro channel fires once, for this long
+
+  // Which gains these are: "tool=...; revision=...; airframe=<hash>; scenario=<hash>;
+  // objective=..." from the header's provenance strings (NUL-terminated, cut to fit). Printed at
+  // boot and written at the top of each flight log.
+  char provenance[kProvenanceCapacity] = {};
 };
+
+// Copies text into config.provenance, cut to its capacity.
+void SetProvenance(Config& config, const char* text);
 
 // The defaults: tuned values and vehicle figures from tvc_gains.h, thresholds as documented in
 // firmware/README.md.

@@ -24,17 +24,28 @@
 #include "tvc/fw/hal.hpp"
 #include "tvc/fw/log_format.hpp"
 #include "tvc/fw/math.hpp"
+#include "tvc/fw/persist.hpp"
 #include "tvc/fw/state_machine.hpp"
 
 namespace tvc::fw {
 
 class FlightComputer {
  public:
-  explicit FlightComputer(const Config& config);
+  // store (may be null): where the flight is saved every tick and, at construction, resumed
+  // from after a reset (persist.hpp). It must outlive the FlightComputer.
+  explicit FlightComputer(const Config& config, FlightStore* store = nullptr);
 
-  // log may be null: then no formatting work is done. The header lines go out on the first call
-  // with a sink; the sink is flushed on every state change.
+  // log may be null: then no formatting work is done. The header lines (version, columns, the
+  // gains' provenance as a '#' line, and after a reset a '#' line saying what was resumed) go
+  // out on the first call with a sink; the sink is flushed on every state change.
   Outputs Update(const Inputs& in, LogSink* log);
+
+  // Arming: the glue drives the pyro gates only while armed (the SIL flies armed); saved with
+  // the flight, so a reset keeps it.
+  void SetArmed(bool armed) { armed_ = armed; }
+  bool armed() const { return armed_; }
+  // This flight was resumed after a reset in flight (the gimbal then stays centred).
+  bool resumed() const { return resumed_; }
 
   FlightState state() const { return state_machine_.state(); }
   const Config& config() const { return config_; }
@@ -55,7 +66,16 @@ class FlightComputer {
   void ProcessBaro(const BaroSample& baro, uint32_t now_us);
   void WriteLog(const Inputs& in, const Outputs& out, LogSink* log);
 
+  void SaveFlight(uint32_t now_us);
+
   Config config_;
+  FlightStore* store_;
+  bool resume_pending_ = false;
+  PersistedFlight resume_;
+  bool resumed_ = false;
+  bool resume_logged_ = false;
+  bool attitude_seeded_ = false;
+  bool armed_ = false;
   StateMachine state_machine_;
   Estimator estimator_;
   AttitudeController controller_;

@@ -28,6 +28,7 @@
 
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/hal.hpp"
+#include "tvc/fw/persist.hpp"
 
 namespace tvc::fw {
 
@@ -47,6 +48,14 @@ class StateMachine {
   explicit StateMachine(const Config& config);
 
   FlightState Update(const StateMachineInputs& in);
+
+  // The flight in its saved form at now_us (persist.hpp; the pad altitude and arming are the
+  // FlightComputer's), and the resumption of a saved flight after a reset, at now_us: the state,
+  // the fired channels (a channel fired before the reset never fires again; a drogue pulse cut
+  // by the reset runs to its end), launch, burnout and drogue times from the saved offsets. The
+  // apogee detector starts again from the next altitude readings.
+  void Save(PersistedFlight* p, uint32_t now_us) const;
+  void Resume(const PersistedFlight& p, uint32_t now_us);
 
   FlightState state() const { return state_; }
   // INITIAL and the launch condition is holding (the run-up the estimator should integrate).
@@ -82,6 +91,9 @@ class StateMachine {
   float last_sample_m_ = 0.0f;
   uint32_t next_sample_us_ = 0;
   uint32_t decreasing_ = 0;
+  // After a resume: no decision until the altitude is known again (or a second has passed).
+  bool resume_hold_ = false;
+  uint32_t resumed_us_ = 0;
 };
 
 }  // namespace tvc::fw

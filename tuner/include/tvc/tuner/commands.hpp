@@ -33,7 +33,13 @@ struct SimArgs {
   std::string out_dir = "out/sim";
   std::optional<std::string> report;  // default: <out>/report.json
   bool quiet = false;
+  // > 0: instead of one flight, this many flights of the scenario (flight indices 0..N-1), each
+  // with a reset of the flight computer at a random tick, counted by outcome.
+  int reset_trials = 0;
 };
+
+// tvc-tune sim --reset-trials N (cmd_reset_trials.cpp).
+int RunResetTrials(const SimArgs& args);
 
 struct EvaluateArgs {
   WorldArgs world;
