@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libfmt-dev libcli11-dev libtomlplusplus-dev
   nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   python3 python3-matplotlib
   libopenmpi-dev openmpi-bin
 )

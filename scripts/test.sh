@@ -13,4 +13,5 @@ run_job build scripts/build.sh
 run_job ctest bash -c 'cd build && ctest --output-on-failure -j "$(nproc)"'
 run_job cross-build scripts/cross_build.sh
 run_job teensy-build scripts/teensy_build.sh
+run_job pil scripts/ci_pil.sh
 jobs_summary

@@ -178,7 +178,8 @@ struct FlightLoop {
     in.time_us = static_cast<uint32_t>(std::llround(t_read * 1e6));
     in.imu = ToFirmware(imu_r);
     in.baro = {static_cast<float>(baro_r.altitude_m), baro_r.fresh, baro_r.valid};
-    held = fc.Update(in, opt.record_log ? &sink : nullptr);
+    held = opt.flight_software ? opt.flight_software(in)
+                               : fc.Update(in, opt.record_log ? &sink : nullptr);
     return held;
   }
 

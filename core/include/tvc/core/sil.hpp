@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -27,6 +28,7 @@
 #include "tvc/core/params.hpp"
 #include "tvc/core/rocket_sim.hpp"
 #include "tvc/fw/config.hpp"
+#include "tvc/fw/hal.hpp"
 
 namespace tvc {
 
@@ -98,6 +100,10 @@ struct SilOptions {
   // The flight log goes on in the same text after a '#' line; the event list gets a "RESET".
   long reset_at_tick = -1;
   double reset_down_s = 0.4;
+  // Processor in the loop: when set, each control tick's inputs go to this flight software (the
+  // cross-built image on an emulated core, tuner/src/pil.cpp) instead of the built-in
+  // FlightComputer, and its outputs drive the gimbal and the pyros.
+  std::function<fw::Outputs(const fw::Inputs&)> flight_software;
 };
 
 // What a flight did. Tilt figures are over the powered ascent: from rail exit to burnout.

@@ -36,7 +36,12 @@ struct SimArgs {
   // > 0: instead of one flight, this many flights of the scenario (flight indices 0..N-1), each
   // with a reset of the flight computer at a random tick, counted by outcome.
   int reset_trials = 0;
+  // An image: fly the flight also on QEMU's Cortex-M7 (processor in the loop) and compare.
+  std::optional<std::string> pil;
 };
+
+// tvc-tune sim --pil IMAGE (cmd_pil.cpp).
+int RunSimPil(const SimArgs& args);
 
 // tvc-tune sim --reset-trials N (cmd_reset_trials.cpp).
 int RunResetTrials(const SimArgs& args);
