@@ -183,7 +183,7 @@ std::vector<long> TickOffsetsMs(const std::string& log) {
     const size_t end = log.find('\n', pos);
     const std::string row = log.substr(pos, end - pos);
     pos = end == std::string::npos ? log.size() : end + 1;
-    if (++line <= 2) continue;  // version line, column names
+    if (++line <= 2 || row.empty() || row[0] == '#') continue;  // version, columns, comments
     const double t_s = std::stod(row.substr(0, row.find(',')));
     out.push_back(std::lround(t_s * 1000.0) - 10 * k++);
   }
