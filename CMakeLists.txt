@@ -27,6 +27,11 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(pugixml REQUIRED)  # RockSim .rse motors and OpenRocket .ork designs (XML)
+# OpenRocket .ork designs (zip). Through pkg-config: Debian's libzip CMake package also wants the
+# zipcmp/zipmerge tools, which libzip-dev does not install.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 # Warnings for everything we compile; -Werror is left to CI's choice of flags.
 add_library(tvc_warnings INTERFACE)

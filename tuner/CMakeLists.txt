@@ -8,6 +8,7 @@ target_compile_definitions(tvc_tuner PUBLIC TVC_VERSION="${PROJECT_VERSION}"
 target_link_libraries(tvc_tuner PUBLIC tvc_core Ceres::ceres NLopt::nlopt OpenMP::OpenMP_CXX
                                        fmt::fmt tomlplusplus::tomlplusplus CLI11::CLI11
                                        nlohmann_json::nlohmann_json
+                                       pugixml::pugixml PkgConfig::LIBZIP
                                 PRIVATE tvc_warnings)
 
 # MPI (optional): flights split over processes under mpirun/srun (distributed.hpp). On by default

@@ -46,13 +46,29 @@ double ParseNumber(std::string_view field, std::string_view what, std::string_vi
 
 }  // namespace
 
-MotorData ParseRasp(std::string_view text, std::string_view source) {
+std::vector<MotorData> ParseRaspAll(std::string_view text, std::string_view source) {
+  std::vector<MotorData> motors;
   MotorData motor;
-  motor.source = std::string(source);
   bool have_header = false;
   int line_no = 0;
   int last_line = 0;
   int rows = 0;
+  // Closes the motor being read: checks its curve and appends it.
+  const auto finish = [&]() {
+    if (!have_header) return;
+    if (rows < 2) {
+      Fail(source, last_line,
+           motor.designation + ": the thrust curve needs at least 2 points, found " +
+               std::to_string(rows));
+    }
+    double peak = 0.0;
+    for (const double f : motor.thrust_n) peak = f > peak ? f : peak;
+    if (!(peak > 0.0)) Fail(source, last_line, "the thrust curve never rises above zero");
+    motors.push_back(std::move(motor));
+    motor = MotorData{};
+    have_header = false;
+    rows = 0;
+  };
   size_t pos = 0;
   while (pos <= text.size()) {
     size_t end = text.find('\n', pos);
@@ -64,10 +80,14 @@ MotorData ParseRasp(std::string_view text, std::string_view source) {
     const auto fields = SplitFields(line);
     if (fields.empty()) continue;
     if (fields[0].front() == ';') {
-      // A bare ';' after the data ends the curve (some files carry several motors).
-      if (have_header && !motor.time_s.empty()) break;
+      // A ';' line after a curve ends that motor (files may carry several).
+      if (have_header && rows > 0) finish();
       continue;
     }
+    // A line whose first field is not a number starts the next motor.
+    const char c0 = fields[0].front();
+    const bool numeric = (c0 >= '0' && c0 <= '9') || c0 == '.' || c0 == '+' || c0 == '-';
+    if (have_header && rows > 0 && (!numeric || fields.size() >= 7)) finish();
     last_line = line_no;
     if (!have_header) {
       if (fields.size() < 7) {
@@ -76,6 +96,7 @@ MotorData ParseRasp(std::string_view text, std::string_view source) {
              "loaded_kg maker), found " +
                  std::to_string(fields.size()));
       }
+      motor.source = std::string(source);
       motor.designation = std::string(fields[0]);
       motor.diameter_m = ParseNumber(fields[1], "diameter", source, line_no) * 1e-3;
       motor.length_m = ParseNumber(fields[2], "length", source, line_no) * 1e-3;
@@ -112,12 +133,13 @@ MotorData ParseRasp(std::string_view text, std::string_view source) {
     motor.thrust_n.push_back(f);
     ++rows;
   }
-  if (!have_header) Fail(source, line_no, "no header line (the file is empty or all comments)");
-  if (rows < 2) Fail(source, last_line, "the thrust curve needs at least 2 points");
-  double peak = 0.0;
-  for (const double f : motor.thrust_n) peak = f > peak ? f : peak;
-  if (!(peak > 0.0)) Fail(source, last_line, "the thrust curve never rises above zero");
-  return motor;
+  finish();
+  if (motors.empty()) Fail(source, line_no, "no header line (the file is empty or all comments)");
+  return motors;
+}
+
+MotorData ParseRasp(std::string_view text, std::string_view source) {
+  return ParseRaspAll(text, source).front();
 }
 
 }  // namespace tvc

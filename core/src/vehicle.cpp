@@ -97,7 +97,7 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
       a.aero.reference_area_m2.value_or(0.25 * kPi * a.body.diameter_m * a.body.diameter_m);
   v.cd = a.aero.cd * var.cd_scale;
   v.drag_curve = DragCurve(a.aero.cd_mach);
-  const BarrowmanResult b = Barrowman(a.body, a.nose, a.fins);
+  const BarrowmanResult b = Barrowman(a);
   if (a.aero.cn_alpha_per_rad || a.aero.cp_m) {
     // Given figures replace the estimate; damping then treats them as one lifting component.
     v.cn_alpha = a.aero.cn_alpha_per_rad.value_or(b.cn_alpha);
@@ -108,7 +108,7 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
   } else {
     v.cn_alpha = b.cn_alpha;
     v.cp_m = b.cp_m;
-    for (const AeroComponent& c : {b.nose, b.fins}) {
+    for (const AeroComponent& c : b.components) {
       v.damping_s0 += c.cn_alpha;
       v.damping_s1 += c.cn_alpha * c.cp_m;
       v.damping_s2 += c.cn_alpha * c.cp_m * c.cp_m;

@@ -19,7 +19,11 @@
 // 2 % bar is well clear of both.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/barrowman.hpp"
+#include "tvc/core/math.hpp"
 
 namespace tvc {
 namespace {
@@ -118,6 +122,130 @@ TEST(Barrowman, RejectsTwoFins) {
   FinParams two;
   two.count = 2;
   EXPECT_THROW(Barrowman(BodyParams{}, NoseParams{}, two), std::runtime_error);
+}
+
+// Components beyond the classical configuration, each against Barrowman's closed form as
+// published (TIR-33 eqs. for the conical transition; the fin equation with the planform figures of
+// the shape) or an exact slender-body result. OpenRocket's own CPs for its example designs are
+// matched in tests/tuner/test_ork_import.cpp.
+
+TEST(Barrowman, BoatTailMatchesBarrowmansTransitionEquation) {
+  // d = 0.1 nose base, transition at X_p = 1.0 of length L_T = 0.1 to d_R = 0.08:
+  //   (C_N)_T = 2 ((d_R/d)^2 - (d_F/d)^2) = 2 (0.64 - 1) = -0.72
+  //   X_T = X_p + L_T/3 (1 + (1 - d_F/d_R) / (1 - (d_F/d_R)^2))
+  //       = 1.0 + 0.1/3 (1 + (-0.25) / (-0.5625)) = 1.048148
+  BodyParams body{0.1, 1.1};
+  const std::vector<TransitionParams> tail = {{1.0, 0.1, 0.08}};
+  FinParams none;
+  none.count = 0;
+  const BarrowmanResult r = Barrowman(body, NoseParams{NoseShape::kConical, 0.3}, tail, {none});
+  ASSERT_EQ(r.components.size(), 2u);
+  EXPECT_NEAR(r.components[1].cn_alpha, -0.72, 1e-12);
+  EXPECT_NEAR(r.components[1].cp_m, 1.048148148, 1e-9);
+  // Total: nose 2 at 0.2, tail -0.72 at 1.048: the boat tail moves the CP forward.
+  EXPECT_NEAR(r.cn_alpha, 1.28, 1e-12);
+  EXPECT_NEAR(r.cp_m, (2.0 * 0.2 - 0.72 * 1.048148148) / 1.28, 1e-9);
+}
+
+TEST(Barrowman, NarrowingBodyAndItsFinsUseTheLocalRadius) {
+  // A team rocket that narrows from 203 to 155 mm: the transition's lift is negative, and the
+  // fins on the narrow section see the body-fin interference of its 77.5 mm radius.
+  BodyParams body{0.203, 3.0};
+  const std::vector<TransitionParams> step = {{1.2, 0.3, 0.155}};
+  FinParams fins;
+  fins.count = 4;
+  fins.root_chord_m = 0.3;
+  fins.tip_chord_m = 0.1;
+  fins.span_m = 0.15;
+  fins.sweep_m = 0.2;
+  fins.position_m = 2.7;
+  const BarrowmanResult r = Barrowman(body, NoseParams{NoseShape::kOgive, 0.8}, step, {fins});
+  const double ratio = 0.155 / 0.203;
+  EXPECT_NEAR(r.components[1].cn_alpha, 2.0 * (ratio * ratio - 1.0), 1e-12);
+  const double d = 0.203, s = 0.15, R = 0.0775;
+  const double lm = std::hypot(s, 0.2 + 0.05 - 0.15);
+  const double expected = (1.0 + R / (s + R)) * 16.0 * (s / d) * (s / d) /
+                          (1.0 + std::sqrt(1.0 + std::pow(2.0 * lm / 0.4, 2)));
+  EXPECT_NEAR(r.fins.cn_alpha, expected, 1e-9 * expected);
+}
+
+TEST(Barrowman, SeveralFinSetsAddUp) {
+  // Canards and main fins: each set is Barrowman's one-set result, the total their sum.
+  FinParams canard;
+  canard.count = 4;
+  canard.root_chord_m = 0.05;
+  canard.tip_chord_m = 0.03;
+  canard.span_m = 0.03;
+  canard.sweep_m = 0.02;
+  canard.position_m = 0.4;
+  const FinParams main;  // the default set
+  const BarrowmanResult one = Barrowman(BodyParams{}, NoseParams{}, main);
+  const BarrowmanResult can = Barrowman(BodyParams{}, NoseParams{}, canard);
+  const BarrowmanResult both = Barrowman(BodyParams{}, NoseParams{}, {}, {canard, main});
+  EXPECT_NEAR(both.cn_alpha, one.cn_alpha + can.fins.cn_alpha, 1e-12);
+  EXPECT_NEAR(both.fins.cn_alpha * both.fins.cp_m,
+              one.fins.cn_alpha * one.fins.cp_m + can.fins.cn_alpha * can.fins.cp_m, 1e-12);
+  EXPECT_LT(both.cp_m, one.cp_m);  // canards move the CP forward
+}
+
+TEST(Barrowman, SixFinsCarryOpenRocketsInterferenceFactor) {
+  FinParams four, six;
+  six.count = 6;
+  const double f4 = Barrowman(BodyParams{}, NoseParams{}, four).fins.cn_alpha;
+  const double f6 = Barrowman(BodyParams{}, NoseParams{}, six).fins.cn_alpha;
+  EXPECT_NEAR(f6 / f4, 1.5 * 0.913, 1e-12);
+}
+
+TEST(Barrowman, FreeformOutlineOfATrapezoidEqualsTheTrapezoid) {
+  // The default trapezoid as a freeform polygon: strips (200) against the closed form.
+  FinParams trap;
+  FinParams poly = trap;
+  poly.shape = FinShape::kFreeform;
+  poly.points = {{0, 0}, {0.09, 0.06}, {0.15, 0.06}, {0.15, 0}};
+  const FinPlanform a = Planform(trap), b = Planform(poly);
+  EXPECT_NEAR(b.area_m2, a.area_m2, 1e-3 * a.area_m2);
+  EXPECT_NEAR(b.mac_m, a.mac_m, 2e-3 * a.mac_m);
+  EXPECT_NEAR(b.mac_le_m, a.mac_le_m, 2e-3 * a.mac_m);
+  EXPECT_NEAR(b.cos_mid_sweep, a.cos_mid_sweep, 1e-3);
+  const double ca = Barrowman(BodyParams{}, NoseParams{}, trap).fins.cn_alpha;
+  const double cb = Barrowman(BodyParams{}, NoseParams{}, poly).fins.cn_alpha;
+  EXPECT_NEAR(cb, ca, 2e-3 * ca);
+}
+
+TEST(Barrowman, EllipticalFinsFollowTheirClosedForm) {
+  // Half-ellipse of root a and span s: S = pi a s / 4, MAC = 8 a / (3 pi), mid-chord unswept,
+  // CP = root LE + a/2 - MAC/2 + MAC/4.
+  FinParams e;
+  e.shape = FinShape::kElliptical;
+  e.root_chord_m = 0.12;
+  e.span_m = 0.07;
+  e.position_m = 1.3;
+  const double s = 0.07, area = kPi * 0.12 * 0.07 / 4.0, mac = 8.0 * 0.12 / (3.0 * kPi);
+  const double d = 0.0762, R = 0.0381, a_ref = kPi * R * R;
+  const double k = s * s / area;
+  const double cna =
+      2.0 * 2.0 * kPi * s * s / (a_ref * (1.0 + std::sqrt(1.0 + k * k))) * (1.0 + R / (s + R));
+  const BarrowmanResult r = Barrowman(BodyParams{d, 1.45}, NoseParams{}, e);
+  EXPECT_NEAR(r.fins.cn_alpha, cna, 1e-9 * cna);
+  EXPECT_NEAR(r.fins.cp_m, 1.3 + 0.06 - mac / 4.0, 1e-12);
+}
+
+TEST(Barrowman, NoseCpFromItsVolumeForEachShape) {
+  // CP = L - V / A_base: 1/2 L for the paraboloid and von Karman (V = A L / 2), 1/3 L for the
+  // ellipsoid (V = 2/3 A L), L (1 - 1/(2n + 1)) for the power series r ~ t^n.
+  FinParams none;
+  none.count = 0;
+  const double L = 0.4;
+  auto cp = [&](NoseShape shape, double p) {
+    NoseParams n{shape, L, p};
+    return Barrowman(BodyParams{}, n, none).cp_m;
+  };
+  EXPECT_NEAR(cp(NoseShape::kParabolic, 0.0), 0.5 * L, 1e-4 * L);
+  EXPECT_NEAR(cp(NoseShape::kVonKarman, 0.0), 0.5 * L, 1e-4 * L);
+  EXPECT_NEAR(cp(NoseShape::kEllipsoid, 0.0), L / 3.0, 1e-4 * L);
+  EXPECT_NEAR(cp(NoseShape::kPower, 0.75), L * (1.0 - 1.0 / 2.5), 1e-4 * L);
+  // Tangent ogive: Barrowman's 0.466 L is its slender limit; at fineness 5 within 1 %.
+  EXPECT_NEAR(cp(NoseShape::kOgive, 0.0), 0.466 * L, 0.01 * L);
 }
 
 }  // namespace

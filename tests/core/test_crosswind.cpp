@@ -46,8 +46,8 @@ struct Terms {
 class PerSurfaceFlight {
  public:
   PerSurfaceFlight(const Airframe& a, const Vehicle& v, Terms terms)
-      : v_(v), terms_(terms), b_(Barrowman(a.body, a.nose, a.fins)) {
-    const FinParams& f = a.fins;
+      : v_(v), terms_(terms), b_(Barrowman(a.body, a.nose, a.fin_sets.front())) {
+    const FinParams& f = a.fin_sets.front();
     const double area_fin = 0.5 * (f.root_chord_m + f.tip_chord_m) * f.span_m;
     aspect_ = 2.0 * f.span_m * f.span_m / area_fin;
     cos_mid_sweep_ =

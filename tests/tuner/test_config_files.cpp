@@ -52,12 +52,12 @@ TEST(AirframeFile, DefaultFileEqualsStructDefaults) {
   EXPECT_EQ(a.mass.inertia_axial_kgm2, d.mass.inertia_axial_kgm2);
   EXPECT_EQ(a.nose.shape, d.nose.shape);
   EXPECT_EQ(a.nose.length_m, d.nose.length_m);
-  EXPECT_EQ(a.fins.count, d.fins.count);
-  EXPECT_EQ(a.fins.root_chord_m, d.fins.root_chord_m);
-  EXPECT_EQ(a.fins.tip_chord_m, d.fins.tip_chord_m);
-  EXPECT_EQ(a.fins.span_m, d.fins.span_m);
-  EXPECT_EQ(a.fins.sweep_m, d.fins.sweep_m);
-  EXPECT_EQ(a.fins.position_m, d.fins.position_m);
+  EXPECT_EQ(a.fin_sets[0].count, d.fin_sets[0].count);
+  EXPECT_EQ(a.fin_sets[0].root_chord_m, d.fin_sets[0].root_chord_m);
+  EXPECT_EQ(a.fin_sets[0].tip_chord_m, d.fin_sets[0].tip_chord_m);
+  EXPECT_EQ(a.fin_sets[0].span_m, d.fin_sets[0].span_m);
+  EXPECT_EQ(a.fin_sets[0].sweep_m, d.fin_sets[0].sweep_m);
+  EXPECT_EQ(a.fin_sets[0].position_m, d.fin_sets[0].position_m);
   EXPECT_EQ(a.aero.cd, d.aero.cd);
   EXPECT_FALSE(a.aero.reference_area_m2);
   EXPECT_FALSE(a.aero.cn_alpha_per_rad);
@@ -92,7 +92,7 @@ TEST(AirframeFile, DefaultFileEqualsStructDefaults) {
 
 TEST(AirframeFile, FinlessVariantLoads) {
   const Airframe a = LoadAirframe(kData / "airframes" / "finless.toml");
-  EXPECT_EQ(a.fins.count, 0);
+  EXPECT_EQ(a.fin_sets[0].count, 0);
   EXPECT_EQ(a.body.length_m, 1.45);
 }
 
@@ -108,7 +108,7 @@ TEST(AirframeFile, SetOverridesAnyKindOfValue) {
   EXPECT_EQ(a.tuning.kp[1], 50.0);
   ASSERT_TRUE(a.aero.cp_m);
   EXPECT_EQ(*a.aero.cp_m, 1.0);
-  EXPECT_EQ(a.fins.count, 3);
+  EXPECT_EQ(a.fin_sets[0].count, 3);
   EXPECT_EQ(*a.motor.exhaust_velocity_mps, 1700.0);
   // An unquoted name that TOML reads as a number is still the name's text.
   EXPECT_EQ(LoadAirframe(kDefaultAirframe, {"name=42"}).name, "42");
@@ -233,7 +233,7 @@ TEST(AirframeFile, DragCurveScaledByCd) {
 }
 
 TEST(AirframeFile, TipChordLongerThanRootIsFine) {
-  EXPECT_EQ(LoadAirframe(kDefaultAirframe, {"fins.tip_chord_m=0.2"}).fins.tip_chord_m, 0.2);
+  EXPECT_EQ(LoadAirframe(kDefaultAirframe, {"fins.tip_chord_m=0.2"}).fin_sets[0].tip_chord_m, 0.2);
 }
 
 TEST(AirframeFile, BadSetOptionsAreNamed) {
@@ -259,10 +259,6 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
   p = dir.Write("table.toml", base + "\n[extras]\nx = 1\n");
   e = ErrorOf([&] { LoadAirframe(p); });
   EXPECT_TRUE(Contains(e, "unknown table [extras]")) << e;
-
-  p = dir.Write("missing.toml", Replace(base, "cd = 0.45", ""));
-  e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ": aero.cd: missing required key")) << e;
 
   p = dir.Write("type.toml", Replace(base, "mass_kg = 1.9", "mass_kg = \"1.9\""));
   e = ErrorOf([&] { LoadAirframe(p); });

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tvc/core/airframe_geometry.hpp"
+#include "tvc/core/drag_estimate.hpp"
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/vehicle_variation.hpp"
 #include "tvc/fw/config.hpp"
@@ -34,14 +36,37 @@ const std::vector<std::string> kAirframeKeys = {
     "mass.inertia_axial_kgm2",
     "nose.shape",
     "nose.length_m",
+    "nose.shape_parameter",
+    "transitions.position_m",
+    "transitions.length_m",
+    "transitions.aft_diameter_m",
     "fins.count",
+    "fins.shape",
     "fins.root_chord_m",
     "fins.tip_chord_m",
     "fins.span_m",
     "fins.sweep_m",
     "fins.position_m",
+    "fins.thickness_m",
+    "fins.cross_section",
+    "fins.points",
+    "rail_buttons.count",
+    "rail_buttons.position_m",
+    "rail_buttons.separation_m",
+    "rail_buttons.outer_diameter_m",
+    "rail_buttons.inner_diameter_m",
+    "rail_buttons.height_m",
+    "rail_buttons.inner_height_m",
+    "launch_lugs.count",
+    "launch_lugs.position_m",
+    "launch_lugs.length_m",
+    "launch_lugs.outer_diameter_m",
+    "launch_lugs.inner_diameter_m",
     "aero.cd",
     "aero.cd_mach",
+    "aero.cd_mach_file",
+    "aero.cd_scale",
+    "aero.surface_roughness_m",
     "aero.reference_area_m2",
     "aero.cn_alpha_per_rad",
     "aero.cp_m",
@@ -142,7 +167,12 @@ std::vector<std::string> MakeScenarioKeys() {
 const std::vector<std::string> kScenarioKeys = MakeScenarioKeys();
 
 // Keys whose value is text: a --set value that is not a TOML string is taken verbatim.
-const std::set<std::string> kStringKeys = {"name", "nose.shape", "motor.file"};
+const std::set<std::string> kStringKeys = {"name",       "nose.shape",         "motor.file",
+                                           "fins.shape", "fins.cross_section", "aero.cd_mach_file"};
+
+// Sections that may also be arrays of tables ([[fins]] for several fin sets); their entries are
+// named "fins[1]", "fins[2]", ... in messages.
+const std::set<std::string> kArraySections = {"fins", "transitions", "rail_buttons", "launch_lugs"};
 
 bool Contains(const std::vector<std::string>& v, std::string_view k) {
   return std::find(v.begin(), v.end(), k) != v.end();
@@ -219,13 +249,43 @@ class Reader {
     throw std::runtime_error(where + key + ": " + what);
   }
 
+  // "section.key", or "section[i].key" for the i-th (from 1) table of an array of tables.
   const toml::node* Find(const std::string& key) const {
     const auto dot = key.rfind('.');
     if (dot == std::string::npos) return root_.get(key);
-    const toml::node* section = root_.get(key.substr(0, dot));
-    if (section == nullptr || !section->is_table()) return nullptr;
+    std::string name = key.substr(0, dot);
+    std::size_t index = 0;
+    if (const auto br = name.find('['); br != std::string::npos && name.back() == ']') {
+      index = std::stoul(name.substr(br + 1, name.size() - br - 2));
+      name = name.substr(0, br);
+    }
+    const toml::node* section = root_.get(name);
+    if (section == nullptr) return nullptr;
+    if (index > 0) {
+      const auto* arr = section->as_array();
+      if (arr == nullptr || index > arr->size()) return nullptr;
+      section = arr->get(index - 1);
+    }
+    if (!section->is_table()) return nullptr;
     return section->as_table()->get(key.substr(dot + 1));
   }
+
+  // The key prefixes of a section that may repeat: {} when absent, {"fins"} for a table,
+  // {"fins[1]", "fins[2]", ...} for an array of tables.
+  std::vector<std::string> Entries(const std::string& section) const {
+    const toml::node* n = root_.get(section);
+    if (n == nullptr) return {};
+    if (n->is_table()) return {section};
+    std::vector<std::string> out;
+    if (const auto* arr = n->as_array()) {
+      for (std::size_t i = 1; i <= arr->size(); ++i) {
+        out.push_back(section + "[" + std::to_string(i) + "]");
+      }
+    }
+    return out;
+  }
+
+  const std::string& file() const { return file_; }
 
   bool Has(const std::string& key) const { return Find(key) != nullptr; }
 
@@ -276,6 +336,22 @@ class Reader {
         for (const auto& [k2, node2] : *node.as_table()) {
           const std::string dotted = key + "." + std::string(k2.str());
           if (!Contains(known_, dotted)) Fail(dotted, "unknown key " + dotted);
+        }
+      } else if (node.is_array() && kArraySections.count(key) && sections.count(key)) {
+        const auto& arr = *node.as_array();
+        for (std::size_t i = 0; i < arr.size(); ++i) {
+          const std::string entry = key + "[" + std::to_string(i + 1) + "]";
+          const auto* t = arr.get(i)->as_table();
+          if (t == nullptr) {
+            throw std::runtime_error(file_ + ": " + entry + ": expected a table ([[" + key +
+                                     "]]), got " + TypeName(*arr.get(i)));
+          }
+          for (const auto& [k2, node2] : *t) {
+            const std::string dotted = key + "." + std::string(k2.str());
+            if (!Contains(known_, dotted)) {
+              Fail(entry + "." + std::string(k2.str()), "unknown key " + dotted);
+            }
+          }
         }
       } else if (sections.count(key)) {
         Fail(key, "expected a table [" + key + "], got " + TypeName(node));
@@ -491,7 +567,60 @@ NoseShape ParseNoseShape(const Reader& r, const std::string& text) {
   if (text == "conical") return NoseShape::kConical;
   if (text == "parabolic") return NoseShape::kParabolic;
   if (text == "von_karman") return NoseShape::kVonKarman;
-  r.Fail("nose.shape", "unknown shape \"" + text + "\" (ogive, conical, parabolic, von_karman)");
+  if (text == "ellipsoid") return NoseShape::kEllipsoid;
+  if (text == "power") return NoseShape::kPower;
+  if (text == "parabolic_series") return NoseShape::kParabolicSeries;
+  if (text == "haack") return NoseShape::kHaack;
+  r.Fail("nose.shape", "unknown shape \"" + text +
+                           "\" (ogive, conical, parabolic, von_karman, ellipsoid, power, "
+                           "parabolic_series, haack)");
+}
+
+// A C_d(Mach) table as CSV: "Mach,C_d" per line (comma, semicolon, tab or space separated), an
+// optional header line of names first, '#' comments and blank lines skipped.
+std::vector<std::array<double, 2>> ReadDragCurveCsv(const std::filesystem::path& path) {
+  const std::string text = ReadFile(path);
+  std::vector<std::array<double, 2>> out;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  bool first = true;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    for (char& c : line) {
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
+    }
+    std::istringstream fields(line);
+    std::vector<std::string> cells;
+    for (std::string f; fields >> f;) cells.push_back(f);
+    if (cells.empty()) continue;
+    const std::string where = path.string() + ":" + std::to_string(line_no) + ": ";
+    std::array<double, 2> v{};
+    bool numeric = cells.size() == 2;
+    for (std::size_t i = 0; numeric && i < 2; ++i) {
+      char* end = nullptr;
+      v[i] = std::strtod(cells[i].c_str(), &end);
+      numeric = end != cells[i].c_str() && *end == '\0' && std::isfinite(v[i]);
+    }
+    if (!numeric) {
+      if (first) {
+        first = false;
+        continue;  // a header line
+      }
+      throw std::runtime_error(where + "expected two numbers \"Mach,C_d\", got \"" + line + "\"");
+    }
+    first = false;
+    out.push_back(v);
+  }
+  if (out.size() < 2) {
+    throw std::runtime_error(path.string() +
+                             ": a drag curve needs at least two Mach,C_d rows, got " +
+                             std::to_string(out.size()));
+  }
+  return out;
 }
 
 }  // namespace
@@ -561,58 +690,226 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     r.Fail("nose.length_m", "nose (" + Num(a.nose.length_m) + " m) is not shorter than the body (" +
                                 Num(length) + " m)");
   }
-
-  const auto count = r.OptInteger("fins.count");
-  if (!count) r.Fail("fins.count", "missing required key");
-  if (*count != 0 && (*count < 3 || *count > 8)) {
-    r.Fail("fins.count", "must be 0 (finless) or 3 to 8, got " + std::to_string(*count));
+  a.nose.shape_parameter = r.NumberOr("nose.shape_parameter", DefaultShapeParameter(a.nose.shape));
+  if (a.nose.shape_parameter < 0.0 || a.nose.shape_parameter > 1.0) {
+    r.Fail("nose.shape_parameter", "must lie in [0, 1], got " + Num(a.nose.shape_parameter));
   }
-  a.fins.count = static_cast<int>(*count);
-  if (a.fins.count > 0) {
-    a.fins.root_chord_m = r.Number("fins.root_chord_m");
-    a.fins.tip_chord_m = r.Number("fins.tip_chord_m");
-    a.fins.span_m = r.Number("fins.span_m");
-    a.fins.sweep_m = r.Number("fins.sweep_m");
-    a.fins.position_m = r.Number("fins.position_m");
-    r.Positive("fins.root_chord_m", a.fins.root_chord_m);
-    r.NonNegative("fins.tip_chord_m", a.fins.tip_chord_m);
-    r.Positive("fins.span_m", a.fins.span_m);
-    within_body("fins.position_m", a.fins.position_m);
-    if (a.fins.position_m + a.fins.root_chord_m > length + 1e-9) {
-      r.Fail("fins.position_m", "the fin root (" + Num(a.fins.position_m) + " + " +
-                                    Num(a.fins.root_chord_m) + " m) runs past the aft end (" +
-                                    Num(length) + " m)");
+
+  // Transitions (body-diameter changes, boat tails), in station order.
+  double profile_end = a.nose.length_m;
+  for (const std::string& t : r.Entries("transitions")) {
+    TransitionParams tr;
+    tr.position_m = r.Number(t + ".position_m");
+    tr.length_m = r.Number(t + ".length_m");
+    tr.aft_diameter_m = r.Number(t + ".aft_diameter_m");
+    r.NonNegative(t + ".length_m", tr.length_m);
+    r.Positive(t + ".aft_diameter_m", tr.aft_diameter_m);
+    if (tr.position_m < profile_end - 1e-9) {
+      r.Fail(t + ".position_m", "station " + Num(tr.position_m) +
+                                    " m lies inside the nose or the previous transition (which end "
+                                    "at " +
+                                    Num(profile_end) + " m)");
     }
-  } else {
-    // A finless rocket may keep its (unused) fin geometry in the file; read it for type checks.
-    a.fins.root_chord_m = r.NumberOr("fins.root_chord_m", a.fins.root_chord_m);
-    a.fins.tip_chord_m = r.NumberOr("fins.tip_chord_m", a.fins.tip_chord_m);
-    a.fins.span_m = r.NumberOr("fins.span_m", a.fins.span_m);
-    a.fins.sweep_m = r.NumberOr("fins.sweep_m", a.fins.sweep_m);
-    a.fins.position_m = r.NumberOr("fins.position_m", a.fins.position_m);
+    if (tr.position_m + tr.length_m > length + 1e-9) {
+      r.Fail(t + ".length_m", "the transition (" + Num(tr.position_m) + " + " + Num(tr.length_m) +
+                                  " m) runs past the aft end (" + Num(length) + " m)");
+    }
+    profile_end = tr.position_m + tr.length_m;
+    a.transitions.push_back(tr);
   }
 
-  // C_d against Mach: Mach from >= 0 strictly increasing, C_d > 0; aero.cd then scales it (its
-  // first point's C_d when the file gives no aero.cd).
-  a.aero.cd_mach = r.PointTable("aero.cd_mach", "Mach, C_d");
+  // Fin sets: [fins] for one, [[fins]] for several.
+  const std::vector<std::string> fin_entries = r.Entries("fins");
+  if (fin_entries.empty()) r.Fail("fins.count", "missing required key");
+  a.fin_sets.clear();
+  for (const std::string& f : fin_entries) {
+    FinParams fins;
+    const auto count = r.OptInteger(f + ".count");
+    if (!count) r.Fail(f + ".count", "missing required key");
+    if (*count != 0 && (*count < 3 || *count > 8)) {
+      r.Fail(f + ".count", "must be 0 (finless) or 3 to 8, got " + std::to_string(*count));
+    }
+    fins.count = static_cast<int>(*count);
+    if (auto shape = r.OptString(f + ".shape")) {
+      if (*shape == "trapezoidal") {
+        fins.shape = FinShape::kTrapezoidal;
+      } else if (*shape == "elliptical") {
+        fins.shape = FinShape::kElliptical;
+      } else if (*shape == "freeform") {
+        fins.shape = FinShape::kFreeform;
+      } else {
+        r.Fail(f + ".shape",
+               "unknown fin shape \"" + *shape + "\" (trapezoidal, elliptical, freeform)");
+      }
+    }
+    if (auto cs = r.OptString(f + ".cross_section")) {
+      if (*cs == "square") {
+        fins.cross_section = FinCrossSection::kSquare;
+      } else if (*cs == "rounded") {
+        fins.cross_section = FinCrossSection::kRounded;
+      } else if (*cs == "airfoil") {
+        fins.cross_section = FinCrossSection::kAirfoil;
+      } else {
+        r.Fail(f + ".cross_section",
+               "unknown cross-section \"" + *cs + "\" (square, rounded, airfoil)");
+      }
+    }
+    fins.thickness_m = r.NumberOr(f + ".thickness_m", fins.thickness_m);
+    r.Positive(f + ".thickness_m", fins.thickness_m);
+    const bool needed = fins.count > 0;
+    // A finless set may keep its (unused) geometry in the file; it is read for type checks.
+    const auto get = [&](const std::string& key, double fallback) {
+      return needed ? r.Number(key) : r.NumberOr(key, fallback);
+    };
+    fins.position_m = get(f + ".position_m", fins.position_m);
+    if (fins.shape == FinShape::kFreeform) {
+      fins.points = r.PointTable(f + ".points", "x, y");
+      if (needed && fins.points.empty()) r.Fail(f + ".points", "missing required key");
+      fins.span_m = 0.0;
+      for (const auto& q : fins.points) fins.span_m = std::max(fins.span_m, q[1]);
+      fins.root_chord_m = fins.points.empty() ? 0.0 : fins.points.back()[0];
+    } else {
+      fins.root_chord_m = get(f + ".root_chord_m", fins.root_chord_m);
+      fins.span_m = get(f + ".span_m", fins.span_m);
+      if (fins.shape == FinShape::kTrapezoidal) {
+        fins.tip_chord_m = get(f + ".tip_chord_m", fins.tip_chord_m);
+        fins.sweep_m = get(f + ".sweep_m", fins.sweep_m);
+      }
+      if (needed) {
+        r.Positive(f + ".root_chord_m", fins.root_chord_m);
+        r.Positive(f + ".span_m", fins.span_m);
+        if (fins.shape == FinShape::kTrapezoidal)
+          r.NonNegative(f + ".tip_chord_m", fins.tip_chord_m);
+      }
+    }
+    if (needed) {
+      within_body(f + ".position_m", fins.position_m);
+      try {
+        (void)Planform(fins);
+      } catch (const std::runtime_error& e) {
+        r.Fail(f + (fins.shape == FinShape::kFreeform ? ".points" : ".span_m"), e.what());
+      }
+      const double root_end = fins.position_m + fins.root_chord_m;
+      if (root_end > length + 1e-9) {
+        r.Fail(f + ".position_m", "the fin root (" + Num(fins.position_m) + " + " +
+                                      Num(fins.root_chord_m) + " m) runs past the aft end (" +
+                                      Num(length) + " m)");
+      }
+    }
+    a.fin_sets.push_back(fins);
+  }
+
+  // Rail buttons and launch lugs (drag only).
+  for (const std::string& b : r.Entries("rail_buttons")) {
+    ProtuberanceParams q;
+    q.kind = ProtuberanceParams::Kind::kRailButton;
+    const auto count = r.OptInteger(b + ".count").value_or(2);
+    if (count < 1 || count > 16)
+      r.Fail(b + ".count", "must lie in 1 to 16, got " + std::to_string(count));
+    q.count = static_cast<int>(count);
+    q.position_m = r.Number(b + ".position_m");
+    within_body(b + ".position_m", q.position_m);
+    q.separation_m = r.NumberOr(b + ".separation_m", 0.0);
+    r.NonNegative(b + ".separation_m", q.separation_m);
+    if (q.position_m + (q.count - 1) * q.separation_m > length) {
+      r.Fail(b + ".separation_m", "the last button lies past the aft end");
+    }
+    q.outer_diameter_m = r.Number(b + ".outer_diameter_m");
+    r.Positive(b + ".outer_diameter_m", q.outer_diameter_m);
+    q.inner_diameter_m = r.NumberOr(b + ".inner_diameter_m", q.outer_diameter_m);
+    r.Positive(b + ".inner_diameter_m", q.inner_diameter_m);
+    if (q.inner_diameter_m > q.outer_diameter_m) {
+      r.Fail(b + ".inner_diameter_m", "the waist is wider than the flange");
+    }
+    q.height_m = r.Number(b + ".height_m");
+    r.Positive(b + ".height_m", q.height_m);
+    q.inner_height_m = r.NumberOr(b + ".inner_height_m", 0.0);
+    if (q.inner_height_m < 0.0 || q.inner_height_m > q.height_m) {
+      r.Fail(b + ".inner_height_m", "must lie in [0, height_m], got " + Num(q.inner_height_m));
+    }
+    a.protuberances.push_back(q);
+  }
+  for (const std::string& l : r.Entries("launch_lugs")) {
+    ProtuberanceParams q;
+    q.kind = ProtuberanceParams::Kind::kLaunchLug;
+    const auto count = r.OptInteger(l + ".count").value_or(1);
+    if (count < 1 || count > 16)
+      r.Fail(l + ".count", "must lie in 1 to 16, got " + std::to_string(count));
+    q.count = static_cast<int>(count);
+    q.position_m = r.Number(l + ".position_m");
+    within_body(l + ".position_m", q.position_m);
+    q.length_m = r.Number(l + ".length_m");
+    r.Positive(l + ".length_m", q.length_m);
+    q.outer_diameter_m = r.Number(l + ".outer_diameter_m");
+    r.Positive(l + ".outer_diameter_m", q.outer_diameter_m);
+    q.inner_diameter_m = r.Number(l + ".inner_diameter_m");
+    r.NonNegative(l + ".inner_diameter_m", q.inner_diameter_m);
+    if (q.inner_diameter_m >= q.outer_diameter_m) {
+      r.Fail(l + ".inner_diameter_m", "the bore must be narrower than the tube");
+    }
+    a.protuberances.push_back(q);
+  }
+
+  a.aero.reference_area_m2 = r.OptNumber("aero.reference_area_m2");
+  if (a.aero.reference_area_m2) r.Positive("aero.reference_area_m2", *a.aero.reference_area_m2);
+  a.aero.surface_roughness_m = r.NumberOr("aero.surface_roughness_m", a.aero.surface_roughness_m);
+  r.NonNegative("aero.surface_roughness_m", a.aero.surface_roughness_m);
+
+  // C_d: a constant (aero.cd alone), a curve (aero.cd_mach inline or aero.cd_mach_file), or, when
+  // the file gives neither, the geometry estimate (drag_estimate.hpp). aero.cd_scale multiplies a
+  // curve; aero.cd with a curve rescales it so its first point is aero.cd (the older rule, kept):
+  // give at most one of the two.
+  if (r.Has("aero.cd_mach") && r.Has("aero.cd_mach_file")) {
+    r.Fail("aero.cd_mach_file", "give aero.cd_mach or aero.cd_mach_file, not both");
+  }
+  if (r.Has("aero.cd") && r.Has("aero.cd_scale")) {
+    r.Fail("aero.cd_scale", "give aero.cd (the curve's first point) or aero.cd_scale, not both");
+  }
+  a.aero.cd_scale = r.NumberOr("aero.cd_scale", 1.0);
+  r.Positive("aero.cd_scale", a.aero.cd_scale);
+  std::string curve_key = "aero.cd_mach";
+  if (auto f = r.OptString("aero.cd_mach_file")) {
+    curve_key = "aero.cd_mach_file";
+    if (f->empty()) r.Fail(curve_key, "empty path");
+    const std::filesystem::path given(*f);
+    const auto curve_path = given.is_absolute() ? given : path.parent_path() / given;
+    try {
+      a.aero.cd_mach = ReadDragCurveCsv(curve_path);
+    } catch (const std::runtime_error& e) {
+      r.Fail(curve_key, e.what());
+    }
+    a.aero.cd_source = DragSource::kCurve;
+  } else {
+    a.aero.cd_mach = r.PointTable("aero.cd_mach", "Mach, C_d");
+    if (!a.aero.cd_mach.empty()) a.aero.cd_source = DragSource::kCurve;
+  }
+  // C_d against Mach: Mach from >= 0 strictly increasing, C_d > 0.
   for (std::size_t i = 0; i < a.aero.cd_mach.size(); ++i) {
     const auto& [mach, cd] = a.aero.cd_mach[i];
     const std::string at = "point " + std::to_string(i + 1) + ": ";
-    if (!(mach >= 0.0)) r.Fail("aero.cd_mach", at + "Mach must be >= 0, got " + Num(mach));
+    if (!(mach >= 0.0)) r.Fail(curve_key, at + "Mach must be >= 0, got " + Num(mach));
     if (i > 0 && !(mach > a.aero.cd_mach[i - 1][0])) {
-      r.Fail("aero.cd_mach", at + "Mach " + Num(mach) + " must be above the previous point's " +
-                                 Num(a.aero.cd_mach[i - 1][0]));
+      r.Fail(curve_key, at + "Mach " + Num(mach) + " must be above the previous point's " +
+                            Num(a.aero.cd_mach[i - 1][0]));
     }
-    if (!(cd > 0.0)) r.Fail("aero.cd_mach", at + "C_d must be > 0, got " + Num(cd));
+    if (!(cd > 0.0)) r.Fail(curve_key, at + "C_d must be > 0, got " + Num(cd));
   }
-  if (a.aero.cd_mach.empty() || r.Has("aero.cd")) {
+  if (a.aero.cd_mach.empty() && !r.Has("aero.cd")) {
+    try {
+      a.aero.cd_mach = GeometryDragCurve(a);
+    } catch (const std::runtime_error& e) {
+      r.Fail("aero.cd", std::string("no aero.cd and the geometry estimate failed: ") + e.what());
+    }
+    a.aero.cd_source = DragSource::kGeometry;
+  }
+  for (auto& p : a.aero.cd_mach) p[1] *= a.aero.cd_scale;
+  if (r.Has("aero.cd")) {
     a.aero.cd = r.Number("aero.cd");
+    if (a.aero.cd_mach.empty()) a.aero.cd_source = DragSource::kConstant;
   } else {
     a.aero.cd = a.aero.cd_mach.front()[1];
   }
   r.Positive("aero.cd", a.aero.cd);
-  a.aero.reference_area_m2 = r.OptNumber("aero.reference_area_m2");
-  if (a.aero.reference_area_m2) r.Positive("aero.reference_area_m2", *a.aero.reference_area_m2);
   a.aero.cn_alpha_per_rad = r.OptNumber("aero.cn_alpha_per_rad");
   if (a.aero.cn_alpha_per_rad) r.Positive("aero.cn_alpha_per_rad", *a.aero.cn_alpha_per_rad);
   a.aero.cp_m = r.OptNumber("aero.cp_m");
@@ -653,18 +950,27 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
                                    "the nose: nozzle exit at " +
                                    Num(a.motor.position_m) + " m");
   }
-  a.motor.cg_from_nozzle_m = r.NumberOr("motor.cg_from_nozzle_m", motor_length / 2.0);
+  // With a motor from the command line, the airframe's motor.cg_from_nozzle_m, casing_radius_m
+  // and exhaust_velocity_mps describe another motor: the new file's figures replace them (its
+  // centre of mass when it gives one, else half its length; half its diameter; impulse over
+  // propellant mass). The keys are still type-checked.
+  const bool own_motor = !motor_override;
+  const double file_cg = a.motor_data.cg_from_nozzle_m.value_or(motor_length / 2.0);
+  a.motor.cg_from_nozzle_m = r.NumberOr("motor.cg_from_nozzle_m", file_cg);
+  if (!own_motor) a.motor.cg_from_nozzle_m = file_cg;
   if (!(a.motor.cg_from_nozzle_m > 0.0 && a.motor.cg_from_nozzle_m <= motor_length)) {
     r.Fail("motor.cg_from_nozzle_m", "must lie in (0, motor length " + Num(motor_length) +
                                          "] m, got " + Num(a.motor.cg_from_nozzle_m));
   }
   a.motor.casing_radius_m = r.NumberOr("motor.casing_radius_m", a.motor_data.diameter_m / 2.0);
+  if (!own_motor) a.motor.casing_radius_m = a.motor_data.diameter_m / 2.0;
   r.Positive("motor.casing_radius_m", a.motor.casing_radius_m);
   if (a.motor.casing_radius_m > radius) {
     r.Fail("motor.casing_radius_m", "casing radius " + Num(a.motor.casing_radius_m) +
                                         " m exceeds the body radius " + Num(radius) + " m");
   }
   a.motor.exhaust_velocity_mps = r.OptNumber("motor.exhaust_velocity_mps");
+  if (!own_motor) a.motor.exhaust_velocity_mps.reset();
   if (a.motor.exhaust_velocity_mps) {
     r.Positive("motor.exhaust_velocity_mps", *a.motor.exhaust_velocity_mps);
   }

@@ -61,7 +61,9 @@ const CLI::Validator kStepCheck(
 void AddWorldOptions(CLI::App& app, tvc::tuner::WorldArgs& w, bool with_scenario) {
   app.add_option("--airframe", w.airframe,
                  "Airframe TOML file (default: data/airframes/default.toml)");
-  app.add_option("--motor", w.motor, "RASP .eng motor file, replacing the airframe's [motor] file");
+  app.add_option("--motor", w.motor,
+                 "Motor file (.eng or .rse; FILE:DESIGNATION picks from a multi-motor file), "
+                 "replacing the airframe's [motor] file");
   app.add_option("--set", w.sets, "Override an airframe key: section.key=value (repeatable)");
   if (with_scenario) {
     app.add_option("--scenario", w.scenario,
@@ -218,6 +220,21 @@ int Run(int argc, char** argv) {
       ->check(CLI::Range(0.0, 45.0));
   fit_cmd->add_flag("--quiet", fit.quiet, "No summary on stdout");
 
+  ImportOrkArgs import_ork;
+  CLI::App* import_cmd = app.add_subcommand(
+      "import-ork", "Turn an OpenRocket design (.ork) into an airframe file (and a scenario)");
+  import_cmd->add_option("design", import_ork.ork, "OpenRocket .ork file")->required();
+  import_cmd->add_option("--out", import_ork.out, "Airframe TOML to write")->required();
+  import_cmd->add_option("--scenario-out", import_ork.scenario_out,
+                         "Scenario TOML to write with the simulation's launch conditions");
+  import_cmd->add_option("--motors", import_ork.motors,
+                         "Motor file (.eng, may hold many motors, or .rse) to find the motor in");
+  import_cmd
+      ->add_option("--simulation", import_ork.simulation,
+                   "Stored simulation whose motor and launch conditions to use (from 1)")
+      ->check(CLI::PositiveNumber);
+  import_cmd->add_flag("--quiet", import_ork.quiet, "No summary on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -254,6 +271,7 @@ int Run(int argc, char** argv) {
     if (fit_cmd->parsed()) return RunFit(fit);
     if (margins_cmd->parsed()) return RunMargins(margins);
     if (robust_cmd->parsed()) return RunRobustness(robust);
+    if (import_cmd->parsed()) return RunImportOrk(import_ork);
     return RunTune(tune, StopRequested());
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "tvc-tune: error: out of memory\n");

@@ -15,7 +15,8 @@
 
 namespace tvc {
 
-// A RASP (.eng) motor: header figures and the thrust curve, which starts at (0, 0).
+// A motor file's figures (RASP .eng header, or RockSim .rse attributes) and its thrust curve,
+// which starts at (0, 0).
 struct MotorData {
   std::string designation;
   double diameter_m = 0.0;
@@ -26,7 +27,15 @@ struct MotorData {
   std::string maker;
   std::vector<double> time_s;    // strictly increasing, time_s[0] == 0
   std::vector<double> thrust_n;  // thrust_n[0] == 0, all >= 0
-  std::string source;            // where it came from (file path), for messages and provenance
+  // Centre of mass of the loaded motor, forward of the nozzle exit, when the file gives it
+  // (.rse: its cg at t = 0); the airframe's motor.cg_from_nozzle_m defaults to it, else to
+  // length_m / 2.
+  std::optional<double> cg_from_nozzle_m;
+  // .rse only: the motor's mass and centre of mass (forward of the nozzle exit) at each thrust
+  // point, as the file tabulates them (empty for .eng).
+  std::vector<double> mass_kg;
+  std::vector<double> cg_m;
+  std::string source;  // where it came from (file path[:designation]), for messages and provenance
 };
 
 struct BodyParams {
@@ -42,28 +51,82 @@ struct MassParams {
   double inertia_axial_kgm2 = 0.0030;
 };
 
-enum class NoseShape { kOgive, kConical, kParabolic, kVonKarman };
+// Nose profiles r(x) for x from the tip, t = x / L, R the base radius (barrowman.hpp gives each):
+// ogive (tangent), conical, parabolic (paraboloid, r = R sqrt(t)), von_karman (Haack C = 0), and
+// OpenRocket's parameterised families ellipsoid, power (r = R t^n), parabolic_series
+// (r = R (2t - K t^2) / (2 - K)) and haack (C).
+enum class NoseShape {
+  kOgive,
+  kConical,
+  kParabolic,
+  kVonKarman,
+  kEllipsoid,
+  kPower,
+  kParabolicSeries,
+  kHaack
+};
 
 struct NoseParams {
   NoseShape shape = NoseShape::kOgive;
   double length_m = 0.25;
+  // n of power (default 0.5), K of parabolic_series (default 1), C of haack (default 0); unused
+  // by the other shapes.
+  double shape_parameter = 0.0;
 };
 
-// Trapezoidal fins; count == 0 means a finless rocket.
+// A change of the body diameter (a conical frustum): from the diameter the profile has at
+// position_m to aft_diameter_m, over length_m. A boat tail is a transition that ends at the aft end
+// with a smaller diameter; a shoulder is one that grows.
+struct TransitionParams {
+  double position_m = 0.0;  // station of its fore end
+  double length_m = 0.0;
+  double aft_diameter_m = 0.0;
+};
+
+enum class FinShape { kTrapezoidal, kElliptical, kFreeform };
+enum class FinCrossSection { kSquare, kRounded, kAirfoil };
+
+// One fin set; count == 0 means no fins. Trapezoidal: root/tip chord, span, sweep. Elliptical: root
+// chord and span (half-ellipse, mid-chord line straight). Freeform: points (x aft of the root
+// leading edge, y outward from the body), from (0, 0) round to the trailing edge on the root.
 struct FinParams {
   int count = 4;
+  FinShape shape = FinShape::kTrapezoidal;
   double root_chord_m = 0.150;
   double tip_chord_m = 0.060;
   double span_m = 0.060;
   double sweep_m = 0.090;    // axial distance from root leading edge to tip leading edge
   double position_m = 1.30;  // station of the root leading edge
+  double thickness_m = 0.003;
+  FinCrossSection cross_section = FinCrossSection::kRounded;
+  std::vector<std::array<double, 2>> points;  // freeform only
 };
+
+// Rail buttons and launch lugs: drag only (no lift, no mass here: the mass table holds theirs).
+struct ProtuberanceParams {
+  enum class Kind { kRailButton, kLaunchLug };
+  Kind kind = Kind::kRailButton;
+  int count = 2;
+  double position_m = 0.0;        // station (of the first button, or of the lug's fore end)
+  double separation_m = 0.0;      // between buttons, aft of the first
+  double length_m = 0.0;          // lug length (buttons: unused)
+  double outer_diameter_m = 0.0;  // button flange / lug tube outer diameter
+  double inner_diameter_m = 0.0;  // button waist / lug bore
+  double height_m = 0.0;          // button height above the body (lugs: unused)
+  double inner_height_m = 0.0;    // button waist height (the notch)
+};
+
+enum class DragSource { kConstant, kCurve, kGeometry };
 
 struct AeroParams {
   double cd = 0.45;  // axial drag coefficient on reference_area_m2 (at the curve's first Mach)
   // Optional C_d against Mach, (Mach, C_d) points: its shape, scaled so its first point is `cd`
-  // (drag_curve.hpp). Empty: C_d is constant.
+  // (drag_curve.hpp). Empty: C_d is constant. The loader fills it from aero.cd_mach,
+  // aero.cd_mach_file or the geometry estimate (drag_estimate.hpp), times aero.cd_scale.
   std::vector<std::array<double, 2>> cd_mach;
+  DragSource cd_source = DragSource::kConstant;
+  double cd_scale = 1.0;               // applied to the curve (given or estimated)
+  double surface_roughness_m = 60e-6;  // for the geometry estimate (OpenRocket's "regular paint")
   std::optional<double> reference_area_m2;  // default: body cross-section
   std::optional<double> cn_alpha_per_rad;   // default: Barrowman
   std::optional<double> cp_m;               // default: Barrowman
@@ -126,7 +189,9 @@ struct Airframe {
   BodyParams body;
   MassParams mass;
   NoseParams nose;
-  FinParams fins;
+  std::vector<TransitionParams> transitions;  // in station order, not overlapping
+  std::vector<FinParams> fin_sets = {FinParams{}};
+  std::vector<ProtuberanceParams> protuberances;
   AeroParams aero;
   MotorMountParams motor;
   GimbalParams gimbal;

@@ -3,12 +3,14 @@
 // Format (the RockSim/RASP convention, see thrustcurve.org "RASP Engine Format"): lines starting
 // with ';' are comments; the first other line is the header
 //   designation diameter_mm length_mm delays propellant_kg loaded_kg maker
-// and every following line is a "time_s thrust_n" pair, until the end of the text or a line ";".
+// and every following line is a "time_s thrust_n" pair, until the end of the text, a line ";" or
+// the next header (files such as OpenRocket's RASAero_Motors.eng hold hundreds of motors).
 // The curve is returned starting at (0, 0): a (0, 0) point is prepended when the file's first
 // point is later than t = 0.
 #pragma once
 
 #include <string_view>
+#include <vector>
 
 #include "tvc/core/params.hpp"
 
@@ -20,5 +22,9 @@ namespace tvc {
 // thrust, non-positive masses or dimensions, loaded mass not above propellant mass, fewer than two
 // points.
 MotorData ParseRasp(std::string_view text, std::string_view source);
+
+// Every motor of a multi-motor RASP file (motors end at a ';' line or at the next header line),
+// in file order. Same errors as ParseRasp; a header left without at least two points fails.
+std::vector<MotorData> ParseRaspAll(std::string_view text, std::string_view source);
 
 }  // namespace tvc

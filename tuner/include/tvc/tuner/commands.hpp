@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -106,11 +107,21 @@ struct RobustnessArgs {
   std::optional<std::string> csv;  // the table, for scripts/plot_robustness.py
 };
 
+struct ImportOrkArgs {
+  std::filesystem::path ork;
+  std::filesystem::path out;
+  std::optional<std::filesystem::path> scenario_out;  // the simulation's launch conditions
+  std::optional<std::filesystem::path> motors;        // motor file to find the design's motor in
+  int simulation = 1;                                 // stored simulation (from 1)
+  bool quiet = false;
+};
+
 int RunSim(const SimArgs& args);
 int RunRobustness(const RobustnessArgs& args);
 int RunMargins(const MarginsArgs& args);
 int RunEvaluate(const EvaluateArgs& args);
 int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted);
 int RunFit(const FitArgs& args);
+int RunImportOrk(const ImportOrkArgs& args);
 
 }  // namespace tvc::tuner

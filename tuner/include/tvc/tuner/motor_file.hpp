@@ -1,20 +1,36 @@
-// Reading a RASP (.eng) motor file from disk: the file-level errors (unreadable, empty) here, the
-// content checks in tvc::ParseRasp (core/include/tvc/core/rasp.hpp), whose messages name the file
-// and line.
+// Reading motor files from disk: RASP .eng (one motor or many, core/include/tvc/core/rasp.hpp)
+// and RockSim .rse (XML, with the motor's mass and centre of mass against time).
+//
+// A motor is named FILE or FILE:DESIGNATION (or FILE:MAKER:DESIGNATION when a designation appears
+// under more than one maker): a file that holds several motors needs the designation, e.g.
+// RASAero_Motors.eng:G80T. Designations and makers match without regard to case.
+//
+// .rse (RockSim engine database): <engine-database><engine-list><engine code= mfg= dia= (mm)
+// len= (mm) initWt= (g) propWt= (g) delays= ...><data><eng-data t= (s) f= (N) m= (g, the motor's
+// mass) cg= (mm from the motor's forward end)/>...</data></engine></engine-list></engine-database>.
+// The motor's centre of mass at t = 0 becomes MotorData::cg_from_nozzle_m (length - cg).
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tvc/core/params.hpp"
 
 namespace tvc::tuner {
 
-// Reads and parses `path`. Throws std::runtime_error("<path>: ...") when the file cannot be read
-// or is empty (no bytes, or only blanks), and ParseRasp's errors otherwise.
-MotorData LoadMotorFile(const std::filesystem::path& path);
+// Reads and parses `spec` (FILE[:DESIGNATION]). Throws std::runtime_error("<path>[:<line>]: ...")
+// when the file cannot be read, is empty, is malformed, holds no motor of that designation, or
+// holds several motors and none was named.
+MotorData LoadMotorFile(const std::filesystem::path& spec);
 
-// The same, also returning the file's bytes (for content hashes).
-MotorData LoadMotorFile(const std::filesystem::path& path, std::string& bytes);
+// The same, also returning the file's bytes (for content hashes; the designation is appended).
+MotorData LoadMotorFile(const std::filesystem::path& spec, std::string& bytes);
+
+// Every motor of a .rse text. Errors name `source` and the line.
+std::vector<MotorData> ParseRse(const std::string& text, const std::string& source);
+
+// Every motor in a motor file (.eng or .rse by extension).
+std::vector<MotorData> LoadAllMotors(const std::filesystem::path& path);
 
 }  // namespace tvc::tuner

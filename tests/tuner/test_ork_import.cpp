@@ -1,0 +1,295 @@
+// OpenRocket import against OpenRocket's own stored results for its two example designs
+// (tests/data/openrocket, provenance in tests/data/README.md): mass properties at ignition,
+// centre of pressure, the geometry drag estimate, and every stored simulation flown passive on the
+// same motor and launch conditions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <pugixml.hpp>
+#include <sstream>
+
+#include "io_test_util.hpp"
+#include "tvc/core/barrowman.hpp"
+#include "tvc/core/disturbances.hpp"
+#include "tvc/core/drag_estimate.hpp"
+#include "tvc/core/vehicle.hpp"
+#include "tvc/tuner/config_files.hpp"
+#include "tvc/tuner/gains.hpp"
+#include "tvc/tuner/ork_import.hpp"
+#include "tvc/tuner/world.hpp"
+
+namespace tvc::tuner {
+namespace {
+
+using testing::ErrorOf;
+
+bool Contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+using testing::ScratchDir;
+
+const std::filesystem::path kData = std::filesystem::path(TVC_SOURCE_DIR) / "tests" / "data";
+const std::filesystem::path kSimple = kData / "openrocket" / "simple_model_rocket.ork";
+const std::filesystem::path kDual = kData / "openrocket" / "dual_parachute_deployment.ork";
+const std::filesystem::path kMotors = kData / "motors" / "ork_examples.eng";
+
+// One stored simulation's time series: column name -> values per datapoint.
+struct Series {
+  std::map<std::string, std::vector<double>> col;
+  std::size_t size() const { return col.begin()->second.size(); }
+  double at(const std::string& name, std::size_t i) const { return col.at(name)[i]; }
+};
+
+Series StoredSeries(const std::filesystem::path& ork, int simulation) {
+  const std::string xml = ReadOrkXml(ork);
+  pugi::xml_document doc;
+  EXPECT_TRUE(doc.load_buffer(xml.data(), xml.size()));
+  int k = 0;
+  for (pugi::xml_node s : doc.child("openrocket").child("simulations").children("simulation")) {
+    if (++k != simulation) continue;
+    const pugi::xml_node b = s.child("flightdata").child("databranch");
+    std::vector<std::string> names;
+    std::stringstream ts(b.attribute("types").value());
+    for (std::string n; std::getline(ts, n, ',');) names.push_back(n);
+    Series out;
+    for (pugi::xml_node d : b.children("datapoint")) {
+      std::stringstream vs(d.child_value());
+      std::size_t i = 0;
+      for (std::string v; std::getline(vs, v, ',') && i < names.size(); ++i) {
+        out.col[names[i]].push_back(v == "NaN" ? NAN : std::stod(v));
+      }
+    }
+    return out;
+  }
+  ADD_FAILURE() << "no simulation " << simulation;
+  return {};
+}
+
+// "<prefix><n>.toml" (built by appending: GCC 12 warns falsely on "a" + to_string(n) + ".toml").
+std::string NameOf(const char* prefix, int n) {
+  std::string s = prefix;
+  s += std::to_string(n);
+  s += ".toml";
+  return s;
+}
+
+// The imported airframe, loaded as the tool loads it.
+Airframe Imported(const ScratchDir& dir, const std::filesystem::path& ork, int simulation,
+                  std::string* scenario_path = nullptr) {
+  ImportOptions o;
+  o.simulation = simulation;
+  o.motors = kMotors;
+  o.out = dir.path() / NameOf("a", simulation);
+  const ImportResult r = ImportOrk(ork, o);
+  dir.Write(o.out.filename().string(), r.airframe_toml);
+  if (scenario_path) {
+    *scenario_path = dir.Write(NameOf("s", simulation), r.scenario_toml);
+  }
+  return LoadAirframe(o.out);
+}
+
+TEST(OrkImport, ListsWhatItCannotMap) {
+  ImportOptions o;
+  o.motors = kMotors;
+  o.out = "x.toml";
+  const ImportResult simple = ImportOrk(kSimple, o);
+  // The parachute opens at the motor's ejection charge in OpenRocket, at apogee here.
+  ASSERT_FALSE(simple.unmapped.empty());
+  EXPECT_TRUE(Contains(simple.unmapped.front(), "ejection charge")) << simple.unmapped.front();
+  EXPECT_TRUE(Contains(simple.airframe_toml, "# not mapped: parachute")) << simple.airframe_toml;
+  // The dual-deployment design's G64W is the file's G64: said, not hidden.
+  o.simulation = 6;
+  const ImportResult dual = ImportOrk(kDual, o);
+  bool noted = false;
+  for (const auto& n : dual.notes) noted = noted || Contains(n, "G64W matched AT G64");
+  EXPECT_TRUE(noted);
+}
+
+TEST(OrkImport, MassPropertiesMatchOpenRocketsAtIgnition) {
+  // OpenRocket's first datapoint: the rocket with its loaded motor. Stored to 3 significant
+  // figures (0.5 % rounding); components are summed from materials here as there, the fins' and
+  // shells' inertia approximated (see ork_import.cpp): 2 % on mass and CG, 10 % on inertia.
+  for (const auto& [ork, sim] : {std::pair{kSimple, 1}, std::pair{kDual, 1}}) {
+    SCOPED_TRACE(ork.filename().string());
+    ScratchDir dir;
+    const Airframe a = Imported(dir, ork, sim);
+    const Vehicle v = BuildVehicle(a);
+    const Series s = StoredSeries(ork, sim);
+    EXPECT_NEAR(v.liftoff.mass, s.at("Mass", 0), 0.02 * s.at("Mass", 0));
+    EXPECT_NEAR(v.liftoff.cg_m, s.at("CG location", 0), 0.02 * s.at("CG location", 0));
+    const double it = s.at("Longitudinal moment of inertia", 0);
+    EXPECT_NEAR(v.liftoff.inertia_transverse, it, 0.10 * it);
+  }
+}
+
+TEST(OrkImport, BarrowmanCpMatchesOpenRocketsAtLowMach) {
+  // OpenRocket's CP at Mach 0.1 and near-zero angle of attack (its body lift vanishes there and
+  // the fins' Prandtl-Glauert factor is 0.995): the same Barrowman sums, to the stored 1 mm.
+  for (const auto& [ork, sim] : {std::pair{kSimple, 5}, std::pair{kDual, 4}}) {
+    SCOPED_TRACE(ork.filename().string());
+    ScratchDir dir;
+    const Airframe a = Imported(dir, ork, sim);
+    const Series s = StoredSeries(ork, sim);
+    std::size_t best = 0;
+    double err = 1e9;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!(s.at("Vertical velocity", i) > 0.0) || std::isnan(s.at("CP location", i)) ||
+          !(s.at("Angle of attack", i) < 0.01)) {
+        continue;
+      }
+      const double e = std::abs(s.at("Mach number", i) - 0.1);
+      if (e < err) err = e, best = i;
+    }
+    EXPECT_NEAR(Barrowman(a).cp_m, s.at("CP location", best), 0.0015);
+  }
+}
+
+TEST(DragEstimate, WithinTenPercentOfOpenRocketsStoredCurves) {
+  // At the Mach number, speed and Reynolds number of OpenRocket's own coasting datapoints
+  // (rounded to 3 figures there), our implementation of the published method against its
+  // figures. The bar: 10 % at Mach 0.3 (the simple rocket peaks at Mach 0.28).
+  struct Case {
+    std::filesystem::path ork;
+    int sim;
+    double mach;
+  };
+  for (const Case& c :
+       {Case{kDual, 4, 0.3}, Case{kSimple, 5, 0.28}, Case{kDual, 4, 0.1}, Case{kDual, 3, 0.9}}) {
+    SCOPED_TRACE(c.ork.filename().string() + " M " + std::to_string(c.mach));
+    ScratchDir dir;
+    const Airframe a = Imported(dir, c.ork, c.sim);
+    const Series s = StoredSeries(c.ork, c.sim);
+    std::size_t best = 0;
+    double err = 1e9;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s.at("Thrust", i) != 0.0 || !(s.at("Vertical velocity", i) > 0.0)) continue;
+      const double e = std::abs(s.at("Mach number", i) - c.mach);
+      if (e < err) err = e, best = i;
+    }
+    if (c.mach > 0.5 && err > 0.02) continue;  // no coasting point there (the J570W burns past it)
+    ASSERT_LT(err, 0.02);
+    const double v = s.at("Total velocity", best);
+    const double nu = v * a.body.length_m / s.at("Reynolds number", best);
+    const DragBreakdown d = EstimateDrag(a, s.at("Mach number", best), v, nu);
+    const double ours = d.total(), theirs = s.at("Drag coefficient", best);
+    std::printf(
+        "  %s M %.3f: C_d %.4f (friction %.4f, pressure %.4f, base %.4f); OpenRocket %.3f "
+        "(%.3f, %.3f, %.3f)\n",
+        c.ork.filename().c_str(), s.at("Mach number", best), ours, d.friction, d.pressure, d.base,
+        theirs, s.at("Friction drag coefficient", best), s.at("Pressure drag coefficient", best),
+        s.at("Base drag coefficient", best));
+    EXPECT_NEAR(ours, theirs, 0.10 * theirs);
+  }
+}
+
+// Flies simulation `sim` of `ork` passive (control off) to apogee as `tvc-tune sim` does.
+FlightMetrics FlyStored(const std::filesystem::path& ork, int sim) {
+  ScratchDir dir;
+  std::string scenario;
+  (void)Imported(dir, ork, sim, &scenario);
+  WorldArgs args;
+  args.airframe = (dir.path() / NameOf("a", sim)).string();
+  args.scenario = scenario;
+  const World w = LoadWorld(args);
+  std::string header_path;
+  fw::Config config = ConfigFromHeader(LoadGainsHeader(std::nullopt, &header_path));
+  config.control_enabled = false;
+  const SilOptions options = MakeSilOptions(args, StopAt::kApogee);
+  const Disturbances draw = SampleDisturbances(w.scenario, args.seed, 0);
+  return FlySil(w.airframe, config, draw, options).metrics;
+}
+
+TEST(OrkImport, EveryStoredSimulationFlownPassiveMatchesOpenRocket) {
+  // The bar: apogee and time to apogee within 5 %, or the difference explained. Two are
+  // explained and checked as such below: the C6-3 flight (OpenRocket opens the parachute at the
+  // ejection charge, 3 s after burnout, 2.4 s before apogee) and the H242T flight (OpenRocket's
+  // H242T curve is not the one in our motor file).
+  struct Case {
+    std::filesystem::path ork;
+    int sim;
+    bool apogee_within, time_within;
+    int sign;
+  };
+  // sign: the explained difference's direction (+1: ours higher / later).
+  const Case cases[] = {
+      {kSimple, 1, true, true, 0},   {kSimple, 2, true, true, 0}, {kSimple, 3, false, false, +1},
+      {kSimple, 4, true, false, +1}, {kSimple, 5, true, true, 0}, {kDual, 1, true, true, 0},
+      {kDual, 2, false, true, -1},   {kDual, 3, true, true, 0},   {kDual, 4, true, true, 0},
+      {kDual, 5, true, true, 0},     {kDual, 6, true, true, 0},
+  };
+  ImportOptions o;
+  o.motors = kMotors;
+  o.out = "x.toml";
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.ork.filename().string() + " simulation " + std::to_string(c.sim));
+    const OrkSimulation stored = ImportOrk(c.ork, o).simulations.at(c.sim - 1);
+    const FlightMetrics m = FlyStored(c.ork, c.sim);
+    const double da = m.apogee_m / *stored.apogee_m - 1.0;
+    const double dt = m.t_apogee_s / *stored.time_to_apogee_s - 1.0;
+    std::printf(
+        "  %s sim %d (%s): apogee %.1f vs %.1f m (%+.1f %%), at %.2f vs %.2f s (%+.1f %%)\n",
+        c.ork.filename().c_str(), c.sim, stored.motor_designation.c_str(), m.apogee_m,
+        *stored.apogee_m, 100 * da, m.t_apogee_s, *stored.time_to_apogee_s, 100 * dt);
+    if (c.apogee_within) {
+      EXPECT_LT(std::abs(da), 0.05);
+    }
+    if (c.time_within) {
+      EXPECT_LT(std::abs(dt), 0.05);
+    }
+    // Explained: OpenRocket's parachute opening before apogee makes its apogee lower and earlier
+    // (ours higher, later); its larger-impulse H242T curve makes its apogee higher.
+    if (!c.apogee_within) {
+      EXPECT_GT(c.sign * da, 0.0);
+    }
+    if (!c.time_within) {
+      EXPECT_GT(c.sign * dt, 0.0);
+    }
+  }
+}
+
+TEST(OrkImport, TheH242TDifferenceIsTheMotorCurve) {
+  // OpenRocket's stored thrust for the H242T flight integrates to a larger impulse than our
+  // motor file's H242T (ThrustCurve.org holds several H242T curves; OpenRocket picked another by
+  // its digest): the apogee difference follows from the motor data, not the model.
+  const Series s = StoredSeries(kDual, 2);
+  double impulse = 0.0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    impulse +=
+        0.5 * (s.at("Thrust", i) + s.at("Thrust", i - 1)) * (s.at("Time", i) - s.at("Time", i - 1));
+  }
+  ScratchDir dir;
+  const Vehicle v = BuildVehicle(Imported(dir, kDual, 2));
+  std::printf("  H242T impulse: OpenRocket %.1f N s, motor file %.1f N s\n", impulse,
+              v.total_impulse);
+  EXPECT_GT(impulse / v.total_impulse - 1.0, 0.03);
+  // The five other motors of this design integrate to within 1 % of OpenRocket's.
+  for (int sim : {1, 3, 4, 5, 6}) {
+    const Series t = StoredSeries(kDual, sim);
+    double i_or = 0.0;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      i_or += 0.5 * (t.at("Thrust", i) + t.at("Thrust", i - 1)) *
+              (t.at("Time", i) - t.at("Time", i - 1));
+    }
+    ScratchDir d2;
+    const Vehicle w = BuildVehicle(Imported(d2, kDual, sim));
+    EXPECT_NEAR(w.total_impulse, i_or, 0.01 * i_or) << "simulation " << sim;
+  }
+}
+
+TEST(OrkImport, BadFilesFailWithOneLine) {
+  ScratchDir dir;
+  ImportOptions o;
+  o.out = dir.path() / "x.toml";
+  const auto text = dir.Write("text.ork", "hello");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ImportOrk(text, o); }), "text.ork: neither a zip"));
+  const auto xml = dir.Write("other.ork", "<?xml version='1.0'?><svg/>");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ImportOrk(xml, o); }), "no <openrocket> document"));
+  const auto broken = dir.Write("broken.ork", "<?xml version='1.0'?><openrocket><rocket>");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ImportOrk(broken, o); }), "not well-formed XML"));
+  o.simulation = 9;
+  EXPECT_TRUE(Contains(ErrorOf([&] { ImportOrk(kSimple, o); }), "stores 5 simulations"));
+}
+
+}  // namespace
+}  // namespace tvc::tuner
