@@ -119,6 +119,10 @@ TEST(OrkImport, MassPropertiesMatchOpenRocketsAtIgnition) {
     EXPECT_NEAR(v.liftoff.mass, s.at("Mass", 0), 0.02 * s.at("Mass", 0));
     EXPECT_NEAR(v.liftoff.cg_m, s.at("CG location", 0), 0.02 * s.at("CG location", 0));
     const double it = s.at("Longitudinal moment of inertia", 0);
+    std::printf(
+        "  %s at ignition: mass %.4f vs %.3f kg, CG %.4f vs %.3f m, I_t %.4f vs %.3f kg m^2\n",
+        ork.filename().c_str(), v.liftoff.mass, s.at("Mass", 0), v.liftoff.cg_m,
+        s.at("CG location", 0), v.liftoff.inertia_transverse, it);
     EXPECT_NEAR(v.liftoff.inertia_transverse, it, 0.10 * it);
   }
 }
