@@ -14,16 +14,16 @@ int RunImportOrk(const ImportOrkArgs& args) {
   options.motors = args.motors;
   options.out = args.out;
   const ImportResult r = ImportOrk(args.ork, options);
-  // Everything is in memory: now write.
-  WriteFileAtomic(args.out, r.airframe_toml);
-  if (args.scenario_out) {
-    if (r.scenario_toml.empty()) {
-      throw std::runtime_error(args.ork.string() +
-                               ": the design stores no simulation, so no "
-                               "launch conditions for --scenario-out");
-    }
-    WriteFileAtomic(*args.scenario_out, r.scenario_toml);
+  if (args.scenario_out && r.scenario_toml.empty()) {
+    throw std::runtime_error(args.ork.string() +
+                             ": the design stores no simulation, so no "
+                             "launch conditions for --scenario-out");
   }
+  // Everything is in memory: both files are published together, or neither.
+  OutputFiles out;
+  out.Add(args.out, r.airframe_toml);
+  if (args.scenario_out) out.Add(*args.scenario_out, r.scenario_toml);
+  if (!out.Commit()) return 130;
   if (!args.quiet) {
     fmt::print("{}: rocket without motor {:.4f} kg, CG {:.4f} m, inertia {:.5f} / {:.6f} kg m^2\n",
                args.out.string(), r.mass_kg, r.cg_m, r.inertia_transverse_kgm2,
