@@ -34,6 +34,11 @@ add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/cli_test.sh $<TARGET_FILE:tvc-tune>
                  ${PROJECT_SOURCE_DIR})
 
+# The committed finless example: its tuned header meets the margins and loses no flight.
+add_test(NAME finless_example
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/finless_example_test.sh $<TARGET_FILE:tvc-tune>
+                 ${PROJECT_SOURCE_DIR})
+
 # The plotting scripts on real outputs of the tool (Python 3 + the distribution's matplotlib).
 add_test(NAME plot_scripts COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_plots.sh $<TARGET_FILE:tvc-tune>)
 
