@@ -95,7 +95,7 @@ Authority AuthorityAt(const FlightCondition& c, double altitude_m, const Airfram
 TEST(FinlessExample, GimbalHoldsTheWorstWindsAngleOfAttackAtMaxQAndBurnout) {
   const Airframe a = FinlessAirframe();
   const Scenario s = DefaultScenario();
-  ASSERT_EQ(a.fins.count, 0);
+  for (const FinParams& f : a.fin_sets) ASSERT_EQ(f.count, 0);
   const std::vector<FlightCondition> along = NominalConditions(a, ReferenceGainsOn(a));
   ASSERT_GT(along.size(), 10u);
   // Height of each tick: the nominal flight is vertical, so the rail's length plus the integral
