@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "tvc/core/faults.hpp"
 #include "tvc/core/gimbal_actuator.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/sensors.hpp"
@@ -20,21 +21,32 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
-// The flight computer's log, kept in memory (the tuner writes it to flight.csv).
+// The flight computer's log, kept in memory (the tuner writes it to flight.csv), or dropped
+// (keep = false: a flight with an SD failure to inject but no log to record). While `failing`,
+// writes are lost and the sink reports the failure, as a failing SD card does.
 class StringSink final : public fw::LogSink {
  public:
-  explicit StringSink(std::string& out) : out_(out) {}
+  StringSink(std::string& out, bool keep) : out_(out), keep_(keep) {}
   void Write(const char* data, size_t n) override {
+    if (failing) {
+      failed_ = true;
+      return;
+    }
+    failed_ = false;
     // After a reset the new flight computer starts its log again: one log, one header.
     if (skip_header && (data == fw::kLogVersionLine || data == fw::kLogColumns ||
                         (n > 9 && std::memcmp(data, "# gains: ", 9) == 0)))
       return;
-    out_.append(data, n);
+    if (keep_) out_.append(data, n);
   }
+  bool ok() const override { return !failed_; }
+  bool failing = false;
   bool skip_header = false;
 
  private:
   std::string& out_;
+  bool keep_;
+  bool failed_ = false;
 };
 
 fw::ImuSample ToFirmware(const ImuReading& r) {
@@ -73,7 +85,10 @@ struct FlightLoop {
   fw::FlightComputer fc;
   FlightRecord& record;
   std::string log_text;
-  StringSink sink{log_text};
+  StringSink sink;
+  FaultInjector faults;
+  bool use_sink;  // a log to record, or an SD failure to inject
+  double main_altitude_m;
 
   double tick_s;
   double pad_time_s;
@@ -88,6 +103,7 @@ struct FlightLoop {
   bool last_pyro_main = false;
   double drogue_fire_t = -1.0;
   double main_fire_t = -1.0;
+  double main_fire_height_m = 0.0;
   bool pyro_on_pad = false;
   bool apogee_seen = false;
   long fc_tick = 0;           // the flight computer's control ticks so far (pad included)
@@ -117,6 +133,10 @@ struct FlightLoop {
         config(config_in),
         fc(config_in, &store),
         record(r),
+        sink(log_text, o.record_log),
+        faults(d.faults),
+        use_sink(o.record_log || d.faults[FaultKind::kSdFailure].active),
+        main_altitude_m(a.recovery.main_altitude_m),
         tick_s(1.0 / static_cast<double>(config_in.control_rate_hz)),
         pad_time_s(PadTime(config_in, d, o)) {
     fc.SetArmed(true);  // the SIL flies armed; a reset keeps it (the saved flight)
@@ -141,10 +161,6 @@ struct FlightLoop {
     return old;
   }
 
-  void CommandGimbal(const fw::Outputs& out, double t) {
-    gimbal.Command(opt.command_gain * out.gimbal_x_rad, opt.command_gain * out.gimbal_y_rad, t);
-  }
-
   double AirSpeed() const { return (sim.v_W() - wind.wind_W()).norm(); }
 
   void AddEvent(const char* name, double t) {
@@ -157,8 +173,10 @@ struct FlightLoop {
   double LoopDelay() { return loop_jitter_s > 0.0 ? loop_rng.Uniform(0.0, loop_jitter_s) : 0.0; }
 
   // One control tick due at flight-computer time t_fc, starting `delay` late (it reads the sensors
-  // then, and its command leaves then); `truth` is the world at t_fc.
-  fw::Outputs ControlTick(double t_fc, double delay, const ImuTruth& truth, double height,
+  // then, and its command leaves then); `truth` is the world at t_fc; t is the flight time (from
+  // the igniter command) the faults are timed by. The faults act between the models and the
+  // flight computer; a skipped tick (loop overrun) leaves the outputs as they were.
+  fw::Outputs ControlTick(double t_fc, double delay, double t, const ImuTruth& truth, double height,
                           double airspeed) {
     const double t_read = t_fc + delay;
     const ImuReading imu_r = imu.Sample(truth, t_read);
@@ -178,9 +196,20 @@ struct FlightLoop {
     in.time_us = static_cast<uint32_t>(std::llround(t_read * 1e6));
     in.imu = ToFirmware(imu_r);
     in.baro = {static_cast<float>(baro_r.altitude_m), baro_r.fresh, baro_r.valid};
+    faults.Sensors(t, in);
+    if (faults.SkipTick(t)) return held;
+    sink.failing = faults.SinkFails(t);
     held = opt.flight_software ? opt.flight_software(in)
-                               : fc.Update(in, opt.record_log ? &sink : nullptr);
+                               : fc.Update(in, use_sink ? &sink : nullptr);
     return held;
+  }
+
+  // The servos take the command (through a stuck or slow servo's fault), multiplied by
+  // SilOptions::command_gain.
+  void Command(const fw::Outputs& out, double t, double t_arrive = -1e300) {
+    double x = out.gimbal_x_rad, y = out.gimbal_y_rad;
+    faults.Servo(t, tick_s, x, y);
+    gimbal.Command(opt.command_gain * x, opt.command_gain * y, t_arrive);
   }
 
   void Judge(const fw::Outputs& out, double t) {
@@ -200,7 +229,10 @@ struct FlightLoop {
     }
     if (out.pyro_main && !last_pyro_main) {
       AddEvent("PYRO_MAIN", t);
-      if (main_fire_t < 0.0) main_fire_t = t;
+      if (main_fire_t < 0.0) {
+        main_fire_t = t;
+        main_fire_height_m = sim.p_W().z();
+      }
       if (on_pad) pyro_on_pad = true;
     }
     last_pyro_drogue = out.pyro_drogue;
@@ -286,9 +318,10 @@ struct FlightLoop {
     for (long k = 0; k < pad_ticks; ++k) {
       ImuTruth truth = pad_truth;
       truth.t = static_cast<double>(k) * tick_s;
-      const fw::Outputs out = ControlTick(truth.t, LoopDelay(), truth, 0.0, 0.0);
-      Judge(out, truth.t - pad_time_s);
-      gimbal.Command(out.gimbal_x_rad, out.gimbal_y_rad);
+      const double t_pad = static_cast<double>(k - pad_ticks) * tick_s;
+      const fw::Outputs out = ControlTick(truth.t, LoopDelay(), t_pad, truth, 0.0, 0.0);
+      Judge(out, t_pad);
+      Command(out, t_pad);
     }
     if (opt.free_start) {
       RigidState s;
@@ -305,9 +338,9 @@ struct FlightLoop {
       const ImuTruth truth{t_fc0 + t, sim.specific_force_B(), sim.w_B(), sim.q_WB(), sim.thrust()};
       const double airspeed = AirSpeed();
       const double delay = LoopDelay();
-      const fw::Outputs out = ControlTick(t_fc0 + t, delay, truth, sim.p_W().z(), airspeed);
+      const fw::Outputs out = ControlTick(t_fc0 + t, delay, t, truth, sim.p_W().z(), airspeed);
       Judge(out, t);
-      CommandGimbal(out, t + delay);
+      Command(out, t, t + delay);
       Accumulate(t, out);
       Record(t, out);
 
@@ -321,7 +354,7 @@ struct FlightLoop {
           const double tk = t + static_cast<double>(k) * tick_s;
           ImuTruth at_rest = still;
           at_rest.t = t_fc0 + tk;
-          const fw::Outputs o = ControlTick(t_fc0 + tk, LoopDelay(), at_rest, 0.0, 0.0);
+          const fw::Outputs o = ControlTick(t_fc0 + tk, LoopDelay(), tk, at_rest, 0.0, 0.0);
           Judge(o, tk);
         }
         break;
@@ -386,19 +419,41 @@ struct FlightLoop {
 
     // Pyro judgement: drogue near the true apogee, main after the drogue (and, flown to the
     // ground, at all), never on the pad.
-    bool fault = pyro_on_pad;
+    const double flown = sim.time();
+    Deployment drogue_d = Deployment::kNotJudged;
     if (ev.apogee_time >= 0.0) {
       if (drogue_fire_t >= 0.0) {
-        if (drogue_fire_t < ev.apogee_time - opt.drogue_early_s ||
-            drogue_fire_t > ev.apogee_time + opt.drogue_late_s)
-          fault = true;
-      } else if (sim.time() > ev.apogee_time + opt.drogue_late_s) {
-        fault = true;  // missed
+        drogue_d = drogue_fire_t < ev.apogee_time - opt.drogue_early_s  ? Deployment::kEarly
+                   : drogue_fire_t > ev.apogee_time + opt.drogue_late_s ? Deployment::kLate
+                                                                        : Deployment::kOnTime;
+      } else if (m.landed) {
+        drogue_d = Deployment::kMissed;
+      } else if (flown > ev.apogee_time + opt.drogue_late_s) {
+        drogue_d = Deployment::kLate;  // not fired in its window; whether at all was not flown
       }
     } else if (drogue_fire_t >= 0.0) {
-      fault = true;  // fired while the rocket was still going up
+      drogue_d = Deployment::kEarly;  // fired while the rocket was still going up
+    } else if (m.landed) {
+      drogue_d = Deployment::kMissed;
     }
-    if (main_fire_t >= 0.0 && (drogue_fire_t < 0.0 || main_fire_t < drogue_fire_t)) fault = true;
+    Deployment main_d = Deployment::kNotJudged;
+    if (main_fire_t >= 0.0) {
+      main_d = drogue_fire_t < 0.0 || main_fire_t < drogue_fire_t ? Deployment::kEarly
+               : main_fire_height_m < 0.5 * main_altitude_m && ev.apogee_m > main_altitude_m
+                   ? Deployment::kLate
+                   : Deployment::kOnTime;
+    } else if (m.landed) {
+      main_d = Deployment::kMissed;
+    }
+    m.drogue = drogue_d;
+    m.main = main_d;
+    m.pyro_on_pad = pyro_on_pad;
+    m.faults = faults.draw().mask();
+    bool fault = pyro_on_pad;
+    if (drogue_d == Deployment::kEarly || drogue_d == Deployment::kLate ||
+        drogue_d == Deployment::kMissed)
+      fault = true;
+    if (main_d == Deployment::kEarly) fault = true;
     if (opt.stop == StopAt::kLanding && m.landed && main_fire_t < 0.0) fault = true;
     m.pyro_fault = fault;
     if (opt.record_log) record.log = std::move(log_text);
@@ -406,6 +461,22 @@ struct FlightLoop {
 };
 
 }  // namespace
+
+const char* DeploymentName(Deployment d) {
+  switch (d) {
+    case Deployment::kNotJudged:
+      return "not_judged";
+    case Deployment::kOnTime:
+      return "on_time";
+    case Deployment::kEarly:
+      return "early";
+    case Deployment::kLate:
+      return "late";
+    case Deployment::kMissed:
+      return "missed";
+  }
+  return "unknown";
+}
 
 double PadTime(const fw::Config& config, const Disturbances& d, const SilOptions& options) {
   if (options.pad_time_s > 0.0) return options.pad_time_s;

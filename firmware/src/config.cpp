@@ -101,11 +101,27 @@ Config DefaultConfig() {
   c.burnout_min_fraction = 0.8f;
   c.cato_thrust_n = 0.25f * c.burnout_thrust_n;
   c.cato_hold_s = 0.5f;
-  c.apogee_lockout_s = 2.0f;
-  c.apogee_sample_hz = 20.0f;
-  c.apogee_decreasing_count = 9;  // the seed's nine readings
-  c.apogee_min_drop_m = 0.5f;
-  c.apogee_backup_s = 25.0f;  // nominal apogee about 17 s after launch
+  // Apogee when the fused vertical speed has been below zero for 0.1 s: 1 m/s of speed, 1 m
+  // of height below the top; the drogue window is -1.5 .. +2 s around the true apogee, i.e. the
+  // speed estimate may err by up to 15 m/s early and 20 m/s late.
+  c.apogee_hold_s = 0.1f;
+  c.descent_under_power_mps = 5.0f;  // far beyond the filter's speed error under thrust
+  c.apogee_backup_s = 25.0f;         // nominal apogee about 17 s after launch
+  // Vertical filter. With the IMU: the accelerometer's errors in a_W,z (the clipped boost taken
+  // from the nominal curve, a few percent of 60 m/s^2; attitude and bias errors) about 2 m/s^2.
+  // Coasting without it: the drag model's error, a few m/s^2 just after burnout, 0 at apogee.
+  // Burning without it: the thrust is unknown, up to 7 g. Under a parachute: swinging.
+  c.vertical_accel_sigma_mps2 = 2.0f;
+  c.vertical_coast_sigma_mps2 = 3.0f;
+  c.vertical_burn_sigma_mps2 = 40.0f;
+  c.vertical_descent_sigma_mps2 = 1.0f;
+  c.baro_sigma_floor_m = 0.1f;
+  c.baro_gate_sigma = 5.0f;
+  c.baro_reject_count = 10;  // 0.2 s at 50 Hz
+  c.baro_stuck_count = 10;
+  c.imu_freeze_count = 5;  // six axes identical five times running: never with the BNO055's noise
+  c.gyro_range_radps = F(2000.0 * kPi / 180.0 * 0.99);
+  c.imu_loss_s = 0.1f;
   // 5 m: 20x the barometer's noise before the 2 Hz filter; the default rocket climbs it in 0.9 s,
   // a rocket of thrust-to-weight 1.5 in 1.4 s, so 3 s never undoes a real launch.
   c.launch_confirm_agl_m = 5.0f;

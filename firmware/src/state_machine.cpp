@@ -48,6 +48,8 @@ StateMachine::StateMachine(const Config& config) : config_(config) {
   // The nominal burn is timed from ignition, the launch from its detection.
   const float t = config.burnout_min_fraction * NominalBurnTime(config) - LaunchDetectDelay(config);
   min_burnout_s_ = std::isfinite(t) && t > 0.0f ? t : 0.0f;
+  const float end = NominalBurnTime(config) - LaunchDetectDelay(config);
+  nominal_burnout_s_ = std::isfinite(end) && end > 0.0f ? end : config.max_burn_s;
 }
 
 float StateMachine::TimeSinceLaunch(uint32_t now_us) const {
@@ -112,33 +114,32 @@ bool StateMachine::FalseLaunch(const StateMachineInputs& in, float since_launch_
          std::isfinite(in.altitude_agl_m) && !(peak_agl_m_ >= config_.launch_confirm_agl_m);
 }
 
-void StateMachine::SampleAltitude(const StateMachineInputs& in) {
-  if (!in.altitude_valid || !std::isfinite(in.altitude_agl_m)) {
-    have_sample_ = false;  // a gap breaks the run of decreasing readings
-    decreasing_ = 0;
-    return;
+void StateMachine::TrackPeaks(const StateMachineInputs& in) {
+  if (in.altitude_valid && in.altitude_agl_m > peak_agl_m_) peak_agl_m_ = in.altitude_agl_m;
+  if (in.vertical_valid && std::isfinite(in.vertical_agl_m)) {
+    if (!vertical_seen_ || in.vertical_agl_m > vertical_peak_m_)
+      vertical_peak_m_ = in.vertical_agl_m;
+    vertical_seen_ = true;
   }
-  if (in.altitude_agl_m > peak_agl_m_) peak_agl_m_ = in.altitude_agl_m;
-  const uint32_t period_us =
-      config_.apogee_sample_hz > 0.0f ? static_cast<uint32_t>(1e6f / config_.apogee_sample_hz) : 0u;
-  if (have_sample_ && static_cast<int32_t>(in.time_us - next_sample_us_) < 0) return;
-  if (have_sample_) decreasing_ = in.altitude_agl_m < last_sample_m_ ? decreasing_ + 1 : 0;
-  // Readings on a fixed grid; after a gap of more than a period restart the grid at this tick.
-  const bool on_grid = have_sample_ && static_cast<int32_t>(in.time_us - next_sample_us_) <
-                                           static_cast<int32_t>(period_us);
-  next_sample_us_ = (on_grid ? next_sample_us_ : in.time_us) + period_us;
-  have_sample_ = true;
-  last_sample_m_ = in.altitude_agl_m;
+}
+
+bool StateMachine::Descending(const StateMachineInputs& in, float threshold) {
+  const bool below = in.vertical_valid && in.vertical_speed_mps < threshold &&
+                     vertical_peak_m_ >= config_.launch_confirm_agl_m;
+  return descending_.Update(below, in.time_us, config_.apogee_hold_s);
 }
 
 FlightState StateMachine::Update(const StateMachineInputs& in) {
   const uint32_t now = in.time_us;
   const Config& c = config_;
   if (resume_hold_) {
-    if (!in.altitude_valid && Elapsed(resumed_us_, now) < 1.0f) return state_;
+    // After a resume: the height is known again from the barometer, or the vertical filter has
+    // been restarted on it and its speed has settled (FlightComputer::vertical_valid).
+    if (!in.altitude_valid && !in.vertical_valid && Elapsed(resumed_us_, now) < 1.0f)
+      return state_;
     resume_hold_ = false;
   }
-  if (state_ != FlightState::kInitial) SampleAltitude(in);
+  if (state_ != FlightState::kInitial) TrackPeaks(in);
   if ((state_ == FlightState::kAscent || state_ == FlightState::kCruise) &&
       FalseLaunch(in, Elapsed(launch_us_, now))) {
     *this = StateMachine(config_);  // back on the pad, as at power-up
@@ -156,22 +157,27 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
       const float since = Elapsed(launch_us_, now);
       const bool low = burnout_.Update(in.thrust_n < c.burnout_thrust_n, now, c.burnout_hold_s);
       const bool failed = cato_.Update(in.thrust_n < c.cato_thrust_n, now, c.cato_hold_s);
-      if ((low && since >= min_burnout_s_) || failed || since >= c.max_burn_s)
+      const bool blind = !in.imu_trusted && since >= nominal_burnout_s_;
+      if (Descending(in, -c.descent_under_power_mps)) {
+        Enter(FlightState::kDrogue, now);
+      } else if ((low && since >= min_burnout_s_) || failed || blind || since >= c.max_burn_s) {
+        descending_ = {};
         Enter(FlightState::kCruise, now);
+      }
       break;
     }
     case FlightState::kCruise: {
-      const bool unlocked = Elapsed(burnout_us_, now) >= c.apogee_lockout_s;
-      const bool descending = decreasing_ >= c.apogee_decreasing_count &&
-                              peak_agl_m_ - last_sample_m_ >= c.apogee_min_drop_m &&
-                              peak_agl_m_ >= c.launch_confirm_agl_m;
-      if ((unlocked && descending) || Elapsed(launch_us_, now) >= c.apogee_backup_s)
+      if (Descending(in, 0.0f) || Elapsed(launch_us_, now) >= c.apogee_backup_s)
         Enter(FlightState::kDrogue, now);
       break;
     }
     case FlightState::kDrogue: {
-      const bool low_apogee = peak_agl_m_ < c.main_altitude_m;
-      const bool below = in.altitude_valid && in.altitude_agl_m < c.main_altitude_m;
+      // The highest height: the vertical filter's when it ran, else the barometer's.
+      const float peak = vertical_seen_ ? vertical_peak_m_ : peak_agl_m_;
+      const bool low_apogee = peak < c.main_altitude_m;
+      const bool below = in.vertical_valid
+                             ? in.vertical_agl_m - 2.0f * in.vertical_sigma_m < c.main_altitude_m
+                             : in.altitude_valid && in.altitude_agl_m < c.main_altitude_m;
       if (low_apogee ? Elapsed(drogue_us_, now) >= c.main_delay_s : below)
         Enter(FlightState::kMain, now);
       break;

@@ -61,7 +61,9 @@ struct Faults {
   double imu_dropout_probability = 0.0;  // per tick: valid = false with garbage values
   double nan_probability = 0.0;          // per tick: NaN in one IMU field and the baro reading
   double accel_noise_mps2 = 0.0;
-  bool baro_dead = false;  // every reading invalid and NaN
+  bool baro_dead = false;    // every reading invalid and NaN
+  int baro_every_ticks = 2;  // a fresh reading every this many ticks (50 Hz)
+  double imu_freeze_from_s = -1.0, imu_freeze_to_s = -1.0;  // the IMU repeats one sample
   uint64_t seed = 1;
 };
 
@@ -128,6 +130,8 @@ inline FlightResult Fly(FlightComputer& fc, const VerticalFlight& v, const Fault
   const int sub = 10;
   double h = 0.0, vel = 0.0, t = 0.0, prop = v.propellant_kg;
   bool drogue_open = false, main_open = false;
+  ImuSample frozen{};
+  bool frozen_held = false;
   FlightState last = fc.state();
   double ground_since = -1.0;
   for (int k = 0; t < t_end_s; ++k) {
@@ -174,7 +178,7 @@ inline FlightResult Fly(FlightComputer& fc, const VerticalFlight& v, const Fault
       in.imu.lin_accel_mps2[2] = 1e6f;
     }
     in.baro.valid = true;
-    in.baro.fresh = (k % 2) == 0;  // 50 Hz
+    in.baro.fresh = (k % faults.baro_every_ticks) == 0;
     double baro = v.pad_asl_m + h + faults.baro_noise_m * rng.Normal();
     if (rng.Uniform() < faults.baro_spike_probability)
       baro += (rng.Uniform() < 0.5 ? -1.0 : 1.0) * faults.baro_spike_m;
@@ -186,6 +190,11 @@ inline FlightResult Fly(FlightComputer& fc, const VerticalFlight& v, const Fault
     }
 
     if (faults.baro_dead) in.baro = {NAN, true, false};
+    if (t >= faults.imu_freeze_from_s && t < faults.imu_freeze_to_s) {
+      if (!frozen_held) frozen = in.imu;
+      frozen_held = true;
+      in.imu = frozen;
+    }
     const Outputs out = fc.Update(in, log);
     ++r.ticks;
     if (!std::isfinite(out.gimbal_x_rad) || !std::isfinite(out.gimbal_y_rad))

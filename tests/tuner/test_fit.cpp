@@ -183,7 +183,7 @@ TEST(FitTest, BarometerSpikesDoNotPullTheFit) {
   for (std::size_t i = 1; i < log.altitude_agl_m.size(); ++i) {
     if (original[i] == original[i - 1]) {
       log.altitude_agl_m[i] = log.altitude_agl_m[i - 1];  // a held copy keeps its spike
-    } else if (++fresh % 50 == 0) {
+    } else if (++fresh % 20 == 0) {
       log.altitude_agl_m[i] += 40.0;
       ++spikes;
     }

@@ -17,6 +17,31 @@ void PrintStat(const char* name, const Stat& s, const char* unit) {
   fmt::print("  {:<24} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f}  {}\n", name, s.mean, s.median, s.p95,
              s.max, unit);
 }
+void PrintOutcomes(const std::string& name, const FaultOutcomes& o) {
+  if (o.flights == 0) return;
+  auto d = [](const std::array<int, 5>& a, Deployment k) { return a[static_cast<size_t>(k)]; };
+  fmt::print("  {:<16} {:>7} | {:>5} {:>5} {:>5} {:>6} | {:>5} {:>5} {:>5} {:>6} | {:>5} {:>4}\n",
+             name, o.flights, d(o.drogue, Deployment::kOnTime), d(o.drogue, Deployment::kEarly),
+             d(o.drogue, Deployment::kLate), d(o.drogue, Deployment::kMissed),
+             d(o.main, Deployment::kOnTime), d(o.main, Deployment::kEarly),
+             d(o.main, Deployment::kLate), d(o.main, Deployment::kMissed), o.loss_of_control,
+             o.pyro_on_pad);
+}
+
+void PrintFaultStatistics(const FaultStatistics& fs) {
+  fmt::print("  {:<16} {:>7} | {:^24} | {:^24} | {:>5} {:>4}\n", "faults", "flights", "drogue",
+             "main", "loss", "pad");
+  fmt::print("  {:<16} {:>7} | {:>5} {:>5} {:>5} {:>6} | {:>5} {:>5} {:>5} {:>6} | {:>5} {:>4}\n",
+             "", "", "ok", "early", "late", "missed", "ok", "early", "late", "missed", "ctrl",
+             "pyro");
+  for (int k = 0; k < kFaultKindCount; ++k)
+    PrintOutcomes(FaultName(static_cast<FaultKind>(k)), fs.kinds[static_cast<size_t>(k)]);
+  PrintOutcomes("baro only", fs.baro_only);
+  PrintOutcomes("imu only", fs.imu_only);
+  PrintOutcomes("any fault", fs.faulted);
+  PrintOutcomes("no fault", fs.clean);
+}
+
 }  // namespace
 
 int RunEvaluate(const EvaluateArgs& args) {
@@ -24,10 +49,15 @@ int RunEvaluate(const EvaluateArgs& args) {
   const World world = LoadWorld(args.world);
   const FlownHeader flown = LoadFlownHeader(args.gains, world, args.control);
   const fw::Config& config = flown.config;
-  const SilOptions options = MakeSilOptions(args.world, ParseStop(args.stop));
+  std::vector<FaultKind> kinds;
+  if (args.faults) kinds = ParseFaultKinds(*args.faults);
+  const bool faulted = !kinds.empty() || world.scenario.faults.any();
+  const std::string stop = args.stop.value_or(faulted ? "landing" : "apogee");
+  const SilOptions options = MakeSilOptions(args.world, ParseStop(stop));
 
   const auto t0 = std::chrono::steady_clock::now();
-  const FlightSet set = MakeFlightSet(world.scenario, args.world.seed, 0, args.flights);
+  FlightSet set = MakeFlightSet(world.scenario, args.world.seed, 0, args.flights);
+  if (!kinds.empty()) AssignFaults(world.scenario, kinds, set);
   const std::vector<FlightMetrics> flights =
       FlyAll(world.airframe, config, set, options, args.threads);
   const double seconds =
@@ -36,7 +66,8 @@ int RunEvaluate(const EvaluateArgs& args) {
 
   Json report = FlightReport("evaluate", world, flown);
   report["seed"] = args.world.seed;
-  report["stop"] = args.stop;
+  report["stop"] = stop;
+  if (args.faults) report["faults_forced"] = *args.faults;
   Json objectives = Json::object();
   std::string objectives_line;
   for (ObjectiveKind k : {ObjectiveKind::kTiltRms, ObjectiveKind::kTiltMax, ObjectiveKind::kTiltP95,
@@ -53,6 +84,8 @@ int RunEvaluate(const EvaluateArgs& args) {
   const MarginReport margins =
       MarginsAtKeyConditions(world.airframe, world.scenario, config, args.world.step_s);
   report["margins"] = MarginsJson(margins, world.airframe.margin_limits);
+  const FaultStatistics fs = SummariseFaults(flights);
+  if (faulted) report["faults"] = FaultStatisticsJson(fs);
   report["seconds"] = seconds;
   report["flights_per_s"] = static_cast<double>(args.flights) / seconds;
   const std::string report_text = DumpJson(report);
@@ -98,6 +131,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   fmt::print("  stability margins (nominal flight, limits {}):\n",
              margins.meets(world.airframe.margin_limits) ? "met" : "NOT met");
   for (const std::string& line : MarginLines(margins)) fmt::print("    {}\n", line);
+  if (faulted) PrintFaultStatistics(fs);
   fmt::print("  {:.2f} s, {:.0f} flights/s\n", seconds,
              static_cast<double>(args.flights) / seconds);
   return 0;

@@ -13,6 +13,7 @@
 
 #include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/drag_estimate.hpp"
+#include "tvc/core/fault_params.hpp"
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/vehicle_variation.hpp"
 #include "tvc/fw/config.hpp"
@@ -160,6 +161,18 @@ std::vector<std::string> MakeScenarioKeys() {
   for (const auto& s : kScenarioSpreads) {
     keys.push_back(s);
     keys.push_back(s + "_sigma");
+  }
+  for (const char* k :
+       {"faults.onset_s", "faults.duration_s", "faults.baro_spike_m", "faults.baro_spike_fraction",
+        "faults.i2c_fail_fraction", "faults.servo_slow_dps", "faults.loop_overrun_fraction"})
+    keys.push_back(k);
+  for (int k = 0; k < kFaultKindCount; ++k) {
+    const auto kind = static_cast<FaultKind>(k);
+    if (!FaultSupported(kind)) continue;
+    const std::string name = std::string("faults.") + FaultName(kind);
+    keys.push_back(name);
+    keys.push_back(name + "_onset_s");
+    keys.push_back(name + "_duration_s");
   }
   return keys;
 }
@@ -560,6 +573,46 @@ std::uint64_t HashWithSets(const std::string& text, const std::vector<std::strin
     h = Fnv1a64Update(h, s);
   }
   return h;
+}
+
+// [faults] (fault_params.hpp): per kind a probability and its onset and duration ranges, with
+// table-wide default ranges, and the size of each kind's effect.
+void ReadFaults(const Reader& r, FaultScenario& f) {
+  auto range = [&](const std::string& key, std::array<double, 2> fallback, double min,
+                   const std::string& what) {
+    const auto p = r.OptPair(key);
+    if (!p) return fallback;
+    if ((*p)[0] > (*p)[1])
+      r.Fail(key, "range out of order: " + Num((*p)[0]) + " > " + Num((*p)[1]));
+    if ((*p)[0] < min) r.Fail(key, what + " must be >= " + Num(min) + ", got " + Num((*p)[0]));
+    return *p;
+  };
+  auto fraction = [&](const std::string& key, double fallback) {
+    const double v = r.NumberOr(key, fallback);
+    if (v < 0.0 || v > 1.0) r.Fail(key, "a probability must lie in [0, 1], got " + Num(v));
+    return v;
+  };
+  // Onsets may be negative (on the pad, before the igniter command); 10 min is past any flight.
+  const auto onset = range("faults.onset_s", FaultSpec{}.onset_s, -600.0, "an onset");
+  const auto duration = range("faults.duration_s", FaultSpec{}.duration_s, 0.0, "a duration");
+  for (int k = 0; k < kFaultKindCount; ++k) {
+    const auto kind = static_cast<FaultKind>(k);
+    FaultSpec& spec = f.kinds[static_cast<size_t>(k)];
+    spec.onset_s = onset;
+    spec.duration_s = duration;
+    if (!FaultSupported(kind)) continue;
+    const std::string name = std::string("faults.") + FaultName(kind);
+    spec.probability = fraction(name, 0.0);
+    spec.onset_s = range(name + "_onset_s", onset, -600.0, "an onset");
+    spec.duration_s = range(name + "_duration_s", duration, 0.0, "a duration");
+  }
+  f.baro_spike_m = r.NumberOr("faults.baro_spike_m", f.baro_spike_m);
+  r.Positive("faults.baro_spike_m", f.baro_spike_m);
+  f.baro_spike_fraction = fraction("faults.baro_spike_fraction", f.baro_spike_fraction);
+  f.i2c_fail_fraction = fraction("faults.i2c_fail_fraction", f.i2c_fail_fraction);
+  f.servo_slow_dps = r.NumberOr("faults.servo_slow_dps", f.servo_slow_dps);
+  r.Positive("faults.servo_slow_dps", f.servo_slow_dps);
+  f.loop_overrun_fraction = fraction("faults.loop_overrun_fraction", f.loop_overrun_fraction);
 }
 
 NoseShape ParseNoseShape(const Reader& r, const std::string& text) {
@@ -1179,6 +1232,8 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
     r.Fail("sensors.baro_port_cp",
            "a static-port pressure coefficient must lie in [-2, 1], got " + Num(se.baro_port_cp));
   }
+
+  ReadFaults(r, sc.faults);
 
   if (r.Has("tuning")) {
     TuningBounds b;

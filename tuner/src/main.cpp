@@ -162,8 +162,13 @@ int Run(int argc, char** argv) {
   eval_cmd->add_option("--flights", eval.flights, "Number of flights")->default_val(200);
   eval_cmd->add_option("--threads", eval.threads, "OpenMP threads, >= 1 (default: all cores)")
       ->check(kThreadsCheck);
-  eval_cmd->add_option("--stop", eval.stop, "apogee | landing")
+  eval_cmd
+      ->add_option("--stop", eval.stop,
+                   "apogee | landing (default: apogee; landing when faults are injected)")
       ->check(CLI::IsMember({"apogee", "landing"}));
+  eval_cmd->add_option("--faults", eval.faults,
+                       "Inject faults: 'all' or a comma list of kinds; flight k gets the k-th "
+                       "(cyclically) alone, instead of the scenario's [faults] draw");
   eval_cmd->add_option("--report", eval.report, "JSON report file ('-': standard output)");
   eval_cmd->add_option("--flights-csv", eval.flights_csv,
                        "CSV of every flight's figures ('-': standard output)");

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <exception>
 #include <numbers>
+#include <sstream>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 
@@ -183,6 +185,72 @@ Evaluation Evaluate(const std::vector<FlightMetrics>& flights) {
   e.apogee_m = Summarise(std::move(apogee));
   e.landing = Landings(flights);
   return e;
+}
+
+void FaultOutcomes::Add(const FlightMetrics& m) {
+  ++flights;
+  ++drogue[static_cast<size_t>(m.drogue)];
+  ++main[static_cast<size_t>(m.main)];
+  if (m.loss_of_control) ++loss_of_control;
+  if (m.pyro_on_pad) ++pyro_on_pad;
+  if (!m.finite) ++non_finite;
+}
+
+FaultStatistics SummariseFaults(const std::vector<FlightMetrics>& flights) {
+  FaultStatistics s;
+  for (const FlightMetrics& m : flights) {
+    if (m.faults == 0) {
+      s.clean.Add(m);
+      continue;
+    }
+    s.faulted.Add(m);
+    bool baro = false, imu = false;
+    for (int k = 0; k < kFaultKindCount; ++k) {
+      if (!(m.faults & (1u << k))) continue;
+      s.kinds[static_cast<size_t>(k)].Add(m);
+      const FaultSensor sensor = FaultSensorOf(static_cast<FaultKind>(k));
+      baro = baro || sensor == FaultSensor::kBaro || sensor == FaultSensor::kBoth;
+      imu = imu || sensor == FaultSensor::kImu || sensor == FaultSensor::kBoth;
+    }
+    if (baro && !imu) s.baro_only.Add(m);
+    if (imu && !baro) s.imu_only.Add(m);
+  }
+  return s;
+}
+
+std::vector<FaultKind> ParseFaultKinds(const std::string& text) {
+  std::vector<FaultKind> kinds;
+  if (text == "all") {
+    for (int k = 0; k < kFaultKindCount; ++k)
+      if (FaultSupported(static_cast<FaultKind>(k))) kinds.push_back(static_cast<FaultKind>(k));
+    return kinds;
+  }
+  std::stringstream ss(text);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    FaultKind kind{};
+    if (!FaultFromName(name, &kind) || !FaultSupported(kind)) {
+      std::string known;
+      for (int k = 0; k < kFaultKindCount; ++k) {
+        if (!FaultSupported(static_cast<FaultKind>(k))) continue;
+        known += known.empty() ? "" : ", ";
+        known += FaultName(static_cast<FaultKind>(k));
+      }
+      throw std::runtime_error("--faults: unknown fault kind '" + name + "' (all, or a comma " +
+                               "list of: " + known + ")");
+    }
+    kinds.push_back(kind);
+  }
+  if (kinds.empty()) throw std::runtime_error("--faults: no fault kind given");
+  return kinds;
+}
+
+void AssignFaults(const Scenario& scenario, const std::vector<FaultKind>& kinds, FlightSet& set) {
+  for (size_t k = 0; k < set.draws.size(); ++k) {
+    FaultDraw draw;
+    ForceFault(scenario.faults, set.seed, set.indices[k], kinds[k % kinds.size()], draw);
+    set.draws[k].faults = draw;
+  }
 }
 
 }  // namespace tvc::tuner

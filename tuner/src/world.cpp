@@ -314,6 +314,38 @@ Json EvaluationJson(const Evaluation& e) {
   return j;
 }
 
+Json FaultOutcomesJson(const FaultOutcomes& o) {
+  Json j = Json::object();
+  j["flights"] = o.flights;
+  for (const char* which : {"drogue", "main"}) {
+    const std::array<int, 5>& a = std::string(which) == "drogue" ? o.drogue : o.main;
+    Json d = Json::object();
+    for (Deployment k : {Deployment::kOnTime, Deployment::kEarly, Deployment::kLate,
+                         Deployment::kMissed, Deployment::kNotJudged})
+      d[DeploymentName(k)] = a[static_cast<size_t>(k)];
+    j[which] = std::move(d);
+  }
+  j["loss_of_control"] = o.loss_of_control;
+  j["pyro_on_pad"] = o.pyro_on_pad;
+  j["non_finite"] = o.non_finite;
+  return j;
+}
+
+Json FaultStatisticsJson(const FaultStatistics& s) {
+  Json kinds = Json::object();
+  for (int k = 0; k < kFaultKindCount; ++k) {
+    const FaultOutcomes& o = s.kinds[static_cast<size_t>(k)];
+    if (o.flights > 0) kinds[FaultName(static_cast<FaultKind>(k))] = FaultOutcomesJson(o);
+  }
+  Json j = Json::object();
+  j["kinds"] = std::move(kinds);
+  j["baro_only"] = FaultOutcomesJson(s.baro_only);
+  j["imu_only"] = FaultOutcomesJson(s.imu_only);
+  j["any_fault"] = FaultOutcomesJson(s.faulted);
+  j["no_fault"] = FaultOutcomesJson(s.clean);
+  return j;
+}
+
 Json GainsJson(const Gains& g) {
   Json j = Json::object();
   j["kp_per_s2"] = g.kp_per_s2;
@@ -368,7 +400,8 @@ std::string TruthCsv(const std::vector<TruthRow>& rows) {
 std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights) {
   CsvWriter csv({"flight", "tilt_rms_deg", "tilt_max_deg", "gimbal_saturated_time_s",
                  "gimbal_rate_rms_dps", "drift_at_apogee_m", "apogee_m", "failed", "landing_x_m",
-                 "landing_y_m", "landing_distance_m", "landing_speed_mps"});
+                 "landing_y_m", "landing_distance_m", "landing_speed_mps", "faults", "drogue",
+                 "main"});
   const double nan = std::nan("");
   for (size_t k = 0; k < flights.size(); ++k) {
     const FlightMetrics& m = flights[k];
@@ -377,7 +410,8 @@ std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& f
                 m.failed() ? 1.0 : 0.0, m.landed ? m.landing_x_m : nan,
                 m.landed ? m.landing_y_m : nan,
                 m.landed ? std::hypot(m.landing_x_m, m.landing_y_m) : nan,
-                m.landed ? m.landing_speed_mps : nan});
+                m.landed ? m.landing_speed_mps : nan, static_cast<double>(m.faults),
+                static_cast<double>(m.drogue), static_cast<double>(m.main)});
   }
   return csv.str();
 }

@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <string>
 
+#include "tvc/core/faults.hpp"
 #include "tvc/core/gimbal_actuator.hpp"
 #include "tvc/core/params.hpp"
 #include "tvc/core/rng.hpp"
@@ -57,6 +58,7 @@ struct Disturbances {
   ImuTiming imu_timing;
   ImuVibration vibration;  // reference_thrust_n: FlySil sets the motor's average thrust
   double loop_jitter_s = 0.0;
+  FaultDraw faults;  // drawn whether or not the scenario is nominal (faults.hpp)
   // Keys of the flight's sub-streams (Rng::FromKey).
   uint64_t turbulence_key = 0;
   uint64_t imu_key = 0;

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "tvc/core/fault_params.hpp"
+
 namespace tvc {
 
 // A motor file's figures (RASP .eng header, or RockSim .rse attributes) and its thrust curve,
@@ -314,6 +316,7 @@ struct Scenario {
   SensorScenario sensors;
   FlightComputerScenario flight_computer;
   VibrationScenario vibration;
+  FaultScenario faults;                // [faults]: none by default
   std::optional<TuningBounds> tuning;  // overrides the airframe's bounds when given
   std::string source;
   std::string content_hash;  // FNV-1a 64 (hex) of the file and its --set overrides

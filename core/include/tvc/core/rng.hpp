@@ -42,6 +42,7 @@ enum class RngStream : uint64_t {
   kImu = 3,
   kBaro = 4,
   kLoopTiming = 5,
+  kFaults = 12,  // faults.hpp
 };
 
 class Rng {

@@ -106,6 +106,14 @@ struct SilOptions {
   std::function<fw::Outputs(const fw::Inputs&)> flight_software;
 };
 
+// How a deployment went, judged against the truth (SilOptions' windows): on time, before its
+// window (a drogue more than drogue_early_s before the true apogee or while still climbing, a
+// main before the drogue), after it (a drogue more than drogue_late_s after apogee, or none by
+// the end of a flight stopped at apogee; a main below half its altitude), or never before
+// touchdown. kNotJudged: the flight ended before it could be judged.
+enum class Deployment : int { kNotJudged, kOnTime, kEarly, kLate, kMissed };
+const char* DeploymentName(Deployment d);
+
 // What a flight did. Tilt figures are over the powered ascent: from rail exit to burnout.
 struct FlightMetrics {
   double apogee_m = 0.0;  // above the pad
@@ -131,6 +139,10 @@ struct FlightMetrics {
   bool finite = true;            // every state stayed finite
   bool loss_of_control = false;  // tilt beyond the limit in the powered ascent
   bool pyro_fault = false;       // drogue early or missed, main early, or a pyro on the pad
+  bool pyro_on_pad = false;
+  Deployment drogue = Deployment::kNotJudged;
+  Deployment main = Deployment::kNotJudged;
+  uint32_t faults = 0;  // the injected fault kinds (bit k: FaultKind k), see faults.hpp
   bool landed = false;
   bool no_liftoff = false;  // never left the rail (thrust below the weight, or no ignition)
   int event_count = 0;

@@ -78,26 +78,51 @@ struct Config {
   uint32_t gyro_bias_samples = 0;  // gyro bias: mean of this many pad IMU samples, then a moving
                                    // average over as many
   // State machine (seed section 3.2 with DESIGN.md section 4, items 7 to 9).
-  float launch_accel_mps2 = 0.0f;        // |linear acceleration| above this ...
-  float launch_hold_s = 0.0f;            // ... for this long: launch
-  float burnout_thrust_n = 0.0f;         // estimated thrust below this (5 lbf) ...
-  float burnout_hold_s = 0.0f;           // ... for this long: burnout
-  float max_burn_s = 0.0f;               // burnout at the latest this long after launch
-  float burnout_min_fraction = 0.0f;     // no low-thrust burnout before this fraction of the
-                                         // nominal burn time (a dip is not the tail-off) ...
-  float cato_thrust_n = 0.0f;            // ... unless the thrust is below this (the motor has
-  float cato_hold_s = 0.0f;              // failed) for this long
-  float apogee_lockout_s = 0.0f;         // no apogee until this long after burnout
-  float apogee_sample_hz = 0.0f;         // rate of the altitude readings compared for apogee
-  uint32_t apogee_decreasing_count = 0;  // consecutive decreasing readings for apogee
-  float apogee_min_drop_m = 0.0f;        // and at least this far below the highest reading
-  float apogee_backup_s = 0.0f;          // apogee at the latest this long after launch
+  float launch_accel_mps2 = 0.0f;     // |linear acceleration| above this ...
+  float launch_hold_s = 0.0f;         // ... for this long: launch
+  float burnout_thrust_n = 0.0f;      // estimated thrust below this (5 lbf) ...
+  float burnout_hold_s = 0.0f;        // ... for this long: burnout
+  float max_burn_s = 0.0f;            // burnout at the latest this long after launch
+  float burnout_min_fraction = 0.0f;  // no low-thrust burnout before this fraction of the
+                                      // nominal burn time (a dip is not the tail-off) ...
+  float cato_thrust_n = 0.0f;         // ... unless the thrust is below this (the motor has
+  float cato_hold_s = 0.0f;           // failed) for this long
+  // Apogee from the vertical filter's speed (vertical_filter.hpp): below 0 held apogee_hold_s,
+  // once the estimated top is launch_confirm_agl_m up; still under power (ASCENT), below
+  // -descent_under_power_mps held as long (a rocket that arcs over before burnout); or
+  // apogee_backup_s after launch.
+  float apogee_hold_s = 0.0f;
+  float descent_under_power_mps = 0.0f;
+  float apogee_backup_s = 0.0f;
+  // Vertical filter. Process noise (the vertical acceleration's error, white over a tick) with
+  // the IMU trusted, after burnout without it (ballistic model: gravity and the estimated drag),
+  // while the motor may burn without it, and under a parachute (|f| - g from the IMU, or 0).
+  float vertical_accel_sigma_mps2 = 0.0f;
+  float vertical_coast_sigma_mps2 = 0.0f;
+  float vertical_burn_sigma_mps2 = 0.0f;
+  float vertical_descent_sigma_mps2 = 0.0f;
+  float baro_sigma_floor_m = 0.0f;  // the barometer's noise as measured on the pad, at least this
+  float baro_gate_sigma = 0.0f;     // readings further than this many sigmas: rejected
+  // Barometer health in flight: this many consecutive rejected readings (IMU trusted: the
+  // barometer is out until a reading passes the gate again; IMU lost: the filter restarts on the
+  // barometer), or this many identical readings (stuck: a real sensor's noise never repeats).
+  uint32_t baro_reject_count = 0;
+  uint32_t baro_stuck_count = 0;
+  // IMU health: a sample is unusable when flagged invalid, not finite, its quaternion not a unit
+  // one (the chip out of fusion mode, e.g. after a reset), a gyro axis at gyro_range_radps or a
+  // transverse accelerometer axis at the clip (a sensor stuck at full scale), or this many
+  // identical samples in a row in flight (frozen). Unusable for imu_loss_s in powered or coasting
+  // flight: the IMU is lost for the flight (gimbal centred, barometer-only vertical filter).
+  uint32_t imu_freeze_count = 0;
+  float gyro_range_radps = 0.0f;
+  float imu_loss_s = 0.0f;
   // A launch the barometer does not confirm (a knock on the pad): if the filtered altitude has
   // not reached launch_confirm_agl_m launch_confirm_s after launch while the barometer works,
   // the flight computer goes back to INITIAL; apogee detection waits for that altitude too.
   float launch_confirm_agl_m = 0.0f;
   float launch_confirm_s = 0.0f;
-  float main_altitude_m = 0.0f;    // main at this height above the pad ...
+  float main_altitude_m = 0.0f;    // main at this height above the pad (the vertical filter's
+                                   // height less two of its sigmas: high rather than late) ...
   float main_delay_s = 0.0f;       // ... or this long after the drogue if apogee was lower
   float ground_altitude_m = 0.0f;  // ground below this height (2 ft) ...
   float ground_hold_s = 0.0f;      // ... held this long

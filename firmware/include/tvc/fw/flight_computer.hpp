@@ -3,15 +3,30 @@
 // machine, the ascent estimator, the attitude propagator, the filters and the controller; the
 // Teensy glue and the SIL harness own the clock, the drivers and the sink.
 //
-// Per tick: sanitise the samples (an invalid or non-finite IMU sample keeps the last good one);
-// barometer readings pass a median of the last five (spike rejection) and a Butterworth low-pass
-// (Config::altitude_cutoff_hz), the pad altitude is their average while in INITIAL; attitude is
-// the fused quaternion on the pad and, with use_gyro_attitude, propagated from the gyro from the
-// start of the launch run-up (q <- q (x) exp(w dt / 2), seed eq. 3.11); the estimator integrates
-// over the run-up and is reset on the pad otherwise, powered (thrust estimated, propellant
-// burnt, the nominal curve used while the accelerometer clips) in the run-up and ASCENT only; the
-// tilt error and body rates pass the controller's Butterworth (Config::cutoff_hz); the controller
-// acts only in ASCENT.
+// Per tick: sanitise the samples. An IMU sample is unusable when invalid, not finite, with a
+// non-unit quaternion (the chip out of its fusion mode, e.g. after a reset), at full scale (a
+// gyro axis at its range, a transverse accelerometer axis at the clip) or, in flight, frozen
+// (the same six readings Config::imu_freeze_count times running in powered or coasting flight);
+// the last usable one is kept,
+// and unusable for Config::imu_loss_s in powered or coasting flight the IMU is lost for the
+// flight: the gimbal is centred, the estimator stops, the vertical filter runs on the barometer.
+// Barometer readings pass a median of the last five (spike rejection) and a Butterworth low-pass
+// (Config::altitude_cutoff_hz) for the logged altitude, the launch confirmation and the landing;
+// the pad altitude is their average while in INITIAL, and the pad readings' spread is the
+// barometer's noise. In flight each raw reading also updates the vertical filter
+// (vertical_filter.hpp) through its gate; the barometer is unhealthy when stale
+// (Config::baro_timeout_s), stuck (Config::baro_stuck_count identical readings) or rejected
+// Config::baro_reject_count times running. The vertical filter predicts with the estimator's
+// a_W,z while the IMU is trusted (ASCENT, CRUISE), with gravity and drag after burnout or a wide
+// uncertainty during the burn without it, and with |f| - g (or 0) under the parachutes; its speed
+// and height give apogee and the main (state_machine.hpp). Attitude is the fused quaternion on the
+// pad and, with use_gyro_attitude, propagated from the gyro from the start of the launch run-up
+// (q <- q (x) exp(w dt / 2), seed eq. 3.11); the estimator integrates over the run-up and is
+// reset on the pad otherwise, powered (thrust estimated, propellant burnt, the nominal curve used
+// while the accelerometer clips) in the run-up and ASCENT only; the tilt error and body rates
+// pass the controller's Butterworth (Config::cutoff_hz); the controller acts only in ASCENT.
+// The tick's dt is the clock's (a late or skipped tick integrates over the time that passed) up
+// to kMaxDt_s. A log sink that reports a failure gets no rows for a second, then one try.
 #pragma once
 
 #include <cstddef>
@@ -26,6 +41,7 @@
 #include "tvc/fw/math.hpp"
 #include "tvc/fw/persist.hpp"
 #include "tvc/fw/state_machine.hpp"
+#include "tvc/fw/vertical_filter.hpp"
 
 namespace tvc::fw {
 
@@ -58,12 +74,30 @@ class FlightComputer {
   bool altitude_valid() const { return altitude_valid_; }
   float pad_altitude_m() const { return pad_altitude_m_; }
   const Vec3& gyro_bias() const { return gyro_bias_B_; }
+  // Health as the flight computer judges it.
+  bool imu_usable() const { return imu_valid_; }  // this tick's sample
+  bool imu_lost() const { return imu_lost_; }     // for the rest of the flight
+  bool baro_healthy() const { return altitude_valid_; }
+  float baro_sigma_m() const;  // the pad-measured noise (floored)
+  const VerticalFilter& vertical_filter() const { return vertical_; }
+  bool vertical_valid() const;
+  bool log_failed() const { return log_failed_; }
+
+  // A clock step longer than this is a glitch, not a late tick: the nominal dt is used.
+  static constexpr float kMaxDt_s = 1.0f;
+  // After a resume the vertical filter restarts on the barometer with its speed this uncertain,
+  // and is valid again once that uncertainty is below kKnownSpeedSigma_mps (a fifth of the
+  // speed error the drogue window allows).
+  static constexpr float kRestartSpeedSigma_mps = 100.0f;
+  static constexpr float kKnownSpeedSigma_mps = 3.0f;
 
  private:
   static constexpr int kMedianWindow = 5;
 
   void ProcessImu(const ImuSample& imu);
   void ProcessBaro(const BaroSample& baro, uint32_t now_us);
+  // Vertical filter: predict over dt for the state before this tick, then this tick's reading.
+  void UpdateVertical(FlightState state, bool flying, float dt, uint32_t now_us);
   void WriteLog(const Inputs& in, const Outputs& out, LogSink* log);
 
   void SaveFlight(uint32_t now_us);
@@ -105,7 +139,27 @@ class FlightComputer {
   float altitude_agl_m_ = 0.0f;
   bool altitude_valid_ = false;
 
+  // Health bookkeeping (see the banner).
+  bool flying_ = false;     // launch run-up, ASCENT or CRUISE (the IMU loss watch)
+  float last_imu_[6] = {};  // accel and gyro of the previous usable-looking sample
+  uint32_t imu_same_count_ = 0;
+  bool imu_bad_ = false;
+  uint32_t imu_bad_since_us_ = 0;
+  bool imu_lost_ = false;
+  bool baro_fresh_ = false;  // a valid, finite reading this tick
+  float baro_raw_m_ = 0.0f;
+  float last_baro_raw_m_ = 0.0f;
+  uint32_t baro_same_count_ = 0;
+  uint32_t baro_reject_run_ = 0;
+  float baro_var_m2_ = 0.0f;
+  uint32_t baro_var_count_ = 0;
+  VerticalFilter vertical_;
+  bool vertical_known_ = true;     // false after a resume until the filter has settled again
+  bool vertical_restart_ = false;  // after a resume: restart on the next barometer reading
+
   bool header_written_ = false;
+  bool log_failed_ = false;
+  uint32_t log_retry_us_ = 0;
   char row_[kLogRowCapacity] = {};
 };
 

@@ -53,6 +53,9 @@ class LogSink {
  public:
   virtual void Write(const char* data, size_t n) = 0;
   virtual void Flush() {}
+  // False once a write has failed (card removed, full, or erroring): the flight computer then
+  // stops sending rows for a second and tries again; flying never depends on the log.
+  virtual bool ok() const { return true; }
 
  protected:
   LogSink() = default;

@@ -1,13 +1,14 @@
 // What of a flight survives a reset of the flight computer (brown-out of the processor, watchdog,
 // a crash): the state, which pyros have fired, the times since launch of the launch itself, of
-// burnout and of the drogue, the pad altitude and the arming. The FlightComputer saves it every
-// tick through a FlightStore and, built again after a reset, resumes from it:
+// burnout and of the drogue, the pad altitude, the barometer's noise measured on the pad and the
+// arming. The FlightComputer saves it every tick through a FlightStore and, built again after a
+// reset, resumes from it:
 //   - INITIAL (a reset on the pad): a fresh start on the pad (calibration again), armed as before;
 //   - ASCENT, CRUISE: the flight goes on from the saved times with the saved pad altitude; the
 //     gimbal stays centred for the rest of the flight (the gyro attitude is lost, the fins fly
-//     the rocket), apogee is detected from the barometer as usual, the lock-out and the backup
-//     timer count from the saved launch and burnout (a reset before burnout: the lock-out counts
-//     from the new burnout), so no pyro fires early and the drogue still does;
+//     the rocket); the vertical filter restarts on the barometer (its reading variance the saved
+//     noise) and decides apogee once its speed has settled, the backup timer counts from the
+//     saved launch, so no pyro fires early and the drogue still does;
 //   - DROGUE, MAIN: a fired channel stays fired (never fires again), the main still waits for
 //     its altitude; GROUND stays GROUND.
 // The saved times lag the real ones by the reset's downtime (the clock restarts): the backup
@@ -31,10 +32,13 @@ struct PersistedFlight {
   bool armed = false;
   bool drogue_fired = false;
   bool main_fired = false;
-  uint32_t since_launch_ms = 0;   // at the last saved tick
+  uint32_t since_launch_ms = 0;   // at the last saved tick (kept to 24 bits: 4.6 h)
   uint32_t burnout_cs = kNoTime;  // centiseconds after launch
   uint32_t drogue_cs = kNoTime;
   float pad_altitude_m = 0.0f;
+  // The barometer's noise measured on the pad (the vertical filter's reading variance), kept
+  // in 0.1 m steps rounded up, at most 25.5 m.
+  float baro_sigma_m = 0.0f;
 };
 
 inline constexpr int kPersistWords = 4;

@@ -53,9 +53,13 @@ struct EvaluateArgs {
   bool control = true;
   int flights = 200;
   int threads = 0;
-  std::string stop = "apogee";
+  // apogee | landing; default: apogee, landing when faults are injected (the main is judged)
+  std::optional<std::string> stop;
   std::optional<std::string> report;
   std::optional<std::string> flights_csv;  // per-flight figures
+  // Fault kinds ("all" or a comma list): each flight gets one of them alone, in turn, instead of
+  // the scenario's [faults] draw.
+  std::optional<std::string> faults;
 };
 
 struct TuneArgs {

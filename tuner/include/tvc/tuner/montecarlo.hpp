@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/faults.hpp"
 #include "tvc/core/params.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/fw/config.hpp"
@@ -81,5 +82,31 @@ struct Evaluation {
 };
 // Statistics over the flights that stayed finite; failures counted over all.
 Evaluation Evaluate(const std::vector<FlightMetrics>& flights);
+
+// Outcomes of a group of fault-injected flights (FlightMetrics::drogue, main, faults).
+struct FaultOutcomes {
+  int flights = 0;
+  std::array<int, 5> drogue{};  // indexed by Deployment
+  std::array<int, 5> main{};
+  int loss_of_control = 0;
+  int pyro_on_pad = 0;
+  int non_finite = 0;
+  void Add(const FlightMetrics& m);
+};
+// Per kind (a flight with several faults counts under each), the flights whose faults take out
+// the barometer and not the IMU, the IMU and not the barometer (faults.hpp FaultSensorOf; other
+// kinds may come with them), every faulted flight, and the flights without a fault.
+struct FaultStatistics {
+  std::array<FaultOutcomes, kFaultKindCount> kinds{};
+  FaultOutcomes baro_only, imu_only, faulted, clean;
+};
+FaultStatistics SummariseFaults(const std::vector<FlightMetrics>& flights);
+
+// `--faults KINDS` (a comma list of fault names, or "all"): the kinds, in order; throws
+// std::runtime_error naming an unknown or unsupported kind.
+std::vector<FaultKind> ParseFaultKinds(const std::string& text);
+// Every flight k of the set gets kinds[k % size] alone, with its onset and duration drawn from
+// (seed, flight) as the scenario's ranges say: each kind on an equal share of the flights.
+void AssignFaults(const Scenario& scenario, const std::vector<FaultKind>& kinds, FlightSet& set);
 
 }  // namespace tvc::tuner

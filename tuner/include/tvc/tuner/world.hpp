@@ -74,6 +74,8 @@ Json EvaluationJson(const Evaluation& e);
 Json LandingJson(const LandingDispersion& d);
 // Direction of (x East, y North) from the pad, clockwise from North, 0-360 deg.
 double BearingDeg(double x_east_m, double y_north_m);
+// Per fault kind and group: flights, drogue and main outcomes, losses of control, pad pyros.
+Json FaultStatisticsJson(const FaultStatistics& s);
 Json GainsJson(const Gains& g);
 // The limits, whether they are met and each condition's figures and margins.
 Json MarginsJson(const MarginReport& report, const MarginLimits& limits);

@@ -1,0 +1,174 @@
+// Fault injection: the per-flight draw, the injector's effect on the samples, and SIL flights
+// with every kind, judged against the truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core_test_util.hpp"
+#include "tvc/core/disturbances.hpp"
+#include "tvc/core/faults.hpp"
+#include "tvc/core/sil.hpp"
+#include "tvc/fw/config.hpp"
+
+namespace tvc {
+namespace {
+
+FaultScenario AllKinds(double probability) {
+  FaultScenario f;
+  for (int k = 0; k < kFaultKindCount; ++k)
+    if (FaultSupported(static_cast<FaultKind>(k)))
+      f.kinds[static_cast<size_t>(k)].probability = probability;
+  return f;
+}
+
+TEST(Faults, DrawDependsOnlyOnSeedAndFlightAndEachKindOnItsOwn) {
+  const FaultScenario all = AllKinds(0.5);
+  FaultScenario one = all;
+  one.kinds[static_cast<size_t>(FaultKind::kBaroStuck)].probability = 0.0;
+  int active = 0;
+  for (uint64_t i = 0; i < 200; ++i) {
+    const FaultDraw a = SampleFaults(all, 3, i);
+    const FaultDraw b = SampleFaults(all, 3, i);
+    const FaultDraw c = SampleFaults(one, 3, i);
+    EXPECT_EQ(a.mask(), b.mask());
+    EXPECT_FALSE(c[FaultKind::kBaroStuck].active);
+    for (int k = 0; k < kFaultKindCount; ++k) {
+      const auto kind = static_cast<FaultKind>(k);
+      if (kind == FaultKind::kBaroStuck) continue;
+      // Switching one kind off leaves every other kind's draw as it was.
+      EXPECT_EQ(a[kind].active, c[kind].active);
+      EXPECT_EQ(a[kind].onset_s, c[kind].onset_s);
+      if (!a[kind].active) continue;
+      ++active;
+      EXPECT_GE(a[kind].onset_s, 1.0);
+      EXPECT_LT(a[kind].onset_s, 20.0);
+      EXPECT_GE(a[kind].end_s - a[kind].onset_s, 0.5);
+      EXPECT_LT(a[kind].end_s - a[kind].onset_s, 5.0);
+    }
+    EXPECT_FALSE(a[FaultKind::kFcReset].active);  // not injectable yet
+  }
+  // 12 kinds at p = 0.5 over 200 flights: 1200 expected, binomial sigma 24.5; 5 sigma.
+  EXPECT_NEAR(active, 1200, 123);
+  EXPECT_EQ(SampleFaults(FaultScenario{}, 3, 0).mask(), 0u);
+}
+
+TEST(Faults, ForcedKindKeepsTheDrawnWindow) {
+  const FaultScenario all = AllKinds(1.0);
+  for (uint64_t i = 0; i < 20; ++i) {
+    FaultDraw forced;
+    ForceFault(all, 5, i, FaultKind::kImuFreeze, forced);
+    const FaultDraw drawn = SampleFaults(all, 5, i);
+    EXPECT_EQ(forced.mask(), 1u << static_cast<int>(FaultKind::kImuFreeze));
+    EXPECT_EQ(forced[FaultKind::kImuFreeze].onset_s, drawn[FaultKind::kImuFreeze].onset_s);
+    EXPECT_EQ(forced[FaultKind::kImuFreeze].end_s, drawn[FaultKind::kImuFreeze].end_s);
+  }
+}
+
+fw::Inputs Sample(float altitude, float gyro_x) {
+  fw::Inputs in{};
+  in.imu.accel_mps2[2] = 9.8f;
+  in.imu.gyro_radps[0] = gyro_x;
+  in.imu.quat_wxyz[0] = 1.0f;
+  in.imu.valid = true;
+  in.baro = {altitude, true, true};
+  return in;
+}
+
+TEST(Faults, InjectorActsOnlyInsideItsWindow) {
+  FaultDraw d;
+  FaultScenario s;
+  for (FaultKind k : {FaultKind::kBaroStuck, FaultKind::kImuFreeze, FaultKind::kLoopOverrun})
+    ForceFault(s, 1, 0, k, d);
+  d[FaultKind::kBaroStuck].onset_s = d[FaultKind::kImuFreeze].onset_s = 1.0;
+  d[FaultKind::kBaroStuck].end_s = d[FaultKind::kImuFreeze].end_s = 2.0;
+  d[FaultKind::kLoopOverrun].onset_s = 3.0;
+  d[FaultKind::kLoopOverrun].end_s = 13.0;
+  FaultInjector inj(d);
+  int skipped = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double t = 0.01 * k;
+    fw::Inputs in = Sample(static_cast<float>(t), static_cast<float>(t));
+    inj.Sensors(t, in);
+    if (t < 1.0 || t >= 2.0) {
+      EXPECT_FLOAT_EQ(in.baro.altitude_m, static_cast<float>(t));
+      EXPECT_FLOAT_EQ(in.imu.gyro_radps[0], static_cast<float>(t));
+    } else {  // held at the last reading before onset (the barometer) and at onset (the IMU)
+      EXPECT_NEAR(in.baro.altitude_m, 0.99f, 1e-5f) << t;
+      EXPECT_NEAR(in.imu.gyro_radps[0], 1.0f, 1e-5f) << t;
+    }
+    if (inj.SkipTick(t)) {
+      ++skipped;
+      EXPECT_TRUE(t >= 3.0 && t < 13.0) << t;
+    }
+  }
+  // 1000 ticks in the window at loop_overrun_fraction 0.5: sigma 15.8, 5 sigma.
+  EXPECT_NEAR(skipped, 500, 80);
+}
+
+TEST(Faults, EveryKindAloneNeverFiresEarlyOrOnThePadNorMissesADeployment) {
+  // Each injectable kind alone on three flights of the default disturbances, flown to landing:
+  // none of them takes out both the barometer and the IMU for long (i2c_failure drops half the
+  // reads of each), so every deployment must come, and none early.
+  const Airframe a = test::DefaultAirframe();
+  const Scenario s;
+  FaultScenario fs;
+  SilOptions o;
+  o.stop = StopAt::kLanding;
+  int flights = 0;
+  for (int k = 0; k < kFaultKindCount; ++k) {
+    const auto kind = static_cast<FaultKind>(k);
+    if (!FaultSupported(kind)) continue;
+    for (uint64_t i = 0; i < 3; ++i) {
+      Disturbances d = SampleDisturbances(s, 31, static_cast<uint64_t>(3 * k) + i);
+      ForceFault(fs, 31, static_cast<uint64_t>(3 * k) + i, kind, d.faults);
+      const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, o).metrics;
+      SCOPED_TRACE(std::string(FaultName(kind)) + " flight " + std::to_string(i));
+      ++flights;
+      EXPECT_EQ(m.faults, 1u << k);
+      EXPECT_FALSE(m.pyro_on_pad);
+      EXPECT_TRUE(m.landed);
+      EXPECT_EQ(m.drogue, Deployment::kOnTime);
+      EXPECT_NE(m.main, Deployment::kMissed);
+      EXPECT_NE(m.main, Deployment::kEarly);
+      EXPECT_FALSE(m.loss_of_control);
+    }
+  }
+  EXPECT_EQ(flights, 36);
+}
+
+TEST(Faults, AFailingLogSinkChangesNothingButTheLog) {
+  const Airframe a = test::DefaultAirframe();
+  const Scenario s;
+  SilOptions o;
+  o.stop = StopAt::kApogee;
+  o.record_log = true;
+  Disturbances d = SampleDisturbances(s, 8, 2);
+  const FlightRecord clean = FlySil(a, fw::DefaultConfig(), d, o);
+  ForceFault(FaultScenario{}, 8, 2, FaultKind::kSdFailure, d.faults);
+  FaultWindow& w = d.faults[FaultKind::kSdFailure];
+  w.onset_s = 5.0;
+  w.end_s = 8.0;
+  const FlightRecord failed = FlySil(a, fw::DefaultConfig(), d, o);
+  ASSERT_EQ(clean.metrics.event_count, failed.metrics.event_count);
+  for (int i = 0; i < clean.metrics.event_count; ++i) {
+    EXPECT_STREQ(clean.metrics.events[static_cast<size_t>(i)].name,
+                 failed.metrics.events[static_cast<size_t>(i)].name);
+    EXPECT_EQ(clean.metrics.events[static_cast<size_t>(i)].t_s,
+              failed.metrics.events[static_cast<size_t>(i)].t_s);
+  }
+  EXPECT_EQ(clean.metrics.tilt_rms_deg, failed.metrics.tilt_rms_deg);
+  // The rows of the failure are lost, and up to a second after it (the retry interval): one
+  // row per 10 ms tick.
+  const auto rows = [](const std::string& log) {
+    return static_cast<double>(std::count(log.begin(), log.end(), '\n'));
+  };
+  const double lost = rows(clean.log) - rows(failed.log);
+  const double window = (w.end_s - w.onset_s) * 100.0;
+  EXPECT_GE(lost, window - 1.0);
+  EXPECT_LE(lost, window + 101.0);
+}
+
+}  // namespace
+}  // namespace tvc
