@@ -122,7 +122,7 @@ int RunEvaluate(const EvaluateArgs& args) {
           100.0 * l.inside_fraction[static_cast<size_t>(k - 1)],
           100.0 * (1.0 - std::exp(-0.5 * k * k)));
     }
-  } else if (args.stop == "landing") {
+  } else if (stop == "landing") {
     fmt::print("  landing: no flight landed\n");
   }
   fmt::print("  failures {} of {} (loss of control {}, non-finite {}, pyro {}, no liftoff {})\n",
