@@ -199,8 +199,8 @@ struct FlightLoop {
     faults.Sensors(t, in);
     if (faults.SkipTick(t)) return held;
     sink.failing = faults.SinkFails(t);
-    held = opt.flight_software ? opt.flight_software(in)
-                               : fc.Update(in, use_sink ? &sink : nullptr);
+    held =
+        opt.flight_software ? opt.flight_software(in) : fc.Update(in, use_sink ? &sink : nullptr);
     return held;
   }
 

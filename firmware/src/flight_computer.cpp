@@ -293,8 +293,7 @@ Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {
                       state_machine_.TimeSinceLaunch(in.time_us));
   }
   UpdateVertical(before, flying, dt, in.time_us);
-  if (!vertical_known_ && !vertical_restart_ &&
-      vertical_.sigma_speed_mps() < kKnownSpeedSigma_mps)
+  if (!vertical_known_ && !vertical_restart_ && vertical_.sigma_speed_mps() < kKnownSpeedSigma_mps)
     vertical_known_ = true;
 
   StateMachineInputs sm;

@@ -7,7 +7,7 @@ namespace tvc::fw {
 namespace {
 
 constexpr uint32_t kMagic = 0xB7u;  // top byte of word 0
-constexpr uint32_t kVersion = 2u;  // 2: the barometer noise in word 1's top byte
+constexpr uint32_t kVersion = 2u;   // 2: the barometer noise in word 1's top byte
 
 // A check byte over the upper three bytes of word 0 and words 1 to 3: a multiplicative hash
 // (a few cycles; it runs every tick), folded to 8 bits. A cleared or random register set passes

@@ -56,5 +56,28 @@ TEST(SilReset, AResetAnywhereResumesWithoutAnEarlyPyroAndStillDeploys) {
   }
 }
 
+// The vertical filter after a resume in the coast: restarted on a noisy barometer (5 m RMS, the
+// noise measured on the pad carried in the saved record), it decides apogee only once its speed
+// has settled, inside the drogue window.
+TEST(SilReset, TheVerticalFilterRestartsOnANoisyBarometer) {
+  const Airframe a = test::DefaultAirframe();
+  const fw::Config c = fw::DefaultConfig();
+  Scenario s;
+  s.nominal = true;
+  s.sensors.baro_noise = true;
+  s.sensors.baro_noise_m = 5.0;
+  const Disturbances d = SampleDisturbances(s, 3, 0);
+  SilOptions o;
+  const long pad = std::lround(PadTime(c, d, o) * 100.0);
+  for (double t : {8.0, 11.0, 14.0, 16.0}) {
+    o.reset_at_tick = pad + std::lround(t * 100.0);
+    const FlightMetrics m = FlySil(a, c, d, o).metrics;
+    ASSERT_NE(Find(m, "RESET"), nullptr) << t;
+    EXPECT_FALSE(m.pyro_fault) << "reset at " << t << " s";
+    EXPECT_EQ(m.drogue, Deployment::kOnTime) << t;
+    EXPECT_EQ(m.main, Deployment::kOnTime) << t;
+  }
+}
+
 }  // namespace
 }  // namespace tvc

@@ -64,8 +64,10 @@ TEST(Bno055, AFailedShortOrUnfusedReadIsNeverValid) {
 
 // On the pad the flight computer averages the gyro into its bias estimate. With a third of the
 // reads failing, the estimate must still be the true bias; the same failures passed as valid
-// zeros (the old glue's valid = true) pull it to two thirds of it.
-float PadGyroBias(bool zeros_as_valid, float* encoded) {
+// zeros (the old glue's valid = true) would pull it to two thirds of it, but the flight
+// computer's own health check refuses them too (a zero quaternion is not a unit one), and a
+// valid-flagged zero sample with a unit quaternion still gets through.
+float PadGyroBias(bool zeros_as_valid, float* encoded, bool unit_quaternion = false) {
   const Config c = DefaultConfig();
   FlightComputer fc(c);
   ImuSample truth = test::StillImu();
@@ -83,6 +85,7 @@ float PadGyroBias(bool zeros_as_valid, float* encoded) {
     if (fail && zeros_as_valid) {
       in.imu = ImuSample{};
       in.imu.valid = true;
+      if (unit_quaternion) in.imu.quat_wxyz[0] = 1.0f;
     }
     EXPECT_EQ(fc.Update(in, nullptr).state, FlightState::kInitial);
   }
@@ -93,8 +96,11 @@ TEST(Bno055, FailedReadsDoNotReachTheFlightComputerAsZeros) {
   float encoded = 0.0f;
   const float rejected = PadGyroBias(false, &encoded);
   EXPECT_NEAR(rejected, encoded, 1e-6f);
-  // The moving average over the last gyro_bias_samples ticks: two thirds were the reading.
-  const float taken = PadGyroBias(true, &encoded);
+  // All-zero blocks flagged valid: refused by the flight computer's quaternion check.
+  EXPECT_NEAR(PadGyroBias(true, &encoded), encoded, 1e-6f);
+  // Zeros with a unit quaternion pass every check: the moving average over the last
+  // gyro_bias_samples ticks, two thirds of which were the reading.
+  const float taken = PadGyroBias(true, &encoded, true);
   EXPECT_NEAR(taken, encoded * 2.0f / 3.0f, 0.02f * encoded);
 }
 

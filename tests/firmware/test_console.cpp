@@ -115,8 +115,12 @@ TEST(Console, InFlightEverythingButStatusIsRefused) {
   float x = 0, y = 0;
   ASSERT_TRUE(b.console.BenchGimbal(b.now, &x, &y));
   // A launch: 3 g of linear acceleration held past launch_hold_s.
+  // (with a real sensor's noise: a sample repeated exactly is a frozen IMU)
   ImuSample boost = test::StillImu(4.0 * 9.80665);
-  for (int k = 0; k < 30; ++k) b.Tick(boost);
+  for (int k = 0; k < 30; ++k) {
+    boost.gyro_radps[0] = (k % 2 == 0 ? 1e-3f : -1e-3f) * static_cast<float>(k % 3 + 1);
+    b.Tick(boost);
+  }
   ASSERT_NE(b.fc.state(), FlightState::kInitial);
   EXPECT_FALSE(b.console.BenchGimbal(b.now, &x, &y));  // the flight computer has the gimbal
   for (const char* cmd : {"disarm", "servo x 1", "arm", "trim y 0.5", "dump 3", "sensors"}) {

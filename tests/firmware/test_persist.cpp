@@ -16,6 +16,7 @@ TEST(Persist, RoundTripsAndRejectsWhatIsNotARecord) {
   p.burnout_cs = 812;
   p.drogue_cs = kNoTime;
   p.pad_altitude_m = 1234.5f;
+  p.baro_sigma_m = 0.23f;  // kept in 0.1 m steps, rounded up
   uint32_t w[kPersistWords];
   PackFlight(p, w);
   PersistedFlight q;
@@ -26,6 +27,16 @@ TEST(Persist, RoundTripsAndRejectsWhatIsNotARecord) {
   EXPECT_EQ(q.burnout_cs, 812u);
   EXPECT_EQ(q.drogue_cs, kNoTime);
   EXPECT_EQ(q.pad_altitude_m, 1234.5f);
+  EXPECT_NEAR(q.baro_sigma_m, 0.3f, 1e-6f);
+  p.baro_sigma_m = 40.0f;          // beyond the byte: 25.5 m
+  p.since_launch_ms = 0x1234567u;  // beyond 24 bits: held at the largest
+  PackFlight(p, w);
+  ASSERT_TRUE(UnpackFlight(w, &q));
+  EXPECT_NEAR(q.baro_sigma_m, 25.5f, 1e-5f);
+  EXPECT_EQ(q.since_launch_ms, 0xFFFFFFu);
+  p.baro_sigma_m = 0.23f;
+  p.since_launch_ms = 9876;
+  PackFlight(p, w);
 
   const uint32_t zeros[kPersistWords] = {};
   EXPECT_FALSE(UnpackFlight(zeros, &q));  // cleared registers (a cold start)

@@ -38,7 +38,10 @@ const LoggedFlight& NoiseFreeLog() {
     scenario.sensors.imu_quantisation = false;
     scenario.sensors.baro_noise = false;
     scenario.sensors.baro_rate_hz = 100.0;  // a fresh sample in every 10 ms row
-    const fw::Config config = ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+    fw::Config config = ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+    // A noise-free IMU repeats itself exactly (the clipped boost: 4 g axial, zeros elsewhere),
+    // which the flight computer rightly takes for a frozen chip; this log is for the fit.
+    config.imu_freeze_count = 0;
     SilOptions options;
     options.stop = StopAt::kApogee;
     options.record_log = true;

@@ -604,7 +604,11 @@ void ReadFaults(const Reader& r, FaultScenario& f) {
     const std::string name = std::string("faults.") + FaultName(kind);
     spec.probability = fraction(name, 0.0);
     spec.onset_s = range(name + "_onset_s", onset, -600.0, "an onset");
-    spec.duration_s = range(name + "_duration_s", duration, 0.0, "a duration");
+    // A rebooting BNO055 is out for its power-on time (650 ms) and its set-up, whatever the
+    // table-wide durations say.
+    const std::array<double, 2> kind_duration =
+        kind == FaultKind::kImuReset ? std::array<double, 2>{0.65, 1.0} : duration;
+    spec.duration_s = range(name + "_duration_s", kind_duration, 0.0, "a duration");
   }
   f.baro_spike_m = r.NumberOr("faults.baro_spike_m", f.baro_spike_m);
   r.Positive("faults.baro_spike_m", f.baro_spike_m);
