@@ -340,6 +340,11 @@ TEST(GainsHeader, SimplifyKeepsTheImpulseOnAFineCurve) {
   const FirmwareThrustCurve late = SimplifyThrustCurve({0.1, 1.0}, {10.0, 0.0}, 32);
   EXPECT_EQ(late.time_s, (std::vector<double>{0.0, 0.1, 1.0}));
   EXPECT_EQ(late.thrust_n, (std::vector<double>{0.0, 10.0, 0.0}));
+  // One whose first point is a thrust at t = 0 (AeroTech I1299N: 15.7 N) starts from rest, as
+  // the header requires.
+  const FirmwareThrustCurve step = SimplifyThrustCurve({0.0, 0.004, 1.0}, {15.7, 222.5, 0.0}, 32);
+  EXPECT_EQ(step.time_s, (std::vector<double>{0.0, 0.004, 1.0}));
+  EXPECT_EQ(step.thrust_n, (std::vector<double>{0.0, 222.5, 0.0}));
   EXPECT_THROW(SimplifyThrustCurve({0.0, 1.0, 1.0}, {0.0, 1.0, 0.0}, 32), std::runtime_error);
   EXPECT_THROW(SimplifyThrustCurve({0.0, 1.0}, {0.0, -1.0}, 32), std::runtime_error);
   EXPECT_THROW(SimplifyThrustCurve({0.0}, {0.0}, 32), std::runtime_error);

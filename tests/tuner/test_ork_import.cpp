@@ -196,8 +196,10 @@ FlightMetrics FlyStored(const std::filesystem::path& ork, int sim) {
   args.airframe = (dir.path() / NameOf("a", sim)).string();
   args.scenario = scenario;
   const World w = LoadWorld(args);
-  std::string header_path;
-  fw::Config config = ConfigFromHeader(LoadGainsHeader(std::nullopt, &header_path));
+  // The flight computer as a header written for this airframe would configure it (its motor's
+  // burn, masses and drag for the estimator and the pyro decisions), with the control off.
+  fw::Config config = ConfigForAirframe(
+      w.airframe, GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath())));
   config.control_enabled = false;
   const SilOptions options = MakeSilOptions(args, StopAt::kApogee);
   const Disturbances draw = SampleDisturbances(w.scenario, args.seed, 0);

@@ -103,7 +103,9 @@ FirmwareThrustCurve SimplifyThrustCurve(const std::vector<double>& time_s,
           fmt::format("thrust curve: thrust [{}] = {} is not >= 0", i, thrust_n[i]));
     }
     c.time_s.push_back(time_s[i]);
-    c.thrust_n.push_back(thrust_n[i]);
+    // The flight computer's curve starts from rest at (0, 0); a file's thrust at t = 0 (a step at
+    // ignition, e.g. 15.7 N of a 1.3 kN motor) becomes the ramp to its next point.
+    c.thrust_n.push_back(i == 0 && time_s[0] <= 0.0 ? 0.0 : thrust_n[i]);
   }
   const double impulse = TrapezoidImpulse(c.time_s, c.thrust_n);
   auto& t = c.time_s;
