@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Plot the per-flight figures of one or two `tvc-tune evaluate --flights-csv` runs.
 
-Four panels of histograms, the runs overlaid on the same bins: tilt RMS and largest tilt over the
-powered ascent, horizontal drift at apogee, gimbal rate RMS. Failed flights (loss of control,
-non-finite state, missed or early pyro) are counted in the legend and left out of the histograms,
-since their figures describe a flight that did not happen as designed.
+Six panels of histograms, the runs overlaid on the same bins: tilt RMS and largest tilt over the
+powered ascent, horizontal drift at apogee, gimbal rate RMS, apogee, and the landing distance
+from the pad (flights to touchdown, `evaluate --stop landing`; empty for flights to apogee).
+Failed flights (loss of control, non-finite state, missed or early pyro) are counted in the
+legend and left out of the histograms, since their figures describe a flight that did not happen
+as designed. The landing map over the pad is scripts/plot_landing.py.
 """
 
 import argparse
@@ -18,7 +20,11 @@ PANELS = [
     ("tilt_max_deg", "largest tilt, powered ascent [deg]"),
     ("drift_at_apogee_m", "horizontal drift at apogee [m]"),
     ("gimbal_rate_rms_dps", "gimbal rate RMS [deg/s]"),
+    ("apogee_m", "apogee above the pad [m]"),
+    ("landing_distance_m", "landing distance from the pad [m]"),
 ]
+# Columns older flights CSVs (before the landing columns) do not have.
+OPTIONAL = {"landing_distance_m"}
 COLORS = ["tab:blue", "tab:orange"]
 BINS = 30
 
@@ -52,22 +58,24 @@ def main():
     runs = []
     for path, label in zip(args.csv, labels):
         table = read_csv(path)
-        table.require(["failed"] + [c for c, _ in PANELS])
+        table.require(["failed"] + [c for c, _ in PANELS if c not in OPTIONAL])
         if len(table) == 0:
             raise InputError(f"{path}: no flights (header only)")
         failed = table.floats("failed") != 0.0
-        columns = {c: table.floats(c) for c, _ in PANELS}
+        columns = {c: table.floats(c) if c in table.header else np.full(len(table), np.nan)
+                   for c, _ in PANELS}
         runs.append((label, failed, columns))
 
     plt = import_pyplot()
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    fig, axes = plt.subplots(3, 2, figsize=(11, 11))
     for ax, (column, title) in zip(axes.flat, PANELS):
         kept = [cols[column][~failed] for _, failed, cols in runs]
         kept = [v[np.isfinite(v)] for v in kept]
         pooled = np.concatenate(kept)
         if pooled.size == 0:
-            ax.text(0.5, 0.5, "no successful flights", ha="center", va="center",
-                    transform=ax.transAxes)
+            note = ("no landings: flights to apogee\n(evaluate --stop landing flies to the ground)"
+                    if column == "landing_distance_m" else "no successful flights")
+            ax.text(0.5, 0.5, note, ha="center", va="center", transform=ax.transAxes)
             ax.set_xlabel(title)
             continue
         lo, hi = float(pooled.min()), float(pooled.max())
@@ -77,7 +85,8 @@ def main():
         for k, ((label, failed, _), values) in enumerate(zip(runs, kept)):
             if values.size == 0:
                 continue
-            text = (f"{label}: mean {fmt(values.mean())}, p95 {fmt(np.percentile(values, 95))}; "
+            text = (f"{label}: mean {fmt(values.mean(), 4)}, "
+                    f"p95 {fmt(np.percentile(values, 95), 4)}; "
                     f"failed {int(failed.sum())}/{failed.size}")
             ax.hist(values, bins=edges, color=COLORS[k], alpha=0.45, label=text)
             ax.hist(values, bins=edges, color=COLORS[k], histtype="step", lw=1.3)
@@ -89,7 +98,7 @@ def main():
     fig.suptitle("Monte Carlo flights: " + " vs ".join(
         f"{label} ({failed.size} flights)" for label, failed, _ in runs)
         + "\ndashed: median; failed flights counted in the legend, not in the bars", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     save_figure(fig, output)
     print(f"wrote {output}")
 

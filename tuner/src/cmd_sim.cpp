@@ -27,6 +27,7 @@ int RunSim(const SimArgs& args) {
   const FlightMetrics& m = rec.metrics;
 
   Json report = FlightReport("sim", world, flown);
+  report["gimbal_limit_deg"] = world.airframe.gimbal.max_angle_deg;
   report["nominal"] = world.scenario.nominal;
   report["seed"] = args.world.seed;
   report["flight"] = args.flight_index;
