@@ -137,6 +137,10 @@ void FlightComputer::ProcessBaro(const BaroSample& baro, uint32_t now_us) {
       altitude_filter_.Reset(baro_median_m_);
       if (!resumed_) pad_altitude_m_ = baro_median_m_;  // resumed: the saved pad altitude
     }
+    if (have_baro_) {
+      const float interval = static_cast<float>(now_us - last_baro_us_) * 1e-6f;
+      baro_interval_s_ = interval > 0.0f && interval < 2.0f ? interval : baro_interval_s_;
+    }
     have_baro_ = true;
     last_baro_us_ = now_us;
     if (state() == FlightState::kInitial && config_.pad_average_count > 0) {
@@ -155,12 +159,33 @@ void FlightComputer::ProcessBaro(const BaroSample& baro, uint32_t now_us) {
     const bool airborne = state() != FlightState::kInitial && state() != FlightState::kGround;
     baro_same_count_ = airborne && baro.altitude_m == last_baro_raw_m_ ? baro_same_count_ + 1 : 0;
     last_baro_raw_m_ = baro.altitude_m;
+    // Spikes between the stuck readings break the run of identical raw ones, not the median's.
+    baro_median_same_count_ =
+        airborne && baro_median_m_ == last_baro_median_m_ ? baro_median_same_count_ + 1 : 0;
+    last_baro_median_m_ = baro_median_m_;
+    const uint32_t n = config_.baro_stuck_count;
+    if (!airborne || n == 0) {
+      baro_stuck_latched_ = false;
+    } else if (!baro_stuck_latched_) {
+      if (baro_same_count_ >= n || baro_median_same_count_ >= n) {
+        baro_stuck_latched_ = true;
+        baro_stuck_value_m_ = baro_same_count_ >= n ? baro.altitude_m : baro_median_m_;
+        baro_unstuck_run_ = 0;
+      }
+    } else {
+      baro_unstuck_run_ = baro.altitude_m == baro_stuck_value_m_ ? 0 : baro_unstuck_run_ + 1;
+      if (baro_unstuck_run_ >= n) {
+        baro_stuck_latched_ = false;
+        baro_same_count_ = 0;
+        baro_median_same_count_ = 0;
+      }
+    }
   }
   if (have_baro_) {
     altitude_asl_m_ = altitude_filter_.Update(baro_median_m_);
     altitude_agl_m_ = altitude_asl_m_ - pad_altitude_m_;
     const bool recent = static_cast<float>(now_us - last_baro_us_) * 1e-6f < config_.baro_timeout_s;
-    const bool stuck = config_.baro_stuck_count > 0 && baro_same_count_ >= config_.baro_stuck_count;
+    const bool stuck = BaroStuck();
     const bool rejected =
         config_.baro_reject_count > 0 && baro_reject_run_ >= config_.baro_reject_count;
     altitude_valid_ = recent && !stuck && !rejected;
@@ -208,7 +233,10 @@ void FlightComputer::UpdateVertical(FlightState state, bool flying, float dt, ui
   }
   vertical_.Predict(a, sigma, dt);
   if (!baro_fresh_) return;
-  if (config_.baro_stuck_count > 0 && baro_same_count_ >= config_.baro_stuck_count) return;
+  if (BaroStuck()) {
+    baro_reject_run_ = 0;  // the stuck readings gated before the detector caught them
+    return;
+  }
   const float z = baro_raw_m_ - pad_altitude_m_;
   if (vertical_restart_) {
     // Resumed after a reset: start again on the barometer (the median of the readings since),
@@ -223,15 +251,42 @@ void FlightComputer::UpdateVertical(FlightState state, bool flying, float dt, ui
     baro_reject_run_ = 0;
     return;
   }
+  if (baro_reject_run_ == 0) {
+    reject_start_median_m_ = baro_median_m_;
+    reject_start_us_ = now_us;
+  }
   ++baro_reject_run_;
-  if (c.baro_reject_count > 0 && baro_reject_run_ >= c.baro_reject_count) {
+  // A repeated reading (or median) may be the start of a stuck barometer, which its detector
+  // catches after as many readings as this run: the reset waits for a reading that moves.
+  const bool repeating = baro_same_count_ > 0 || baro_median_same_count_ > 0;
+  if (c.baro_reject_count > 0 && baro_reject_run_ >= c.baro_reject_count && !repeating) {
     // The barometer wins a lasting disagreement (a stuck one is caught above, spikes do not
-    // come ten in a row; the accelerometer's integral drifts, most with a clipped boost or
-    // under a parachute): start again on it (height from the median, speed within 30 m/s).
-    vertical_.Reset(baro_median_m_ - pad_altitude_m_, vertical_.speed_mps(), 3.0f * baro_sigma_m(),
-                    30.0f);
+    // come ten in a row; the model drifts: a clipped boost flown on another motor's nominal
+    // thrust, a parachute): start again on the barometer alone, the speed included. Keeping
+    // the model's speed kept the model's error (an H999N flown with the I59's curve: 10 m/s
+    // against 190 at burnout, every reading gated again, a false apogee 0.7 s after launch).
+    // The speed: the slope of the median over the run; the height: the median, which lags
+    // the newest reading by half its window.
+    const float span_s = static_cast<float>(now_us - reject_start_us_) * 1e-6f;
+    const float speed = BaroRunSpeed(baro_median_m_ - reject_start_median_m_, span_s, a);
+    const float lag_s = 0.5f * static_cast<float>(baro_count_ - 1) * baro_interval_s_;
+    const float h = baro_median_m_ - pad_altitude_m_ + speed * lag_s;
+    vertical_.Reset(std::isfinite(h) ? h : baro_median_m_ - pad_altitude_m_, speed,
+                    3.0f * baro_sigma_m(), kRejectResetSpeedSigma_mps);
     baro_reject_run_ = 0;
   }
+}
+
+bool FlightComputer::BaroStuck() const {
+  return baro_stuck_latched_;
+}
+
+float FlightComputer::BaroRunSpeed(float rise_m, float span_s, float a_mps2) const {
+  // The median's slope over span_s is the speed at the middle of the run; brought to now with
+  // the model's acceleration (right but for a clipped boost, whose speed the next reset fixes).
+  if (!(span_s > 0.0f) || !std::isfinite(rise_m)) return vertical_.speed_mps();
+  const float v = rise_m / span_s + (std::isfinite(a_mps2) ? a_mps2 : 0.0f) * 0.5f * span_s;
+  return std::isfinite(v) ? v : vertical_.speed_mps();
 }
 
 Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {

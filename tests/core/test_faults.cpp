@@ -138,6 +138,50 @@ TEST(Faults, EveryKindAloneNeverFiresEarlyOrOnThePadNorMissesADeployment) {
   EXPECT_EQ(flights, 36);
 }
 
+TEST(Faults, StackedFaultsThatFiredTheDrogueEarly) {
+  // Flights of data/scenarios/faults.toml's kind of draw that fired the drogue early:
+  // (1) a stuck barometer with spikes among its readings (seed 13, flight 195 of the mixed
+  // campaign): the spikes broke every run of identical readings, so the stuck one was never
+  // caught and its constant height stopped the filter 1.7 s before apogee; the median's runs
+  // catch it, and it stays caught until readings move again. (2) A stuck barometer alone whose
+  // gated readings before the detector caught it left a run of rejections behind (seed 12,
+  // flight 1633 of `--faults all`): the restart when the readings moved again took its speed
+  // over the stuck stretch, and the drogue fired under power at 71 m.
+  const Airframe a = test::DefaultAirframe();
+  SilOptions o;
+  o.stop = StopAt::kLanding;
+  {
+    Scenario s;
+    Disturbances d = SampleDisturbances(s, 13, 195);
+    FaultScenario fs;
+    fs.baro_spike_m = 100.0;
+    fs.baro_spike_fraction = 0.3;
+    ForceFault(fs, 13, 195, FaultKind::kBaroStuck, d.faults);
+    ForceFault(fs, 13, 195, FaultKind::kBaroSpike, d.faults);
+    // Stuck from 11.0 s for 3 s, spikes from 12.0 s for 2 s (apogee about 14-17 s).
+    d.faults[FaultKind::kBaroStuck].onset_s = 11.0;
+    d.faults[FaultKind::kBaroStuck].end_s = 14.0;
+    d.faults[FaultKind::kBaroSpike].onset_s = 12.0;
+    d.faults[FaultKind::kBaroSpike].end_s = 14.0;
+    const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, o).metrics;
+    SCOPED_TRACE("stuck with spikes");
+    EXPECT_NE(m.drogue, Deployment::kEarly);
+    EXPECT_NE(m.drogue, Deployment::kMissed);
+    EXPECT_NE(m.main, Deployment::kMissed);
+    EXPECT_NE(m.main, Deployment::kEarly);
+  }
+  {
+    Scenario s;
+    Disturbances d = SampleDisturbances(s, 12, 1633);
+    ForceFault(FaultScenario{}, 12, 1633, FaultKind::kBaroStuck, d.faults);
+    const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, o).metrics;
+    SCOPED_TRACE("stuck in the boost");
+    EXPECT_EQ(m.drogue, Deployment::kOnTime);
+    EXPECT_NE(m.main, Deployment::kMissed);
+    EXPECT_NE(m.main, Deployment::kEarly);
+  }
+}
+
 TEST(Faults, AFailingLogSinkChangesNothingButTheLog) {
   const Airframe a = test::DefaultAirframe();
   const Scenario s;

@@ -254,6 +254,32 @@ TEST(OrkImport, EveryStoredSimulationFlownPassiveMatchesOpenRocket) {
   }
 }
 
+TEST(OrkImport, AFlightComputerConfiguredForAnotherMotorStillWaitsForApogee) {
+  // The committed header's I59 figures (about 59 N for 8 s) on the H999N flight (about 1 kN
+  // for 0.33 s), as `tvc-tune sim` flies it: the clipped accelerometer takes the I59's thrust,
+  // the vertical filter's speed ran at 10 m/s against 190 at burnout, every barometer reading
+  // was gated and the filter restarted keeping that speed: a false apogee, the drogue 0.74 s
+  // after launch at 143 m (the true apogee 897 m at 12.2 s). The barometer's restart takes its
+  // speed from the barometer: the drogue within the window around the true apogee.
+  ScratchDir dir;
+  std::string scenario;
+  (void)Imported(dir, kDual, 4, &scenario);
+  WorldArgs args;
+  args.airframe = (dir.path() / NameOf("a", 4)).string();
+  args.scenario = scenario;
+  const World w = LoadWorld(args);
+  fw::Config config = ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+  config.control_enabled = false;
+  SilOptions options = MakeSilOptions(args, StopAt::kLanding);
+  const Disturbances draw = SampleDisturbances(w.scenario, args.seed, 0);
+  const FlightMetrics m = FlySil(w.airframe, config, draw, options).metrics;
+  EXPECT_EQ(m.drogue, Deployment::kOnTime);
+  EXPECT_NE(m.main, Deployment::kEarly);
+  EXPECT_NE(m.main, Deployment::kMissed);
+  EXPECT_FALSE(m.pyro_on_pad);
+  EXPECT_GT(m.apogee_m, 850.0);  // no drogue opened in the climb
+}
+
 TEST(OrkImport, TheH242TDifferenceIsTheMotorCurve) {
   // OpenRocket's stored thrust for the H242T flight integrates to a larger impulse than our
   // motor file's H242T (ThrustCurve.org holds several H242T curves; OpenRocket picked another by

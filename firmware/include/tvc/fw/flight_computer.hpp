@@ -89,6 +89,8 @@ class FlightComputer {
   // and is valid again once that uncertainty is below kKnownSpeedSigma_mps (a fifth of the
   // speed error the drogue window allows).
   static constexpr float kRestartSpeedSigma_mps = 100.0f;
+  // After a run of gated readings: the speed from the barometer's slope, to within this.
+  static constexpr float kRejectResetSpeedSigma_mps = 30.0f;
   static constexpr float kKnownSpeedSigma_mps = 3.0f;
 
  private:
@@ -98,6 +100,8 @@ class FlightComputer {
   void ProcessBaro(const BaroSample& baro, uint32_t now_us);
   // Vertical filter: predict over dt for the state before this tick, then this tick's reading.
   void UpdateVertical(FlightState state, bool flying, float dt, uint32_t now_us);
+  bool BaroStuck() const;
+  float BaroRunSpeed(float rise_m, float span_s, float a_mps2) const;
   void WriteLog(const Inputs& in, const Outputs& out, LogSink* log);
 
   void SaveFlight(uint32_t now_us);
@@ -150,7 +154,19 @@ class FlightComputer {
   float baro_raw_m_ = 0.0f;
   float last_baro_raw_m_ = 0.0f;
   uint32_t baro_same_count_ = 0;
+  // Stuck, seen through spikes: the median of the window unchanged reading after reading.
+  float last_baro_median_m_ = 0.0f;
+  uint32_t baro_median_same_count_ = 0;
+  // Stuck, latched: until baro_stuck_count readings in a row differ from the stuck value
+  // (spikes between stuck readings would otherwise clear it in a few readings).
+  bool baro_stuck_latched_ = false;
+  float baro_stuck_value_m_ = 0.0f;
+  uint32_t baro_unstuck_run_ = 0;
   uint32_t baro_reject_run_ = 0;
+  // The start of the current run of gated readings: the median then, and when.
+  float reject_start_median_m_ = 0.0f;
+  uint32_t reject_start_us_ = 0;
+  float baro_interval_s_ = 0.0f;  // between the last two fresh readings
   float baro_var_m2_ = 0.0f;
   uint32_t baro_var_count_ = 0;
   VerticalFilter vertical_;
