@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TVC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TVC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TVC_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/ci_fuzz.sh)" OFF)
 # The host build of the flight software (SIL harness, tests) compiles the reference header, the
 # hand-chosen default gains, so no host result depends on what the last tuning run wrote into
 # firmware/generated/tvc_gains.h: a SIL flight reads the header it flies at run time. The
@@ -46,4 +47,8 @@ if(TVC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(TVC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -51,3 +51,7 @@ endif()
 # `cmake --install` into a temporary prefix; the installed binary run from another directory.
 add_test(NAME install_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/install_test.sh
                                    ${CMAKE_BINARY_DIR})
+
+# SIGINT and SIGKILL at random moments of small tuning runs: the header old or complete, no
+# temporary file left (the short version; scripts/signal_soak.sh BINARY 100 is the long one).
+add_test(NAME signal_soak COMMAND ${PROJECT_SOURCE_DIR}/scripts/signal_soak.sh $<TARGET_FILE:tvc-tune> 8)

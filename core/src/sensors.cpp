@@ -255,9 +255,10 @@ ImuReading ImuModel::Sample(const ImuTruth& truth, double t_read) {
 
 Barometer::Barometer(const SensorScenario& settings, double site_elevation_m, Rng rng)
     : settings_(settings), site_elevation_m_(site_elevation_m), rng_(rng) {
-  if (!(settings.baro_rate_hz > 0.0) || !std::isfinite(settings.baro_rate_hz)) {
+  // Bounded so that the tick counter floor(t * rate) stays far inside int64 for any flight.
+  if (!(settings.baro_rate_hz > 0.0 && settings.baro_rate_hz <= 1e6)) {
     throw std::runtime_error("sensors.baro_rate_hz = " + std::to_string(settings.baro_rate_hz) +
-                             ": must be > 0");
+                             ": must lie in (0, 1e6] Hz");
   }
   if (!(settings.baro_noise_m >= 0.0) || !std::isfinite(settings.baro_noise_m)) {
     throw std::runtime_error("sensors.baro_noise_m = " + std::to_string(settings.baro_noise_m) +

@@ -163,6 +163,14 @@ expect_error "--format csv needs --columns" "$tool" fit --log "$log" --format cs
 [[ $(tail -c 1 "$work/err" | wc -l) -eq 1 && $(wc -l <"$work/err") -eq 1 ]] ||
   fail "--format csv without --columns: not one line: $(cat "$work/err")"
 [[ -e "$work/bad.json" ]] && fail "--format csv without --columns left a report"
+# A time column in milliseconds: one clear line, exit 2 (once a solver abort), no solver log.
+awk -F, 'NR > 2 { $1 = $1 * 1000 } 1' OFS=, "$log" >"$work/ms.csv"
+"$tool" fit --log "$work/ms.csv" --report "$work/bad.json" >/dev/null 2>"$work/err"
+rc=$?
+[[ $rc -eq 2 ]] || fail "fit of a log in milliseconds exited $rc: $(head -c 300 "$work/err")"
+[[ $(wc -l <"$work/err") -eq 1 ]] && grep -q "ms.csv" "$work/err" ||
+  fail "fit of a log in milliseconds: not one line naming the file: $(head -c 600 "$work/err")"
+[[ -e "$work/bad.json" ]] && fail "a failed fit left output"
 
 # A header made for another airframe or motor: a warning on stderr and in the report, and the
 # flight still flown (with the header's figures, as flashed).

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "io_test_util.hpp"
+#include "tvc/core/sensors.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/config_files.hpp"
 #include "tvc/tuner/fs_util.hpp"
@@ -221,6 +222,17 @@ TEST(Flight, ARocketThatNeverLeavesTheRailFails) {
   EXPECT_TRUE(r.metrics.no_liftoff);
   EXPECT_TRUE(r.metrics.failed());
   EXPECT_EQ(r.metrics.apogee_m, 0.0);
+}
+
+TEST(Scenario, ABarometerRateBeyondItsRangeIsRefusedNotCast) {
+  // 1e100 Hz once overflowed the float -> int64 cast of the barometer's tick counter.
+  const std::string e = ErrorOf(
+      [] { LoadScenario(TVC_DATA_DIR "/scenarios/default.toml", {"sensors.baro_rate_hz=1e100"}); });
+  EXPECT_NE(e.find("sensors.baro_rate_hz: must lie in (0, 1000] Hz, got 1e+100"), std::string::npos)
+      << e;
+  SensorScenario s;
+  s.baro_rate_hz = 1e100;
+  EXPECT_THROW(Barometer(s, 0.0, Rng(1, 0)), std::runtime_error);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // tvc-tune fit: reads a flight log, fits C_d and v_e (fit.hpp), prints a summary, writes the
 // JSON report and, on request, a copy of the airframe file with the fitted values.
 #include <fmt/core.h>
+#include <glog/logging.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -147,7 +149,32 @@ int RunFit(const FitArgs& args) {
   opt.fit_time_offset = true;
   opt.use_axial_accel = !args.no_axial_accel;
   if (args.rail_tilt_deg) opt.rail_tilt_deg = *args.rail_tilt_deg;
-  const FitResult r = FitFlight(airframe, log, opt);
+  // Ceres reports through glog: its warnings and errors on a bad log are not the user's
+  // messages (a bad log is reported as one line, below).
+  if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("tvc-tune");
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  FitResult r;
+  try {
+    r = FitFlight(airframe, log, opt);
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    if (what.starts_with(args.log)) throw;
+    throw std::runtime_error(args.log + ": " + what);
+  }
+  // A fit that ran away (over a time gap, on a mislabelled channel) is an error, not a result.
+  for (const FitParameter& p : r.parameters) {
+    if (!p.fitted) continue;
+    if (!std::isfinite(p.value) || !std::isfinite(p.sigma))
+      throw std::runtime_error(args.log + ": the fit diverged: " + p.name + " = " +
+                               FormatDouble(p.value) + " +- " + FormatDouble(p.sigma));
+    const bool scale =
+        p.name == "cd" || p.name == "exhaust_velocity_mps" || p.name == "thrust_scale";
+    if (scale && p.prior > 0.0 && !(p.value > p.prior / 20.0 && p.value < p.prior * 20.0))
+      throw std::runtime_error(args.log + ": the fit diverged: " + p.name + " = " +
+                               FormatDouble(p.value) + ", beyond a factor 20 from the airframe's " +
+                               FormatDouble(p.prior) + " (check the log's time column and units)");
+  }
 
   // Build every output before writing any.
   const std::string report = DumpJson(ReportJson(args, airframe_path, r));

@@ -1229,7 +1229,11 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
   se.baro_noise_m = r.NumberOr("sensors.baro_noise_m", se.baro_noise_m);
   r.NonNegative("sensors.baro_noise_m", se.baro_noise_m);
   se.baro_rate_hz = r.NumberOr("sensors.baro_rate_hz", se.baro_rate_hz);
-  r.Positive("sensors.baro_rate_hz", se.baro_rate_hz);
+  // Barometers of this class read at up to about 200 Hz; beyond 1 kHz the reading's tick counter
+  // (time x rate) would leave the integers it is kept in.
+  if (!(se.baro_rate_hz > 0.0 && se.baro_rate_hz <= 1000.0)) {
+    r.Fail("sensors.baro_rate_hz", "must lie in (0, 1000] Hz, got " + Num(se.baro_rate_hz));
+  }
   se.baro_port_cp = r.NumberOr("sensors.baro_port_cp", 0.0);
   // A pressure coefficient cannot exceed 1 (stagnation); static ports sit well inside [-2, 1].
   if (se.baro_port_cp < -2.0 || se.baro_port_cp > 1.0) {

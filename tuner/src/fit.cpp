@@ -447,6 +447,12 @@ std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& probl
 }
 
 SolveOutcome Solve(Problem& pb, int max_iterations) {
+  // Nothing of the flight in the window (e.g. a time column in milliseconds read as seconds):
+  // a clear error instead of the solver's abort on a residual block without residuals.
+  if (pb.data.obs.empty() || pb.data.t.empty())
+    throw std::runtime_error(
+        "fit: no logged sample lies in the fit window (is the time column in seconds? one in "
+        "milliseconds reads 1000 times too long)");
   ceres::Problem problem;
   BuildProblem(pb, problem);
   ceres::Solver::Summary summary;

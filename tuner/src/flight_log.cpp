@@ -39,15 +39,14 @@ std::vector<Line> SplitLines(std::string_view text) {
   std::vector<Line> lines;
   std::size_t number = 1;
   std::size_t start = 0;
+  // Line ends: LF, CR LF, or a CR alone (old Mac exports).
   while (start <= text.size()) {
-    auto end = text.find('\n', start);
+    auto end = text.find_first_of("\r\n", start);
     if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back({number, line});
+    lines.push_back({number, text.substr(start, end - start)});
     ++number;
     if (end == text.size()) break;
-    start = end + 1;
+    start = end + (text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n' ? 2 : 1);
   }
   return lines;
 }
@@ -112,8 +111,8 @@ struct Table {
     const std::string& cell = cells[row][static_cast<std::size_t>(col)];
     double v = 0.0;
     if (!ParseDouble(cell, v)) {
-      Fail(rows[row].number,
-           "column '" + columns[static_cast<std::size_t>(col)] + "': not a number: '" + cell + "'");
+      Fail(rows[row].number, "column '" + columns[static_cast<std::size_t>(col)] +
+                                 "': not a number: '" + Excerpt(cell) + "'");
     }
     if (!std::isfinite(v)) {
       Fail(rows[row].number, "column '" + columns[static_cast<std::size_t>(col)] + "': " + cell +
@@ -127,8 +126,8 @@ struct Table {
     const std::string& cell = cells[row][static_cast<std::size_t>(col)];
     double v = 0.0;
     if (!ParseDouble(cell, v)) {
-      Fail(rows[row].number,
-           "column '" + columns[static_cast<std::size_t>(col)] + "': not a number: '" + cell + "'");
+      Fail(rows[row].number, "column '" + columns[static_cast<std::size_t>(col)] +
+                                 "': not a number: '" + Excerpt(cell) + "'");
     }
     return v;
   }
@@ -244,7 +243,7 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
     }
     if (std::find(kOwnStates.begin(), kOwnStates.end(), state) == kOwnStates.end()) {
       t.Fail(t.rows[r].number, "column 'state': unknown state '" +
-                                   t.cells[r][static_cast<std::size_t>(c_state)] + "'");
+                                   Excerpt(t.cells[r][static_cast<std::size_t>(c_state)]) + "'");
     }
     if (state == "ASCENT" && !f.launch_time_s) f.launch_time_s = time;
     if (state == "CRUISE" && !f.burnout_time_s) f.burnout_time_s = time;

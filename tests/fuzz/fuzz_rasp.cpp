@@ -1,0 +1,16 @@
+// libFuzzer: the RASP .eng motor reader and the firmware's thrust-curve simplification.
+#include <cstdint>
+#include <stdexcept>
+
+#include "fuzz_util.hpp"
+#include "tvc/core/rasp.hpp"
+#include "tvc/tuner/gains.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+    const tvc::MotorData m = tvc::ParseRasp(tvc::fuzz::AsText(data, size), "fuzz.eng");
+    (void)tvc::tuner::SimplifyThrustCurve(m.time_s, m.thrust_n, 32);
+  } catch (const std::runtime_error&) {
+  }
+  return 0;
+}
