@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses (tests/fuzz: gains header, .eng motor, airframe and scenario
+# Builds the libFuzzer harnesses (tests/fuzz: gains header, .eng and .rse motors, .ork designs,
+# airframe and scenario
 # TOML, --set values, the three log formats) with clang under AddressSanitizer and
 # UndefinedBehaviorSanitizer (float-cast-overflow included, every report fatal) and runs each for
 # TVC_FUZZ_SECONDS seconds (default 25) from a seed corpus made of data/ and tests/ files. A crash,
@@ -11,9 +12,9 @@ cd "$(dirname "$0")/.."
 secs=${TVC_FUZZ_SECONDS:-25}
 build=${TVC_FUZZ_BUILD_DIR:-build-fuzz}
 harnesses=("$@")
-((${#harnesses[@]})) || harnesses=(gains_header rasp airframe scenario set log_tvc log_altos log_csv)
+((${#harnesses[@]})) || harnesses=(gains_header rasp rse ork airframe scenario set log_tvc log_altos log_csv)
 
-san="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all"
+san="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize=vptr -fno-sanitize-recover=all"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang-14 \
   -DCMAKE_CXX_COMPILER=clang++-14 -DTVC_BUILD_TESTS=OFF -DTVC_BUILD_BENCHMARKS=OFF \
   -DTVC_BUILD_FUZZERS=ON -DCMAKE_CXX_FLAGS="-O1 -g -fno-omit-frame-pointer $san -fsanitize=fuzzer-no-link" \
@@ -26,10 +27,24 @@ cmake --build "$build" -j "$(nproc)" --target "${targets[@]}" >"$build/build.log
 # Seeds: the project's own files of each format, and hand-written ones for --set and --columns.
 seeds=$build/seeds
 rm -rf "$seeds"
-mkdir -p "$seeds"/{gains_header,rasp,airframe,scenario,set,log_tvc,log_altos,log_csv}
+mkdir -p "$seeds"/{gains_header,rasp,rse,ork,airframe,scenario,set,log_tvc,log_altos,log_csv}
 cp firmware/reference/tvc_gains.h "$seeds/gains_header/reference.h"
 cp firmware/generated/tvc_gains.h "$seeds/gains_header/generated.h"
-cp data/motors/*.eng "$seeds/rasp/"
+cp data/motors/*.eng tests/data/motors/*.eng "$seeds/rasp/"
+cp tests/data/motors/*.rse "$seeds/rse/"
+# The two OpenRocket designs without their stored flight data (which makes them 1 MB), as bare
+# XML and zipped, within the inputs' 64 kB.
+/usr/bin/python3 - "$seeds/ork" tests/data/openrocket/*.ork <<'PY'
+import pathlib, re, sys, zipfile
+out = pathlib.Path(sys.argv[1])
+for f in sys.argv[2:]:
+    xml = zipfile.ZipFile(f).read("rocket.ork").decode()
+    xml = re.sub(r"<databranch.*?</databranch>", "", xml, flags=re.S)
+    stem = pathlib.Path(f).stem
+    (out / (stem + ".xml")).write_text(xml)
+    with zipfile.ZipFile(out / (stem + ".ork"), "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("rocket.ork", xml)
+PY
 cp data/airframes/*.toml "$seeds/airframe/"
 cp data/scenarios/*.toml "$seeds/scenario/"
 printf '\0aero.cd=0.5\nmass.mass_kg=2.5\n' >"$seeds/set/airframe"

@@ -2,7 +2,7 @@
 # SIGINT and SIGKILL at random moments of small tuning runs that rewrite a header (and a report):
 # after every run the header must be the old one byte for byte, or (only when the run got as far
 # as publishing) a complete new one; a SIGINT must end in exit 130 with the old header, or in
-# exit 0 when it came after the publication; no temporary file may remain after a SIGINT, and the
+# exit 0 when it came after the publication; a SIGINT'ed run may leave no temporary file of its own, and the
 # temporary files a SIGKILL leaves must be gone after the next run. Prints the counts.
 # Usage: scripts/signal_soak.sh [TVC_TUNE_BINARY] [RUNS]   (defaults: build/tuner/tvc-tune, 100)
 set -uo pipefail
@@ -50,8 +50,10 @@ for ((i = 2; i <= runs + 1; ++i)); do
       echo "run $i (SIGINT after $delay_ms ms): exit $rc, header $( ((same)) && echo old || echo changed)"
       bad=$((bad + 1))
     fi
-    if (($(temps) > 0)); then
-      echo "run $i (SIGINT after $delay_ms ms): temporary files left: $(find "$work/gen" -name '.*.tmp-*')"
+    # Its own temporaries (an earlier SIGKILL's may remain when this run ended before staging).
+    own=$(find "$work/gen" -name ".*.tmp-$pid-*")
+    if [[ -n $own ]]; then
+      echo "run $i (SIGINT after $delay_ms ms): temporary files left: $own"
       bad=$((bad + 1))
     fi
   else

@@ -9,6 +9,7 @@
 #include "tvc/tuner/gains.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace tvc;
   using namespace tvc::tuner;
   const auto path = tvc::fuzz::WriteInput("fuzz.toml", tvc::fuzz::AsText(data, size));
   try {

@@ -8,6 +8,7 @@
 #include "tvc/tuner/gains_header.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace tvc;
   using namespace tvc::tuner;
   GainsHeader h;
   try {

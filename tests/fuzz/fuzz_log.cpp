@@ -14,6 +14,7 @@
 #endif
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace tvc;
   using namespace tvc::tuner;
   std::string_view text = tvc::fuzz::AsText(data, size);
   std::optional<std::string> mapping;

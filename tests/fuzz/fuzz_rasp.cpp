@@ -1,4 +1,4 @@
-// libFuzzer: the RASP .eng motor reader and the firmware's thrust-curve simplification.
+// libFuzzer: the RASP .eng motor reader (multi-motor files) and the firmware's thrust-curve simplification.
 #include <cstdint>
 #include <stdexcept>
 
@@ -8,8 +8,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    const tvc::MotorData m = tvc::ParseRasp(tvc::fuzz::AsText(data, size), "fuzz.eng");
-    (void)tvc::tuner::SimplifyThrustCurve(m.time_s, m.thrust_n, 32);
+    // Every motor of a multi-motor file (a single-motor file is the one-block case).
+    for (const tvc::MotorData& m : tvc::ParseRaspAll(tvc::fuzz::AsText(data, size), "fuzz.eng"))
+      (void)tvc::tuner::SimplifyThrustCurve(m.time_s, m.thrust_n, 32);
   } catch (const std::runtime_error&) {
   }
   return 0;

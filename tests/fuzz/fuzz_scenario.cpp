@@ -8,6 +8,7 @@
 #include "tvc/tuner/config_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace tvc;
   using namespace tvc::tuner;
   const auto path = tvc::fuzz::WriteInput("fuzz_scenario.toml", tvc::fuzz::AsText(data, size));
   try {

@@ -11,6 +11,7 @@
 #include "tvc/tuner/gains.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace tvc;
   using namespace tvc::tuner;
   if (size == 0) return 0;
   const bool scenario = (data[0] & 1) != 0;
