@@ -15,7 +15,7 @@ constexpr const char* kNames[kFaultKindCount] = {
 };
 
 // Sub-stream tags inside a kind's stream. Never renumber.
-enum class Tag : uint64_t { kOccurs = 1, kOnset, kDuration, kAxis, kSigns, kTicks };
+enum class Tag : uint64_t { kOccurs = 1, kOnset, kDuration, kAxis, kSigns, kTicks, kResetPoint };
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -40,6 +40,7 @@ FaultWindow DrawWindow(const FaultSpec& spec, const Rng& kind_rng, FaultKind kin
   w.signs =
       static_cast<uint32_t>(kind_rng.Fork(static_cast<uint64_t>(Tag::kSigns)).NextU64() & 0x3Fu);
   w.key = kind_rng.ForkKey(static_cast<uint64_t>(Tag::kTicks));
+  w.reset_fraction = kind_rng.Fork(static_cast<uint64_t>(Tag::kResetPoint)).Uniform();
   return w;
 }
 
@@ -74,7 +75,7 @@ bool FaultFromName(const std::string& name, FaultKind* kind) {
   return false;
 }
 
-bool FaultSupported(FaultKind kind) { return kind != FaultKind::kFcReset; }
+bool FaultSupported(FaultKind) { return true; }
 
 FaultSensor FaultSensorOf(FaultKind kind) {
   switch (kind) {

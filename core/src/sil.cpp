@@ -1,5 +1,6 @@
 #include "tvc/core/sil.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -499,6 +500,28 @@ FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
   const ThrustCurve nominal(airframe.motor_data.time_s, airframe.motor_data.thrust_n);
   if (nominal.burn_time() > 0.0 && nominal.total_impulse() > 0.0) {
     d.vibration.reference_thrust_n = nominal.total_impulse() / nominal.burn_time();
+  }
+  const FaultWindow& reset = d.faults[FaultKind::kFcReset];
+  if (reset.active && options.reset_at_tick < 0) {
+    // fc_reset: the reset tick drawn uniformly over the flight, pad included, as `tvc-tune sim
+    // --reset-trials` draws it. The flight is flown once without the reset to learn its length
+    // (the same draws: identical up to the reset).
+    if (options.flight_software)
+      throw std::runtime_error("SIL: fc_reset needs the built-in flight computer");
+    SilOptions ref = options;
+    ref.record_log = ref.record_truth = false;
+    Disturbances without = disturbances;
+    without.faults[FaultKind::kFcReset].active = false;
+    const FlightRecord first = FlySil(airframe, config, without, ref);
+    const double tick = 1.0 / static_cast<double>(config.control_rate_hz);
+    const long ticks = std::max<long>(
+        1, std::lround((PadTime(config, d, options) + first.metrics.flight_time_s) / tick));
+    SilOptions o = options;
+    o.reset_at_tick = std::min<long>(
+        ticks - 1, static_cast<long>(std::floor(reset.reset_fraction * static_cast<double>(ticks))));
+    FlightLoop loop(airframe, config, d, o, vehicle, record);
+    loop.Run();
+    return record;
   }
   FlightLoop loop(airframe, config, d, options, vehicle, record);
   loop.Run();

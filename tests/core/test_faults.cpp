@@ -47,10 +47,12 @@ TEST(Faults, DrawDependsOnlyOnSeedAndFlightAndEachKindOnItsOwn) {
       EXPECT_GE(a[kind].end_s - a[kind].onset_s, 0.5);
       EXPECT_LT(a[kind].end_s - a[kind].onset_s, 5.0);
     }
-    EXPECT_FALSE(a[FaultKind::kFcReset].active);  // not injectable yet
+    EXPECT_GE(a[FaultKind::kFcReset].reset_fraction, 0.0);
+    EXPECT_LT(a[FaultKind::kFcReset].reset_fraction, 1.0);
+    EXPECT_EQ(a[FaultKind::kFcReset].reset_fraction, b[FaultKind::kFcReset].reset_fraction);
   }
-  // 12 kinds at p = 0.5 over 200 flights: 1200 expected, binomial sigma 24.5; 5 sigma.
-  EXPECT_NEAR(active, 1200, 123);
+  // 13 kinds at p = 0.5 over 200 flights: 1300 expected, binomial sigma 25.5; 5 sigma.
+  EXPECT_NEAR(active, 1300, 128);
   EXPECT_EQ(SampleFaults(FaultScenario{}, 3, 0).mask(), 0u);
 }
 
@@ -135,7 +137,70 @@ TEST(Faults, EveryKindAloneNeverFiresEarlyOrOnThePadNorMissesADeployment) {
       EXPECT_FALSE(m.loss_of_control);
     }
   }
-  EXPECT_EQ(flights, 36);
+  EXPECT_EQ(flights, 39);
+}
+
+int CountEvents(const FlightMetrics& m, const char* name) {
+  int n = 0;
+  for (int i = 0; i < m.event_count; ++i)
+    n += std::string(m.events[static_cast<size_t>(i)].name) == name;
+  return n;
+}
+
+double EventTime(const FlightMetrics& m, const char* name) {
+  for (int i = 0; i < m.event_count; ++i)
+    if (std::string(m.events[static_cast<size_t>(i)].name) == name)
+      return m.events[static_cast<size_t>(i)].t_s;
+  return std::nan("");
+}
+
+TEST(Faults, AResetInFlightResetsOnceAndStillDeploysOnTime) {
+  // fc_reset at probability 1: every flight resets once, at a tick drawn over the whole flight
+  // (pad included), resumes from its saved flight and deploys both chutes on time; flown again
+  // it gives the same flight, and the draw depends only on (seed, flight).
+  const Airframe a = test::DefaultAirframe();
+  const Scenario s;
+  FaultScenario fs;
+  fs.kinds[static_cast<size_t>(FaultKind::kFcReset)].probability = 1.0;
+  SilOptions o;
+  o.stop = StopAt::kLanding;
+  double earliest = 1e9, latest = -1e9;
+  for (uint64_t i = 0; i < 6; ++i) {
+    SCOPED_TRACE("flight " + std::to_string(i));
+    Disturbances d = SampleDisturbances(s, 17, i);
+    d.faults = SampleFaults(fs, 17, i);
+    ASSERT_EQ(d.faults.mask(), 1u << static_cast<int>(FaultKind::kFcReset));
+    EXPECT_EQ(SampleFaults(fs, 17, i)[FaultKind::kFcReset].reset_fraction,
+              d.faults[FaultKind::kFcReset].reset_fraction);
+    const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, o).metrics;
+    EXPECT_EQ(m.faults, 1u << static_cast<int>(FaultKind::kFcReset));
+    EXPECT_EQ(CountEvents(m, "RESET"), 1);
+    EXPECT_TRUE(m.landed);
+    EXPECT_FALSE(m.pyro_on_pad);
+    EXPECT_FALSE(m.loss_of_control);
+    EXPECT_EQ(m.drogue, Deployment::kOnTime);
+    EXPECT_EQ(m.main, Deployment::kOnTime);
+    EXPECT_EQ(CountEvents(m, "PYRO_DROGUE"), 1);
+    const double t = EventTime(m, "RESET");
+    EXPECT_LE(t, m.flight_time_s);
+    earliest = std::min(earliest, t);
+    latest = std::max(latest, t);
+    const FlightMetrics again = FlySil(a, fw::DefaultConfig(), d, o).metrics;
+    ASSERT_EQ(again.event_count, m.event_count);
+    for (int e = 0; e < m.event_count; ++e)
+      EXPECT_EQ(again.events[static_cast<size_t>(e)].t_s, m.events[static_cast<size_t>(e)].t_s);
+    EXPECT_EQ(again.landing_x_m, m.landing_x_m);
+    EXPECT_EQ(again.apogee_m, m.apogee_m);
+  }
+  EXPECT_LT(earliest, latest);  // not one fixed time
+  // The same flight with the tick given by hand (the --reset-trials hook) is left alone.
+  Disturbances d = SampleDisturbances(s, 17, 0);
+  d.faults = SampleFaults(fs, 17, 0);
+  SilOptions given = o;
+  given.reset_at_tick = 5;
+  const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, given).metrics;
+  EXPECT_EQ(CountEvents(m, "RESET"), 1);
+  EXPECT_LT(EventTime(m, "RESET"), 0.0);  // on the pad
 }
 
 TEST(Faults, StackedFaultsThatFiredTheDrogueEarly) {

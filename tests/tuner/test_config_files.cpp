@@ -2,6 +2,7 @@
 // by contract), --set overrides, and every kind of bad input names file, key (and line).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -438,6 +439,34 @@ TEST(ScenarioFile, BadValuesNameTheKey) {
   e = ErrorOf([&] { LoadScenario(p); });
   EXPECT_TRUE(Contains(e, p.string())) << e;
   EXPECT_TRUE(Contains(e, "unknown table [sensors2]")) << e;
+}
+
+TEST(ScenarioFile, FcResetIsAFaultKey) {
+  const Scenario f = LoadScenario(TVC_DATA_DIR "/scenarios/faults.toml");
+  const Scenario s = LoadScenario(kDefaultScenario, {"faults.fc_reset=0.25"});
+  EXPECT_EQ(s.faults.kinds[static_cast<size_t>(FaultKind::kFcReset)].probability, 0.25);
+  EXPECT_TRUE(s.faults.any());
+  const Scenario one = LoadScenario(kDefaultScenario, {"faults.fc_reset=1"});
+  EXPECT_EQ(one.faults.kinds[static_cast<size_t>(FaultKind::kFcReset)].probability, 1.0);
+  // The mixed scenario documents the key but leaves it off (its campaign figures hold).
+  EXPECT_EQ(f.faults.kinds[static_cast<size_t>(FaultKind::kFcReset)].probability, 0.0);
+
+  std::string e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"faults.fc_reset=1.5"}); });
+  EXPECT_TRUE(Contains(e, "faults.fc_reset: a probability must lie in [0, 1], got 1.5")) << e;
+  e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"faults.fc_reset=-0.1"}); });
+  EXPECT_TRUE(Contains(e, "faults.fc_reset: a probability must lie in [0, 1]")) << e;
+  e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"faults.fc_reset=true"}); });
+  EXPECT_TRUE(Contains(e, "faults.fc_reset")) << e;
+  // Its tick is drawn over the flight: no onset or duration keys.
+  e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"faults.fc_reset_onset_s=[1, 2]"}); });
+  EXPECT_TRUE(Contains(e, "unknown key faults.fc_reset_onset_s")) << e;
+
+  ScratchDir dir;
+  const auto p = dir.Write("reset.toml", ReadText(kDefaultScenario) + "\n[faults]\nfc_reset = 2\n");
+  e = ErrorOf([&] { LoadScenario(p); });
+  EXPECT_TRUE(Contains(e, p.string())) << e;
+  EXPECT_TRUE(Contains(e, "faults.fc_reset: a probability must lie in [0, 1], got 2")) << e;
+  EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 0) << e;
 }
 
 TEST(DataDir, EnvironmentVariableComesFirst) {

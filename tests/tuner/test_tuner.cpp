@@ -43,6 +43,33 @@ TEST(MonteCarlo, OneAndTwoThreadsGiveTheSameFlightsBitForBit) {
   }
 }
 
+TEST(MonteCarlo, ResetFlightsAreTheSameOnOneAndTwoThreads) {
+  // fc_reset drawn per flight from (seed, i): the reset tick, and so the flight, is the same
+  // whichever thread flies it.
+  const Airframe a = DefaultAirframe();
+  const Scenario s = LoadScenario(TVC_DATA_DIR "/scenarios/default.toml", {"faults.fc_reset=0.5"});
+  const FlightSet set = MakeFlightSet(s, 42, 0, 8);
+  const fw::Config c = ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+  SilOptions o;
+  o.stop = StopAt::kLanding;
+  const std::vector<FlightMetrics> one = FlyAll(a, c, set, o, 1);
+  const std::vector<FlightMetrics> two = FlyAll(a, c, set, o, 2);
+  ASSERT_EQ(one.size(), two.size());
+  int reset = 0;
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].faults, two[i].faults) << i;
+    reset += one[i].faults != 0;
+    ASSERT_EQ(one[i].event_count, two[i].event_count) << i;
+    for (int e = 0; e < one[i].event_count; ++e)
+      EXPECT_TRUE(SameBits(one[i].events[static_cast<size_t>(e)].t_s,
+                           two[i].events[static_cast<size_t>(e)].t_s))
+          << i;
+    EXPECT_TRUE(SameBits(one[i].landing_x_m, two[i].landing_x_m)) << i;
+  }
+  EXPECT_GT(reset, 0);
+  EXPECT_LT(reset, 8);
+}
+
 TEST(MonteCarlo, FlightIDependsOnlyOnSeedAndI) {
   const Scenario s = DefaultScenario();
   const FlightSet a = MakeFlightSet(s, 7, 0, 5);

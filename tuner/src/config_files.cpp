@@ -171,6 +171,7 @@ std::vector<std::string> MakeScenarioKeys() {
     if (!FaultSupported(kind)) continue;
     const std::string name = std::string("faults.") + FaultName(kind);
     keys.push_back(name);
+    if (kind == FaultKind::kFcReset) continue;  // drawn over the flight, down reset_down_s
     keys.push_back(name + "_onset_s");
     keys.push_back(name + "_duration_s");
   }
@@ -603,6 +604,7 @@ void ReadFaults(const Reader& r, FaultScenario& f) {
     if (!FaultSupported(kind)) continue;
     const std::string name = std::string("faults.") + FaultName(kind);
     spec.probability = fraction(name, 0.0);
+    if (kind == FaultKind::kFcReset) continue;  // its tick is drawn over the flight
     spec.onset_s = range(name + "_onset_s", onset, -600.0, "an onset");
     // A rebooting BNO055 is out for its power-on time (650 ms) and its set-up, whatever the
     // table-wide durations say.

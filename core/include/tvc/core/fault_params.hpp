@@ -28,8 +28,8 @@ inline constexpr int kFaultKindCount = 13;
 const char* FaultName(FaultKind kind);
 // The kind of a name, false if there is none.
 bool FaultFromName(const std::string& name, FaultKind* kind);
-// False for a kind the SIL cannot inject yet (fc_reset waits for the flight computer's reset
-// hook); its scenario keys are not accepted.
+// False for a kind the SIL cannot inject yet (its scenario keys are not accepted). Every kind
+// is injectable now; kept so a future kind can be listed before the SIL flies it.
 bool FaultSupported(FaultKind kind);
 // Which sensor a kind takes out: the barometer alone, the IMU alone, both (the shared I2C bus),
 // or neither (actuator, computer, log).
@@ -38,6 +38,8 @@ FaultSensor FaultSensorOf(FaultKind kind);
 
 struct FaultSpec {
   double probability = 0.0;  // per flight
+  // fc_reset has no onset or duration of its own: the reset falls at a tick drawn uniformly
+  // over the flight (pad included) and is down for SilOptions::reset_down_s.
   std::array<double, 2> onset_s{1.0, 20.0};
   std::array<double, 2> duration_s{0.5, 5.0};
 };

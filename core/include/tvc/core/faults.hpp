@@ -21,7 +21,11 @@
 //                  the sample is marked invalid and zeroed, as the Teensy driver reports it
 //   servo_stuck    one gimbal axis (drawn) holds its command at onset
 //   servo_slow     both gimbal axes follow their commands at most servo_slow_dps
-//   fc_reset       the flight computer restarts at onset (needs the SIL's reset hook)
+//   fc_reset       the flight computer resets once, at a control tick drawn uniformly over the
+//                  flight, pad included (FaultWindow::reset_fraction of its ticks; the flight
+//                  is flown once without the reset to learn its length, as `sim --reset-trials`
+//                  does), is down SilOptions::reset_down_s and resumes from its saved flight
+//                  (SilOptions::reset_at_tick); its onset and duration are not used
 //   loop_overrun   each control tick is skipped with probability loop_overrun_fraction: the
 //                  flight computer does not run, its outputs are held
 //   sd_failure     the log sink fails: every write is lost and the sink reports the failure
@@ -45,6 +49,7 @@ struct FaultWindow {
   int axis = 0;        // servo_stuck: 0 = x, 1 = y
   uint32_t signs = 0;  // imu_saturation: bit i set = axis i negative (0-2 accel, 3-5 gyro)
   uint64_t key = 0;    // per-tick randomness (spikes, I2C failures, overruns)
+  double reset_fraction = 0.0;  // fc_reset: the reset tick's place in the flight, [0, 1)
   bool At(double t) const { return active && t >= onset_s && t < end_s; }
 };
 
