@@ -147,8 +147,7 @@ struct FlightLoop {
     if (!(o.extra_delay_s >= 0.0 && o.extra_delay_s <= 1.0) || !std::isfinite(o.command_gain))
       throw std::runtime_error("SIL: extra_delay_s must lie in [0, 1] s, command_gain be finite");
     const long delay_steps = std::lround(o.extra_delay_s / sim.step());
-    if (delay_steps > 0)
-      delay_line.assign(static_cast<size_t>(delay_steps), gimbal.angles_rad());
+    if (delay_steps > 0) delay_line.assign(static_cast<size_t>(delay_steps), gimbal.angles_rad());
   }
 
   // The nozzle angles the airframe sees this step: the physics step holds the gimbal constant,
@@ -518,7 +517,8 @@ FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
         1, std::lround((PadTime(config, d, options) + first.metrics.flight_time_s) / tick));
     SilOptions o = options;
     o.reset_at_tick = std::min<long>(
-        ticks - 1, static_cast<long>(std::floor(reset.reset_fraction * static_cast<double>(ticks))));
+        ticks - 1,
+        static_cast<long>(std::floor(reset.reset_fraction * static_cast<double>(ticks))));
     FlightLoop loop(airframe, config, d, o, vehicle, record);
     loop.Run();
     return record;

@@ -4,7 +4,6 @@
 #include <iterator>
 
 #include "tvc/fw/log_format.hpp"
-
 #include "tvc_gains.h"
 
 namespace tvc::fw {

@@ -277,9 +277,7 @@ void FlightComputer::UpdateVertical(FlightState state, bool flying, float dt, ui
   }
 }
 
-bool FlightComputer::BaroStuck() const {
-  return baro_stuck_latched_;
-}
+bool FlightComputer::BaroStuck() const { return baro_stuck_latched_; }
 
 float FlightComputer::BaroRunSpeed(float rise_m, float span_s, float a_mps2) const {
   // The median's slope over span_s is the speed at the middle of the run; brought to now with

@@ -3,7 +3,8 @@
 namespace tvc::fw {
 
 LogRing::LogRing(char* buffer, size_t capacity, uint32_t sync_interval_us)
-    : buffer_(buffer), capacity_(buffer != nullptr ? capacity : 0),
+    : buffer_(buffer),
+      capacity_(buffer != nullptr ? capacity : 0),
       sync_interval_us_(sync_interval_us) {}
 
 void LogRing::Write(const char* data, size_t n) {

@@ -135,8 +135,7 @@ FlightState StateMachine::Update(const StateMachineInputs& in) {
   if (resume_hold_) {
     // After a resume: the height is known again from the barometer, or the vertical filter has
     // been restarted on it and its speed has settled (FlightComputer::vertical_valid).
-    if (!in.altitude_valid && !in.vertical_valid && Elapsed(resumed_us_, now) < 1.0f)
-      return state_;
+    if (!in.altitude_valid && !in.vertical_valid && Elapsed(resumed_us_, now) < 1.0f) return state_;
     resume_hold_ = false;
   }
   if (state_ != FlightState::kInitial) TrackPeaks(in);

@@ -32,7 +32,12 @@ TEST(SilReset, AResetAnywhereResumesWithoutAnEarlyPyroAndStillDeploys) {
   const FlightEvent* ref_drogue = Find(ref.metrics, "PYRO_DROGUE");
   ASSERT_NE(ref_drogue, nullptr);
   // Pad, early boost, sustain, coast, just before apogee, under the drogue, under the main.
-  const double at_s[] = {-1.0, 0.5, 3.0, 10.0, ref_drogue->t_s - 0.5, ref_drogue->t_s + 3.0,
+  const double at_s[] = {-1.0,
+                         0.5,
+                         3.0,
+                         10.0,
+                         ref_drogue->t_s - 0.5,
+                         ref_drogue->t_s + 3.0,
                          Find(ref.metrics, "PYRO_MAIN")->t_s + 2.0};
   for (double t : at_s) {
     o.reset_at_tick = pad + std::lround(t * 100.0);

@@ -55,7 +55,7 @@ TEST(Bno055, AFailedShortOrUnfusedReadIsNeverValid) {
   uint8_t raw[kBno055DataBytes];
   Encode(test::StillImu(), raw);
   EXPECT_TRUE(DecodeBno055(raw, sizeof(raw), true).valid);
-  EXPECT_FALSE(DecodeBno055(raw, sizeof(raw), false).valid);      // bus error
+  EXPECT_FALSE(DecodeBno055(raw, sizeof(raw), false).valid);     // bus error
   EXPECT_FALSE(DecodeBno055(raw, sizeof(raw) - 1, true).valid);  // short transfer
   EXPECT_FALSE(DecodeBno055(nullptr, sizeof(raw), true).valid);
   uint8_t zeros[kBno055DataBytes] = {};  // what the driver's zeroed buffer holds after a failure,

@@ -3,9 +3,8 @@
 // against the header's coefficients.
 #include <gtest/gtest.h>
 
-#include <string>
-
 #include <cmath>
+#include <string>
 
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/filter.hpp"

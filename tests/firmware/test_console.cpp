@@ -95,8 +95,8 @@ TEST(Console, ArmedOnlyStatusAndDisarm) {
   b.Run("arm");
   b.Run("arm confirm");
   ASSERT_TRUE(b.fc.armed());
-  for (const char* cmd : {"sensors", "centre", "servo x 2", "sweep", "trim x 1", "reverse y", "save",
-                          "pyro", "arm", "logs", "dump 3"}) {
+  for (const char* cmd : {"sensors", "centre", "servo x 2", "sweep", "trim x 1", "reverse y",
+                          "save", "pyro", "arm", "logs", "dump 3"}) {
     EXPECT_TRUE(Has(b.Run(cmd), "refused: armed")) << cmd;
   }
   EXPECT_EQ(b.hw.saves, 0);

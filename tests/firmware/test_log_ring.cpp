@@ -48,11 +48,12 @@ TEST(LogRing, SectorsWhileFreeSyncsBoundedEverythingInOrder) {
   std::string sent;
   uint32_t busy_until = 0;
   uint32_t worst_lag_us = 0;
-  std::vector<uint32_t> row_time;  // when each byte range was written: per row
+  std::vector<uint32_t> row_time;   // when each byte range was written: per row
   for (int k = 0; k < 3000; ++k) {  // 30 s at 100 Hz
     const uint32_t now = static_cast<uint32_t>(k) * 10000u;
     // A stall of 20 to 120 ms now and then (SdFat's example warns of them).
-    if (now >= busy_until && rng.Uniform() < 0.02) busy_until = now + 20000u + static_cast<uint32_t>(rng.Uniform() * 100000.0);
+    if (now >= busy_until && rng.Uniform() < 0.02)
+      busy_until = now + 20000u + static_cast<uint32_t>(rng.Uniform() * 100000.0);
     card.busy = now < busy_until;
     const std::string r = Row(k);
     ring.Write(r.data(), r.size());

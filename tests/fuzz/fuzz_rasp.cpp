@@ -1,4 +1,5 @@
-// libFuzzer: the RASP .eng motor reader (multi-motor files) and the firmware's thrust-curve simplification.
+// libFuzzer: the RASP .eng motor reader (multi-motor files) and the firmware's thrust-curve
+// simplification.
 #include <cstdint>
 #include <stdexcept>
 

@@ -198,8 +198,8 @@ FlightMetrics FlyStored(const std::filesystem::path& ork, int sim) {
   const World w = LoadWorld(args);
   // The flight computer as a header written for this airframe would configure it (its motor's
   // burn, masses and drag for the estimator and the pyro decisions), with the control off.
-  fw::Config config = ConfigForAirframe(
-      w.airframe, GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath())));
+  fw::Config config =
+      ConfigForAirframe(w.airframe, GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath())));
   config.control_enabled = false;
   const SilOptions options = MakeSilOptions(args, StopAt::kApogee);
   const Disturbances draw = SampleDisturbances(w.scenario, args.seed, 0);

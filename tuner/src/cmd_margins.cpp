@@ -102,7 +102,8 @@ int RunMargins(const MarginsArgs& args) {
     double unwrap = 0.0, last = 0.0;
     for (int i = 0; i < kPoints; ++i) {
       const double fi = 0.05 * std::pow(nyquist_hz / 0.05, static_cast<double>(i) / (kPoints - 1));
-      const std::complex<double> l = OpenLoop(config, c, report.timing, 2.0 * std::numbers::pi * fi);
+      const std::complex<double> l =
+          OpenLoop(config, c, report.timing, 2.0 * std::numbers::pi * fi);
       double ph = std::arg(l) * kRadToDeg;
       if (i > 0) {
         while (ph + unwrap - last > 180.0) unwrap -= 360.0;
@@ -133,8 +134,7 @@ int RunMargins(const MarginsArgs& args) {
   j["responses"] = std::move(responses);
 
   // Along the powered ascent, every 10th tick.
-  const std::vector<FlightCondition> along_all =
-      NominalConditions(world.airframe, config);
+  const std::vector<FlightCondition> along_all = NominalConditions(world.airframe, config);
   std::vector<FlightCondition> along;
   for (size_t i = 0; i < along_all.size(); i += 10) along.push_back(along_all[i]);
   const std::vector<Margins> am = MarginsAlong(config, report.timing, along);

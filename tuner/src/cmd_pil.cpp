@@ -52,15 +52,16 @@ int RunSimPil(const SimArgs& args) {
   size_t worst = 0;
   const size_t n = std::min(sil.truth.size(), pil.truth.size());
   for (size_t i = 0; i < n; ++i) {
-    const double d = std::max(std::fabs(sil.truth[i].gimbal_cmd_x_rad - pil.truth[i].gimbal_cmd_x_rad),
-                              std::fabs(sil.truth[i].gimbal_cmd_y_rad - pil.truth[i].gimbal_cmd_y_rad));
+    const double d =
+        std::max(std::fabs(sil.truth[i].gimbal_cmd_x_rad - pil.truth[i].gimbal_cmd_x_rad),
+                 std::fabs(sil.truth[i].gimbal_cmd_y_rad - pil.truth[i].gimbal_cmd_y_rad));
     if (d > max_diff) {
       max_diff = d;
       worst = i;
     }
   }
-  bool same_events = sil.metrics.event_count == pil.metrics.event_count &&
-                     sil.truth.size() == pil.truth.size();
+  bool same_events =
+      sil.metrics.event_count == pil.metrics.event_count && sil.truth.size() == pil.truth.size();
   for (int i = 0; same_events && i < sil.metrics.event_count; ++i) {
     const FlightEvent& a = sil.metrics.events[static_cast<size_t>(i)];
     const FlightEvent& b = pil.metrics.events[static_cast<size_t>(i)];
@@ -69,30 +70,35 @@ int RunSimPil(const SimArgs& args) {
   const std::vector<double>& ins = target.instructions();
   const double max_ins = ins.empty() ? 0.0 : *std::max_element(ins.begin(), ins.end());
   const double mean_ins =
-      ins.empty() ? 0.0 : std::accumulate(ins.begin(), ins.end(), 0.0) / static_cast<double>(ins.size());
+      ins.empty() ? 0.0
+                  : std::accumulate(ins.begin(), ins.end(), 0.0) / static_cast<double>(ins.size());
   const uint32_t mvfr0 = target.mvfr0();
   const bool sp = ((mvfr0 >> 4) & 0xFu) == 2u, dp = ((mvfr0 >> 8) & 0xFu) == 2u;
 
-  fmt::print("{} | {} | seed {} flight {}: SIL and PIL (qemu-system-arm -M mps2-an500, Cortex-M7)\n",
-             world.airframe.name, world.scenario.nominal ? "nominal" : world.scenario.name,
-             args.world.seed, args.flight_index);
-  fmt::print("  emulated FPU: MVFR0 {:#010x} ({}{})\n", mvfr0, sp ? "single" : "no single",
-             dp ? " and double precision, FPv5-D16 as on the i.MX RT1062" : ", no double precision");
+  fmt::print(
+      "{} | {} | seed {} flight {}: SIL and PIL (qemu-system-arm -M mps2-an500, Cortex-M7)\n",
+      world.airframe.name, world.scenario.nominal ? "nominal" : world.scenario.name,
+      args.world.seed, args.flight_index);
+  fmt::print(
+      "  emulated FPU: MVFR0 {:#010x} ({}{})\n", mvfr0, sp ? "single" : "no single",
+      dp ? " and double precision, FPv5-D16 as on the i.MX RT1062" : ", no double precision");
   fmt::print("  {} control ticks; events {} ({} each)\n", ins.size(),
              same_events ? "identical" : "DIFFER", sil.metrics.event_count);
   for (int i = 0; i < pil.metrics.event_count; ++i) {
     const FlightEvent& e = pil.metrics.events[static_cast<size_t>(i)];
     fmt::print("  {:>8.2f} s  {}\n", e.t_s, e.name);
   }
-  fmt::print("  largest gimbal-command difference {:.3g} rad ({:.3g} deg) at t = {:.2f} s "
-             "(tolerance {:.0e} rad)\n",
-             max_diff, max_diff * 180.0 / 3.14159265358979323846, n > 0 ? sil.truth[worst].t_s : 0.0,
-             kCommandTolerance_rad);
-  fmt::print("  instructions per control tick (Update + log formatting and ring, -icount): max {:.0f}, "
-             "mean {:.0f}; {:.2f} % and {:.2f} % of the 600 MHz x 10 ms budget (one instruction "
-             "per cycle)\n",
-             max_ins, mean_ins, 100.0 * max_ins / kBudgetInstructions,
-             100.0 * mean_ins / kBudgetInstructions);
+  fmt::print(
+      "  largest gimbal-command difference {:.3g} rad ({:.3g} deg) at t = {:.2f} s "
+      "(tolerance {:.0e} rad)\n",
+      max_diff, max_diff * 180.0 / 3.14159265358979323846, n > 0 ? sil.truth[worst].t_s : 0.0,
+      kCommandTolerance_rad);
+  fmt::print(
+      "  instructions per control tick (Update + log formatting and ring, -icount): max {:.0f}, "
+      "mean {:.0f}; {:.2f} % and {:.2f} % of the 600 MHz x 10 ms budget (one instruction "
+      "per cycle)\n",
+      max_ins, mean_ins, 100.0 * max_ins / kBudgetInstructions,
+      100.0 * mean_ins / kBudgetInstructions);
   return same_events && max_diff <= kCommandTolerance_rad ? 0 : 1;
 }
 

@@ -87,19 +87,21 @@ int RunResetTrials(const SimArgs& args) {
     ok += !e && !md && !mm && !l && !pad;
     if (drogue >= 0.0) latest_drogue_s = std::max(latest_drogue_s, drogue - m.t_apogee_s);
   }
-  fmt::print("{} | {} | {} flights, each with a reset of the flight computer at a random tick "
-             "(down {:.2f} s), seed {}\n",
-             world.airframe.name, world.scenario.nominal ? "nominal" : world.scenario.name,
-             args.reset_trials, options.reset_down_s, args.world.seed);
+  fmt::print(
+      "{} | {} | {} flights, each with a reset of the flight computer at a random tick "
+      "(down {:.2f} s), seed {}\n",
+      world.airframe.name, world.scenario.nominal ? "nominal" : world.scenario.name,
+      args.reset_trials, options.reset_down_s, args.world.seed);
   fmt::print("  reset hit:");
   for (int s = 0; s < kStates; ++s)
     fmt::print(" {} {}", fw::StateName(static_cast<fw::FlightState>(s)),
                by_state[static_cast<size_t>(s)]);
   fmt::print("\n");
-  fmt::print("  outcomes: nominal {}, drogue early (before apogee - {:.1f} s) {}, drogue missed {}, "
-             "main missed {}, drogue late (after apogee + {:.1f} s) {}, pyro on the pad {}\n",
-             ok, options.drogue_early_s, early, missed_drogue, missed_main, options.drogue_late_s,
-             late, on_pad);
+  fmt::print(
+      "  outcomes: nominal {}, drogue early (before apogee - {:.1f} s) {}, drogue missed {}, "
+      "main missed {}, drogue late (after apogee + {:.1f} s) {}, pyro on the pad {}\n",
+      ok, options.drogue_early_s, early, missed_drogue, missed_main, options.drogue_late_s, late,
+      on_pad);
   fmt::print("  latest drogue {:.2f} s after the true apogee; flights failing without a reset {}\n",
              latest_drogue_s, ref_failed);
   return early + missed_drogue + missed_main + on_pad > 0 ? 1 : 0;

@@ -35,11 +35,11 @@ std::vector<PlantChange> Changes() {
     out.push_back({"servo time constant", fmt::format("x{:g}", f),
                    [f](Airframe& a, FlightSet&, SilOptions&) { a.gimbal.time_constant_s *= f; }});
   for (double hz : {50.0, 100.0})
-    out.push_back({"servo refresh", fmt::format("{:g} Hz", hz),
-                   [hz](Airframe& a, FlightSet& s, SilOptions&) {
-                     a.gimbal.update_hz = hz;
-                     for (Disturbances& d : s.draws) d.gimbal.update_hz = hz;
-                   }});
+    out.push_back(
+        {"servo refresh", fmt::format("{:g} Hz", hz), [hz](Airframe& a, FlightSet& s, SilOptions&) {
+           a.gimbal.update_hz = hz;
+           for (Disturbances& d : s.draws) d.gimbal.update_hz = hz;
+         }});
   for (double ms : {10.0, 20.0})
     out.push_back({"latency", fmt::format("+{:g} ms", ms),
                    [ms](Airframe&, FlightSet&, SilOptions& o) { o.extra_delay_s = 1e-3 * ms; }});
@@ -55,8 +55,7 @@ std::vector<PlantChange> Changes() {
                    }});
   // The scenario's vibration draw (its scale per flight, itself around 1) times this factor.
   for (double f : {0.0, 2.0, 3.0})
-    out.push_back({"vibration", fmt::format("x{:g}", f),
-                   [f](Airframe&, FlightSet& s, SilOptions&) {
+    out.push_back({"vibration", fmt::format("x{:g}", f), [f](Airframe&, FlightSet& s, SilOptions&) {
                      for (Disturbances& d : s.draws) d.vibration.scale *= f;
                    }});
   return out;
@@ -138,9 +137,10 @@ int RunRobustness(const RobustnessArgs& args) {
              ca.kp_per_s2, ca.ki_per_s3, ca.kd_per_s, ca.cutoff_hz);
   fmt::print("  against {} (B: Kp {:.4g}, Ki {:.4g}, Kd {:.4g}, cutoff {:.4g} Hz)\n", path_b,
              cb.kp_per_s2, cb.ki_per_s3, cb.kd_per_s, cb.cutoff_hz);
-  fmt::print("  {} flights per row, seed {}, one plant change at a time; tilt RMS over the powered "
-             "ascent, deg\n",
-             args.flights, args.world.seed);
+  fmt::print(
+      "  {} flights per row, seed {}, one plant change at a time; tilt RMS over the powered "
+      "ascent, deg\n",
+      args.flights, args.world.seed);
   fmt::print("  {:<20} {:<16} {:>7} {:>7} {:>5}   {:>7} {:>7} {:>5}   {:>7}\n", "change", "",
              "A mean", "A p95", "fail", "B mean", "B p95", "fail", "A vs B");
   for (const Row& r : rows)

@@ -104,11 +104,12 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   p.start_validation_score = r.start_validation;
   p.validation_failures = r.best_validation_eval.failures;
   const MarginLimits& lim = o.margin_limits;
-  p.notes.push_back(fmt::format(
-      "stability margins of these gains (nominal flight; limits GM >= {:g} dB both ways, PM >= {:g} "
-      "deg, DM >= {:g} ticks: {}):",
-      lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
-      r.best_margins.meets(lim) ? "met" : "NOT met"));
+  p.notes.push_back(
+      fmt::format("stability margins of these gains (nominal flight; limits GM >= {:g} dB both "
+                  "ways, PM >= {:g} "
+                  "deg, DM >= {:g} ticks: {}):",
+                  lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+                  r.best_margins.meets(lim) ? "met" : "NOT met"));
   for (const std::string& line : MarginLines(r.best_margins)) p.notes.push_back("  " + line);
   const std::string header_text = FormatGainsHeader(MakeGainsHeader(world.airframe, r.best, p));
 
@@ -182,9 +183,10 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
         "{:+.1f} %\n",
         p.objective, r.start_validation, r.start_validation_eval.failures, r.best_validation,
         r.best_validation_eval.failures, -100.0 * (1.0 - r.best_validation / r.start_validation));
-  fmt::print("  margins of the best (limits GM >= {:g} dB, PM >= {:g} deg, DM >= {:g} ticks: {}):\n",
-             lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
-             r.best_margins.meets(lim) ? "met" : "NOT met");
+  fmt::print(
+      "  margins of the best (limits GM >= {:g} dB, PM >= {:g} deg, DM >= {:g} ticks: {}):\n",
+      lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+      r.best_margins.meets(lim) ? "met" : "NOT met");
   for (const std::string& line : MarginLines(r.best_margins)) fmt::print("    {}\n", line);
   if (!published) {
     fmt::print("  interrupted: nothing written, every old output as it was\n");

@@ -225,7 +225,7 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
   c.max_gimbal_rad =
       F(Figure(h, "kMaxGimbal_deg", 0.0, 30.0, true, false, "deg, as an airframe's") * kDeg);
   c.servo_update_hz = F(Figure(h, "kServoUpdate_hz", 0.0, 1000.0, true, false,
-                                "Hz, the servo PWM frame rate (gimbal.update_hz)"));
+                               "Hz, the servo PWM frame rate (gimbal.update_hz)"));
   c.site_elevation_m =
       F(Figure(h, "kSiteElevation_m", -500.0, 9000.0, false, false, "m, dry land on Earth"));
   c.main_altitude_m = F(Figure(h, "kMainAltitude_m", 0.0, 1e4, false, false, "m above the pad"));

@@ -27,15 +27,15 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Everything the loop needs at one condition, in the control tick's discrete time.
 struct LoopModel {
-  double T = 0.01;               // control tick
+  double T = 0.01;  // control tick
   // Airframe + actuator over one tick, s = (theta, q, gamma, d, delay line of d for an extra
   // delay), from the held command.
   Eigen::MatrixXd Phi;
   Eigen::VectorXd Gamma;
-  double command_gain = 0.0;     // g_c = I' / (max(T, T_min) max(l, l_min)), times timing.gain
-  int refresh_ticks = 1;         // m
-  int sensor_ticks = 1;          // latency, whole ticks
-  double b0, b1, b2, a1, a2;     // the firmware's biquad
+  double command_gain = 0.0;  // g_c = I' / (max(T, T_min) max(l, l_min)), times timing.gain
+  int refresh_ticks = 1;      // m
+  int sensor_ticks = 1;       // latency, whole ticks
+  double b0, b1, b2, a1, a2;  // the firmware's biquad
   double kp, ki, kd;
 };
 
@@ -96,8 +96,8 @@ LoopModel BuildModel(const fw::Config& config, const FlightCondition& c, const L
   m.command_gain = t.gain * c.inertia_kgm2 / (thrust * arm);
   m.refresh_ticks = std::max(1, static_cast<int>(std::lround(t.control_rate_hz / t.update_hz)));
   m.sensor_ticks = std::max(0, t.sensor_latency_ticks);
-  const fw::BiquadCoefficients f = fw::DesignButterworthLowPass(
-      static_cast<float>(t.control_rate_hz), config.cutoff_hz);
+  const fw::BiquadCoefficients f =
+      fw::DesignButterworthLowPass(static_cast<float>(t.control_rate_hz), config.cutoff_hz);
   m.b0 = f.b0;
   m.b1 = f.b1;
   m.b2 = f.b2;
@@ -279,10 +279,10 @@ std::vector<FlightCondition> KeyConditions(const std::vector<FlightCondition>& a
   if (along.empty()) return {};
   FlightCondition rail = along.front();
   rail.name = "rail_exit";
-  FlightCondition maxq = *std::max_element(
-      along.begin(), along.end(), [](const FlightCondition& a, const FlightCondition& b) {
-        return a.dynamic_pressure_pa < b.dynamic_pressure_pa;
-      });
+  FlightCondition maxq = *std::max_element(along.begin(), along.end(),
+                                           [](const FlightCondition& a, const FlightCondition& b) {
+                                             return a.dynamic_pressure_pa < b.dynamic_pressure_pa;
+                                           });
   maxq.name = "max_q";
   FlightCondition burnout = along.back();
   burnout.name = "burnout";
@@ -351,8 +351,8 @@ Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
     if ((m0 <= 0.0) != (m1 <= 0.0)) {
       const double wc = Refine(log_mag, w[i], w[i + 1]);
       const Complex l = Loop(m, wc);
-      double pm = std::arg(l) + std::numbers::pi;  // in (0, 2 pi]
-      pm = std::remainder(pm, kTwoPi);             // (-pi, pi]
+      double pm = std::arg(l) + std::numbers::pi;       // in (0, 2 pi]
+      pm = std::remainder(pm, kTwoPi);                  // (-pi, pi]
       const double lag = pm >= 0.0 ? pm : pm + kTwoPi;  // the delay's phase that reaches -1
       const double tau = lag / wc;
       r.phase_margin_deg = std::min(r.phase_margin_deg, pm * 180.0 / std::numbers::pi);

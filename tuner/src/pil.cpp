@@ -24,7 +24,8 @@ void ReadAll(int fd, uint8_t* buf, size_t n, const char* what) {
   while (n > 0) {
     const ssize_t got = read(fd, buf, n);
     if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) throw std::runtime_error(std::string("PIL: the target stopped answering (") + what + ")");
+    if (got <= 0)
+      throw std::runtime_error(std::string("PIL: the target stopped answering (") + what + ")");
     buf += got;
     n -= static_cast<size_t>(got);
   }
@@ -52,10 +53,25 @@ PilTarget::PilTarget(const std::string& elf_path, const std::string& qemu) {
   if (mkfifo(in.c_str(), 0600) != 0 || mkfifo(out.c_str(), 0600) != 0)
     throw std::runtime_error("PIL: cannot make the FIFOs in " + dir_);
   const std::string append = in + " " + out;
-  std::vector<std::string> args = {qemu, "-M", "mps2-an500", "-cpu", "cortex-m7", "-display",
-                                   "none", "-monitor", "none", "-serial", "none",
-                                   "-semihosting-config", "enable=on,target=native", "-icount",
-                                   "shift=0", "-kernel", elf_path, "-append", append};
+  std::vector<std::string> args = {qemu,
+                                   "-M",
+                                   "mps2-an500",
+                                   "-cpu",
+                                   "cortex-m7",
+                                   "-display",
+                                   "none",
+                                   "-monitor",
+                                   "none",
+                                   "-serial",
+                                   "none",
+                                   "-semihosting-config",
+                                   "enable=on,target=native",
+                                   "-icount",
+                                   "shift=0",
+                                   "-kernel",
+                                   elf_path,
+                                   "-append",
+                                   append};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -129,8 +129,8 @@ bool BmpBegin() {
   bmp.settings.odr_filter.press_os = BMP3_OVERSAMPLING_2X;
   bmp.settings.odr_filter.temp_os = BMP3_NO_OVERSAMPLING;
   bmp.settings.odr_filter.iir_filter = BMP3_IIR_FILTER_DISABLE;
-  const uint32_t sel = BMP3_SEL_PRESS_EN | BMP3_SEL_TEMP_EN | BMP3_SEL_PRESS_OS |
-                       BMP3_SEL_TEMP_OS | BMP3_SEL_IIR_FILTER;
+  const uint32_t sel = BMP3_SEL_PRESS_EN | BMP3_SEL_TEMP_EN | BMP3_SEL_PRESS_OS | BMP3_SEL_TEMP_OS |
+                       BMP3_SEL_IIR_FILTER;
   return bmp3_set_sensor_settings(sel, &bmp) == BMP3_OK;
 }
 
@@ -188,7 +188,7 @@ bool BnoBegin(bool resumed) {
     if (ReadBnoRegister(0x00) != 0xA0) return false;
   }
   if (resumed && (ReadBnoRegister(0x3D) & 0x0F) == 0x0C) return true;  // OPR_MODE already NDOF
-  WriteBnoRegister(0x3D, 0x00);  // CONFIG mode
+  WriteBnoRegister(0x3D, 0x00);                                        // CONFIG mode
   delay(25);
   WriteBnoRegister(0x3F, 0x80);  // SYS_TRIGGER: external crystal
   delay(10);
@@ -269,14 +269,15 @@ class Hardware final : public tvc::fw::ConsoleHardware {
     eeprom_write_block(&s, reinterpret_cast<void*>(4), sizeof(s));
   }
   void PrintHardwareStatus() override {
-    Serial.printf("IMU %s, barometer %s, SD %s, log %s; ring %u of %u B, %llu B dropped, "
-                  "%llu B synced, %lu write errors\n",
-                  imu_ok ? "up" : "DOWN", baro_ok ? "up" : "DOWN", sd_ok ? "up" : "DOWN",
-                  log_file ? log_name : "none", static_cast<unsigned>(ring.used()),
-                  static_cast<unsigned>(ring.capacity()),
-                  static_cast<unsigned long long>(ring.dropped_bytes()),
-                  static_cast<unsigned long long>(ring.synced_bytes()),
-                  static_cast<unsigned long>(ring.write_errors()));
+    Serial.printf(
+        "IMU %s, barometer %s, SD %s, log %s; ring %u of %u B, %llu B dropped, "
+        "%llu B synced, %lu write errors\n",
+        imu_ok ? "up" : "DOWN", baro_ok ? "up" : "DOWN", sd_ok ? "up" : "DOWN",
+        log_file ? log_name : "none", static_cast<unsigned>(ring.used()),
+        static_cast<unsigned>(ring.capacity()),
+        static_cast<unsigned long long>(ring.dropped_bytes()),
+        static_cast<unsigned long long>(ring.synced_bytes()),
+        static_cast<unsigned long>(ring.write_errors()));
   }
 };
 Hardware hardware;

@@ -46,9 +46,9 @@ struct FaultWindow {
   bool active = false;
   double onset_s = 0.0;
   double end_s = 0.0;
-  int axis = 0;        // servo_stuck: 0 = x, 1 = y
-  uint32_t signs = 0;  // imu_saturation: bit i set = axis i negative (0-2 accel, 3-5 gyro)
-  uint64_t key = 0;    // per-tick randomness (spikes, I2C failures, overruns)
+  int axis = 0;                 // servo_stuck: 0 = x, 1 = y
+  uint32_t signs = 0;           // imu_saturation: bit i set = axis i negative (0-2 accel, 3-5 gyro)
+  uint64_t key = 0;             // per-tick randomness (spikes, I2C failures, overruns)
   double reset_fraction = 0.0;  // fc_reset: the reset tick's place in the flight, [0, 1)
   bool At(double t) const { return active && t >= onset_s && t < end_s; }
 };

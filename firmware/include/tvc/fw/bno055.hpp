@@ -16,7 +16,7 @@
 
 namespace tvc::fw {
 
-inline constexpr uint8_t kBno055DataStart = 0x08;  // ACC_DATA_X_LSB
+inline constexpr uint8_t kBno055DataStart = 0x08;        // ACC_DATA_X_LSB
 inline constexpr size_t kBno055DataBytes = 0x2E - 0x08;  // through LIA_DATA_Z_MSB: 38 bytes
 
 // transfer_ok: the bus transaction succeeded (endTransmission() == 0 and the bytes arrived);

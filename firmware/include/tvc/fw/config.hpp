@@ -33,8 +33,8 @@ struct Config {
   // Servo PWM frame rate (the header's kServoUpdate_hz, from the airframe's gimbal.update_hz):
   // the Teensy glue drives the servo pins at it; the simulator's gimbal latches at it.
   float servo_update_hz = 0.0f;
-  float thrust_floor_n = 0.0f;         // K = I'/(T l) uses max(T, this): bounded as T falls
-  float moment_arm_floor_m = 0.0f;     // and max(l, this)
+  float thrust_floor_n = 0.0f;      // K = I'/(T l) uses max(T, this): bounded as T falls
+  float moment_arm_floor_m = 0.0f;  // and max(l, this)
 
   // Vehicle figures for the ascent estimator (seed eqs. 3.1 to 3.8).
   float rocket_mass_kg = 0.0f;  // without motor

@@ -20,9 +20,9 @@ namespace tvc::fw {
 // The medium under the ring: an SD-card file on the Teensy, memory in the tests.
 class LogStorage {
  public:
-  virtual bool Busy() = 0;                              // a write now would wait
+  virtual bool Busy() = 0;                               // a write now would wait
   virtual size_t Write(const char* data, size_t n) = 0;  // bytes written (n, or fewer on error)
-  virtual bool Sync() = 0;                              // make everything written durable
+  virtual bool Sync() = 0;                               // make everything written durable
 
  protected:
   LogStorage() = default;

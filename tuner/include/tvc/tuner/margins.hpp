@@ -60,7 +60,7 @@ struct FlightCondition {
   double inertia_kgm2 = 0.0;  // transverse, about the CG
   double density_kgm3 = 0.0;
   double dynamic_pressure_pa = 0.0;
-  double normal_force_per_rad = 0.0;  // N_a = C_N_alpha qbar A
+  double normal_force_per_rad = 0.0;   // N_a = C_N_alpha qbar A
   double aero_stiffness_per_s2 = 0.0;  // K_a (> 0: statically stable)
   double aero_damping_per_s = 0.0;     // K_q
   double control_per_s2 = 0.0;         // B = T l / I' (angular acceleration per rad of gimbal)
@@ -80,14 +80,14 @@ struct LoopTiming {
 };
 
 struct Margins {
-  bool stable = false;                  // closed loop at gain 1 (spectral radius < 1)
-  double spectral_radius = 0.0;         // of the closed loop's one-tick map
-  double gain_margin_db = 0.0;          // upward; +inf when no phase crossover above gain 1
-  double gain_margin_low_db = 0.0;      // downward (positive dB); +inf when none
-  double phase_margin_deg = 0.0;        // smallest over the gain crossovers
-  double delay_margin_s = 0.0;          // smallest over the gain crossovers
-  double crossover_hz = 0.0;            // gain crossover of the smallest delay margin
-  double phase_crossover_hz = 0.0;      // of the upward gain margin (0: none)
+  bool stable = false;                    // closed loop at gain 1 (spectral radius < 1)
+  double spectral_radius = 0.0;           // of the closed loop's one-tick map
+  double gain_margin_db = 0.0;            // upward; +inf when no phase crossover above gain 1
+  double gain_margin_low_db = 0.0;        // downward (positive dB); +inf when none
+  double phase_margin_deg = 0.0;          // smallest over the gain crossovers
+  double delay_margin_s = 0.0;            // smallest over the gain crossovers
+  double crossover_hz = 0.0;              // gain crossover of the smallest delay margin
+  double phase_crossover_hz = 0.0;        // of the upward gain margin (0: none)
   double rate_limit_amplitude_deg = 0.0;  // A_max: nozzle swing at w_c the rate limit allows
   // The smaller of the two gain margins (what a minimum gain margin constrains).
   double min_gain_margin_db() const {

@@ -35,7 +35,7 @@ struct TuneOptions {
   int threads = 0;  // <= 0: OpenMP's default
   TuningBounds bounds;
   MarginLimits margin_limits;  // constraints at rail exit, max dynamic pressure and burnout
-  SilOptions sil;  // stop at apogee by default (set by the caller)
+  SilOptions sil;              // stop at apogee by default (set by the caller)
 };
 
 // The algorithm names --algorithm accepts, with a line of help each.
@@ -74,8 +74,8 @@ struct TuneResult {
   int evaluations = 0;
   long long flights_flown = 0;
   bool interrupted = false;
-  bool validated = false;  // the validation stage ran
-  bool best_feasible = false;  // `best` meets the margin limits (else it is the start)
+  bool validated = false;       // the validation stage ran
+  bool best_feasible = false;   // `best` meets the margin limits (else it is the start)
   long infeasible_skipped = 0;  // points DIRECT learnt were infeasible without flying them
   MarginReport start_margins;
   MarginReport best_margins;
