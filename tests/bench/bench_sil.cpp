@@ -8,9 +8,9 @@
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/montecarlo.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
 
 namespace {
 

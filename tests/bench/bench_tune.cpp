@@ -3,9 +3,9 @@
 // SIL flights flown per second of wall time (training and validation), on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/optimize.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/tune/optimize.hpp"
 
 namespace {
 

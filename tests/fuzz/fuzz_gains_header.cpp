@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "fuzz_util.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/gains_header.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tvc;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_util.hpp"
-#include "tvc/tuner/flight_log.hpp"
+#include "tvc/tuner/formats/flight_log.hpp"
 
 #ifndef FUZZ_LOG_FORMAT
 #define FUZZ_LOG_FORMAT 0

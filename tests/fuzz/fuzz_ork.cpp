@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "fuzz_util.hpp"
-#include "tvc/tuner/ork_import.hpp"
+#include "tvc/tuner/formats/ork_import.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tvc::tuner;

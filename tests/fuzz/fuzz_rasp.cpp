@@ -5,7 +5,7 @@
 
 #include "fuzz_util.hpp"
 #include "tvc/core/rasp.hpp"
-#include "tvc/tuner/gains.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

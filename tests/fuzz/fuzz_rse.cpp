@@ -5,8 +5,8 @@
 #include <string>
 
 #include "fuzz_util.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/motor_file.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/motor_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

@@ -5,7 +5,7 @@
 
 #include "fuzz_util.hpp"
 #include "tvc/core/disturbances.hpp"
-#include "tvc/tuner/config_files.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tvc;

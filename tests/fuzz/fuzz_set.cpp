@@ -7,8 +7,8 @@
 
 #include "fuzz_util.hpp"
 #include "tvc/core/disturbances.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/gains.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tvc;

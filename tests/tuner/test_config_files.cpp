@@ -8,8 +8,8 @@
 
 #include "io_test_util.hpp"
 #include "tvc/core/vehicle.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/fs_util.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/base/fs_util.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -1,4 +1,4 @@
-// Tests of the C_d / v_e fit (tvc/tuner/fit.hpp) on SIL flights whose truth is known: the
+// Tests of the C_d / v_e fit (tvc/tuner/fit/fit.hpp) on SIL flights whose truth is known: the
 // default airframe flown with C_d 20 % above and v_e 8 % below the file's values, sensor noise on,
 // no other disturbance; the fit starts from (and is pulled toward) the file's values.
 #include <gtest/gtest.h>
@@ -8,11 +8,11 @@
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/fit.hpp"
-#include "tvc/tuner/flight_log.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/gains_header.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/fit/fit.hpp"
+#include "tvc/tuner/formats/flight_log.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
 
 namespace tvc::tuner {
 namespace {

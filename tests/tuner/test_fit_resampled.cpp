@@ -12,11 +12,11 @@
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/fit.hpp"
-#include "tvc/tuner/flight_log.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/gains_header.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/fit/fit.hpp"
+#include "tvc/tuner/formats/flight_log.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
 
 namespace tvc::tuner {
 namespace {

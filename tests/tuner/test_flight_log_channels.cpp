@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "io_test_util.hpp"
-#include "tvc/tuner/flight_log.hpp"
+#include "tvc/tuner/formats/flight_log.hpp"
 
 namespace tvc::tuner {
 namespace {

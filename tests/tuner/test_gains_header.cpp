@@ -9,9 +9,9 @@
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/estimator.hpp"
 #include "tvc/fw/filter.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/gains_header.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
 
 namespace tvc::tuner {
 namespace {

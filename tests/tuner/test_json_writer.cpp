@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "io_test_util.hpp"
-#include "tvc/tuner/csv_writer.hpp"
-#include "tvc/tuner/fs_util.hpp"
-#include "tvc/tuner/json_writer.hpp"
+#include "tvc/tuner/formats/csv_writer.hpp"
+#include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/json_writer.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -7,8 +7,8 @@
 #include "io_test_util.hpp"
 #include "tvc/core/rasp.hpp"
 #include "tvc/core/vehicle.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/motor_file.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/motor_file.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "io_test_util.hpp"
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/toml_edit.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/toml_edit.hpp"
 
 namespace tvc::tuner {
 namespace {

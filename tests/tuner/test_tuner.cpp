@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "tvc/tuner/config_files.hpp"
-#include "tvc/tuner/gains.hpp"
-#include "tvc/tuner/gains_header.hpp"
-#include "tvc/tuner/montecarlo.hpp"
-#include "tvc/tuner/objective.hpp"
-#include "tvc/tuner/optimize.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
+#include "tvc/tuner/campaign/objective.hpp"
+#include "tvc/tuner/tune/optimize.hpp"
 
 namespace tvc::tuner {
 namespace {

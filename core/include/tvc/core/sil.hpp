@@ -101,7 +101,7 @@ struct SilOptions {
   long reset_at_tick = -1;
   double reset_down_s = 0.4;
   // Processor in the loop: when set, each control tick's inputs go to this flight software (the
-  // cross-built image on an emulated core, tuner/src/pil.cpp) instead of the built-in
+  // cross-built image on an emulated core, tuner/src/campaign/pil.cpp) instead of the built-in
   // FlightComputer, and its outputs drive the gimbal and the pyros.
   std::function<fw::Outputs(const fw::Inputs&)> flight_software;
 };

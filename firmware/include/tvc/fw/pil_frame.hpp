@@ -1,5 +1,5 @@
 // The processor-in-the-loop wire format between the host simulator and the flight software
-// running on an emulated Cortex-M7 (firmware/pil, tuner/src/pil.cpp): fixed-size little-endian
+// running on an emulated Cortex-M7 (firmware/pil, tuner/src/campaign/pil.cpp): fixed-size little-endian
 // frames, floats as their IEEE-754 bits, so both ends read exactly the values the other wrote.
 //   host -> target  kPilInputBytes:  'I', Inputs (time, IMU sample, barometer sample)
 //   target -> host  kPilOutputBytes: 'O', Outputs, the SysTick cycles the Update took

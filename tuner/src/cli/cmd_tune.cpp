@@ -1,0 +1,205 @@
+// tvc-tune (the default action): tune the gains over Monte Carlo SIL flights, validate on fresh
+// flights, write the generated header.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "tvc/tuner/cli/commands.hpp"
+#include "tvc/tuner/formats/csv_writer.hpp"
+#include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/tune/optimize.hpp"
+#include "tvc/tuner/cli/world.hpp"
+
+namespace tvc::tuner {
+
+namespace {
+
+void PrintProgress(const Progress& p) {
+  const double left =
+      p.evaluations > 0 ? p.elapsed_s / p.evaluations * (p.max_evals - p.evaluations) : 0.0;
+  std::fprintf(stderr, "\r  eval %4d/%-4d  best %8.4f deg  %6.0f flights/s  ~%4.0f s left  ",
+               p.evaluations, p.max_evals, p.best, p.flights_per_s, left);
+  std::fflush(stderr);
+}
+
+std::string TraceCsv(const std::vector<TraceEntry>& trace) {
+  CsvWriter csv({"evaluation", "kp_per_s2", "ki_per_s3", "kd_per_s", "cutoff_hz", "score", "best",
+                 "margin_shortfall"});
+  for (const TraceEntry& t : trace)
+    csv.AddRow({static_cast<double>(t.evaluation), t.gains.kp_per_s2, t.gains.ki_per_s3,
+                t.gains.kd_per_s, t.gains.cutoff_hz, t.score, t.best, t.shortfall});
+  return csv.str();
+}
+
+}  // namespace
+
+int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
+  const World world = LoadWorld(args.world);
+  std::string start_path;
+  const GainsHeader start_header = LoadGainsHeader(args.gains, &start_path);
+  const Gains start = GainsFromHeader(start_header);
+
+  TuneOptions o;
+  o.objective.kind = ParseObjective(args.objective);
+  o.flights = args.flights;
+  o.validation_flights = args.validation_flights;
+  o.seed = args.world.seed;
+  o.max_evals = args.max_evals;
+  o.algorithm = args.algorithm;
+  o.threads = args.threads;
+  o.bounds = world.scenario.tuning ? *world.scenario.tuning : world.airframe.tuning;
+  o.margin_limits = world.airframe.margin_limits;
+  o.sil = MakeSilOptions(args.world, StopAt::kApogee);
+  CheckAlgorithm(o.algorithm);
+  CheckBounds(o.bounds);
+  // The airframe's figures must make a valid header before any flight is flown (a candidate
+  // whose configuration throws would only score the failure penalty).
+  (void)ConfigForAirframe(world.airframe, start);
+  const std::string out_path = args.out ? *args.out : DefaultGainsHeaderPath();
+
+  const bool tty = isatty(fileno(stderr)) != 0;
+  if (tty)
+    std::fprintf(stderr, "tuning %s on %d flights (%s, budget %d evaluations)\n",
+                 std::string(ObjectiveName(o.objective.kind)).c_str(), o.flights,
+                 o.algorithm.c_str(), o.max_evals);
+  std::function<void(const Progress&)> progress;
+  if (tty) progress = PrintProgress;
+  const TuneResult r = Tune(world.airframe, world.scenario, start, o, &interrupted, progress);
+  if (tty) std::fputs("\n", stderr);
+
+  // Validation verdict: the winner must not fail more often, nor score worse, than the start.
+  // A stop request at any moment (the search, the validation flights) counts as an interruption.
+  const bool was_interrupted = r.interrupted || interrupted.load();
+  std::string refusal;
+  if (was_interrupted) {
+    refusal = "the run was interrupted";
+  } else if (!r.best_feasible) {
+    refusal = "no candidate met the margin limits (see tvc-tune margins)";
+  } else if (!std::isfinite(r.best_validation)) {
+    refusal = "the winner's validation score is not finite";
+  } else if (r.best_validation_eval.failures > r.start_validation_eval.failures) {
+    refusal = fmt::format("the winner failed {} validation flights, the starting gains {}",
+                          r.best_validation_eval.failures, r.start_validation_eval.failures);
+  } else if (r.best_validation > r.start_validation) {
+    refusal =
+        fmt::format("the winner's validation score {:.4f} is worse than the starting gains' {:.4f}",
+                    r.best_validation, r.start_validation);
+  }
+
+  Provenance p;
+  p.airframe = std::filesystem::path(world.airframe_path).filename().string();
+  p.airframe_hash = world.airframe.content_hash;
+  p.scenario = std::filesystem::path(world.scenario_path).filename().string();
+  p.scenario_hash = world.scenario.content_hash;
+  p.objective = std::string(ObjectiveName(o.objective.kind));
+  p.seed = o.seed;
+  p.training_flights = o.flights;
+  p.validation_flights = o.validation_flights;
+  p.training_score = r.best_training;
+  p.validation_score = r.best_validation;
+  p.start_validation_score = r.start_validation;
+  p.validation_failures = r.best_validation_eval.failures;
+  const MarginLimits& lim = o.margin_limits;
+  p.notes.push_back(
+      fmt::format("stability margins of these gains (nominal flight; limits GM >= {:g} dB both "
+                  "ways, PM >= {:g} "
+                  "deg, DM >= {:g} ticks: {}):",
+                  lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+                  r.best_margins.meets(lim) ? "met" : "NOT met"));
+  for (const std::string& line : MarginLines(r.best_margins)) p.notes.push_back("  " + line);
+  const std::string header_text = FormatGainsHeader(MakeGainsHeader(world.airframe, r.best, p));
+
+  Json report = Json::object();
+  report["command"] = "tune";
+  report["airframe"] = world.airframe_path;
+  report["scenario"] = world.scenario_path;
+  report["objective"] = p.objective;
+  report["algorithm"] = o.algorithm;
+  report["seed"] = o.seed;
+  report["training_flights"] = o.flights;
+  report["validation_flights"] = o.validation_flights;
+  report["evaluations"] = r.evaluations;
+  report["flights_flown"] = r.flights_flown;
+  report["seconds"] = r.seconds;
+  report["interrupted"] = was_interrupted;
+  report["stop_reason"] = r.stop_reason;
+  report["start_gains_header"] = start_path;
+  report["start"] = GainsJson(r.start);
+  report["best"] = GainsJson(r.best);
+  Json training = Json::object();
+  training["start"] = r.start_training;
+  training["best"] = r.best_training;
+  report["training_score"] = std::move(training);
+  if (r.validated) {
+    Json validation = Json::object();
+    validation["start"] = r.start_validation;
+    validation["best"] = r.best_validation;
+    validation["improvement_percent"] = 100.0 * (1.0 - r.best_validation / r.start_validation);
+    validation["generalisation_gap"] = r.best_validation - r.best_training;
+    validation["start_evaluation"] = EvaluationJson(r.start_validation_eval);
+    validation["best_evaluation"] = EvaluationJson(r.best_validation_eval);
+    report["validation"] = std::move(validation);
+  }
+  Json margins = Json::object();
+  margins["start"] = MarginsJson(r.start_margins, o.margin_limits);
+  margins["best"] = MarginsJson(r.best_margins, o.margin_limits);
+  report["margins"] = std::move(margins);
+  report["infeasible_skipped"] = r.infeasible_skipped;
+  report["validation_passed"] = refusal.empty();
+  if (!refusal.empty()) report["refusal"] = refusal;
+  const bool write = !args.dry_run && !was_interrupted && (refusal.empty() || args.force);
+  report["header_written"] = write ? Json(out_path) : Json();
+  const std::string report_text = DumpJson(report);
+  const std::string trace_text = args.trace_csv ? TraceCsv(r.trace) : std::string();
+
+  // An interrupted run writes nothing: every old output stays as it was.
+  bool published = false;
+  if (!was_interrupted) {
+    OutputFiles outputs;
+    if (write) outputs.Add(out_path, header_text);
+    if (args.report) outputs.Add(*args.report, report_text);
+    if (args.trace_csv) outputs.Add(*args.trace_csv, trace_text);
+    published = outputs.Commit(&interrupted);
+  }
+
+  fmt::print(
+      "objective {} | {} training flights, {} validation flights | {} evaluations in {:.1f} s\n",
+      p.objective, o.flights, o.validation_flights, r.evaluations, r.seconds);
+  const auto gains_line = [](const Gains& g) {
+    return fmt::format("Kp {:8.4g} /s^2  Ki {:8.4g} /s^3  Kd {:8.4g} /s  cutoff {:6.3g} Hz",
+                       g.kp_per_s2, g.ki_per_s3, g.kd_per_s, g.cutoff_hz);
+  };
+  fmt::print("  start: {}\n", gains_line(r.start));
+  fmt::print("  best:  {}\n", gains_line(r.best));
+  fmt::print("  training score ({}):   start {:.4f} deg, best {:.4f} deg\n", p.objective,
+             r.start_training, r.best_training);
+  if (r.validated)
+    fmt::print(
+        "  validation score ({}): start {:.4f} deg ({} failures), best {:.4f} deg ({} failures): "
+        "{:+.1f} %\n",
+        p.objective, r.start_validation, r.start_validation_eval.failures, r.best_validation,
+        r.best_validation_eval.failures, -100.0 * (1.0 - r.best_validation / r.start_validation));
+  fmt::print(
+      "  margins of the best (limits GM >= {:g} dB, PM >= {:g} deg, DM >= {:g} ticks: {}):\n",
+      lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+      r.best_margins.meets(lim) ? "met" : "NOT met");
+  for (const std::string& line : MarginLines(r.best_margins)) fmt::print("    {}\n", line);
+  if (!published) {
+    fmt::print("  interrupted: nothing written, every old output as it was\n");
+    return 130;
+  }
+  if (!refusal.empty())
+    fmt::print("  header not {}: {}{}\n", write ? "refused (forced)" : "written", refusal,
+               write ? "" : " (--force writes it anyway)");
+  if (write)
+    fmt::print("  wrote {}\n", out_path);
+  else if (args.dry_run)
+    fmt::print("  dry run: header not written\n");
+  return refusal.empty() ? 0 : 3;
+}
+
+}  // namespace tvc::tuner

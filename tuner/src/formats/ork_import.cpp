@@ -1,0 +1,960 @@
+// OpenRocket .ork import; see ork_import.hpp for what is mapped.
+#include "tvc/tuner/formats/ork_import.hpp"
+
+#include <fmt/format.h>
+#include <zip.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <pugixml.hpp>
+#include <stdexcept>
+
+#include "tvc/core/airframe_geometry.hpp"
+#include "tvc/core/math.hpp"
+#include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/motor_file.hpp"
+
+namespace tvc::tuner {
+namespace {
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string F(double v) { return FormatDouble(v); }
+
+// Mass, centre of mass (station) and moments of inertia about the own centre of mass.
+struct MassProps {
+  double m = 0.0, cg = 0.0, it = 0.0, ia = 0.0;
+};
+
+MassProps Combine(const std::vector<MassProps>& parts) {
+  MassProps out;
+  for (const MassProps& p : parts) {
+    out.m += p.m;
+    out.cg += p.m * p.cg;
+  }
+  if (out.m <= 0.0) return MassProps{};
+  out.cg /= out.m;
+  for (const MassProps& p : parts) {
+    out.it += p.it + p.m * (p.cg - out.cg) * (p.cg - out.cg);
+    out.ia += p.ia;
+  }
+  return out;
+}
+
+MassProps Scaled(MassProps p, double mass) {
+  if (p.m > 0.0) {
+    const double k = mass / p.m;
+    p.it *= k;
+    p.ia *= k;
+  }
+  p.m = mass;
+  return p;
+}
+
+// A thick-walled tube (a disk or rod when ri = 0) of density rho.
+MassProps Tube(double x0, double len, double ro, double ri, double rho) {
+  MassProps p;
+  ri = std::clamp(ri, 0.0, ro);
+  p.m = rho * kPi * (ro * ro - ri * ri) * len;
+  p.cg = x0 + 0.5 * len;
+  p.it = p.m * ((ro * ro + ri * ri) / 4.0 + len * len / 12.0);
+  p.ia = p.m * (ro * ro + ri * ri) / 2.0;
+  return p;
+}
+
+// A packed item (parachute, cord, mass component) as a solid cylinder.
+MassProps Packed(double x0, double len, double r, double mass) {
+  MassProps p;
+  p.m = mass;
+  p.cg = x0 + 0.5 * len;
+  p.it = mass * (r * r / 4.0 + len * len / 12.0);
+  p.ia = mass * r * r / 2.0;
+  return p;
+}
+
+// "auto 0.025", "auto" or "0.025".
+struct MaybeAuto {
+  bool is_auto = false;
+  double value = 0.0;
+};
+
+MaybeAuto ParseAuto(const std::string& text) {
+  MaybeAuto out;
+  std::string t = text;
+  if (t.rfind("auto", 0) == 0) {
+    out.is_auto = true;
+    t = t.substr(4);
+  }
+  out.value = std::strtod(t.c_str(), nullptr);
+  return out;
+}
+
+class Importer {
+ public:
+  Importer(std::string file, const ImportOptions& options)
+      : file_(std::move(file)), opt_(options) {}
+
+  ImportResult Run(const std::string& xml);
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error(file_ + ": " + what);
+  }
+  void Unmapped(const std::string& what) { result_.unmapped.push_back(what); }
+  void Note(const std::string& what) { result_.notes.push_back(what); }
+
+  static std::string Name(pugi::xml_node n) {
+    const std::string name = n.child_value("name");
+    return std::string(n.name()) + " \"" + name + "\"";
+  }
+  static double Num(pugi::xml_node n, const char* child, double fallback = 0.0) {
+    const pugi::xml_node c = n.child(child);
+    if (!c) return fallback;
+    const MaybeAuto v = ParseAuto(c.child_value());
+    return v.value;
+  }
+  static bool Flag(pugi::xml_node n, const char* child) {
+    return std::string(n.child_value(child)) == "true";
+  }
+  double Density(pugi::xml_node n, const char* child = "material") const {
+    return std::strtod(n.child(child).attribute("density").value(), nullptr);
+  }
+
+  // Station of a component's fore end from its axial offset relative to its parent.
+  double Place(pugi::xml_node n, double parent_x, double parent_len, double len) {
+    pugi::xml_node off = n.child("axialoffset");
+    std::string method = off.attribute("method").value();
+    if (!off) {
+      off = n.child("position");
+      method = off.attribute("type").value();
+    }
+    const double v = std::strtod(off.child_value(), nullptr);
+    if (method == "top" || method.empty()) return parent_x + v;
+    if (method == "bottom") return parent_x + parent_len - len + v;
+    if (method == "middle") return parent_x + 0.5 * (parent_len - len) + v;
+    if (method == "absolute") return v;
+    Unmapped(Name(n) + ": axial position method \"" + method + "\" (placed at its parent's top)");
+    return parent_x + v;
+  }
+
+  void Body(pugi::xml_node stage);
+  MassProps Component(pugi::xml_node n, double parent_x, double parent_len, double parent_ri,
+                      double parent_ro, pugi::xml_node siblings);
+  MassProps Children(pugi::xml_node n, double x, double len, double ri, double ro);
+  MassProps Overrides(pugi::xml_node n, MassProps own, MassProps children);
+  void Fins(pugi::xml_node n, double parent_x, double parent_len, double body_radius,
+            std::vector<MassProps>& parts);
+  void Simulations(pugi::xml_node root);
+  void MotorMount(pugi::xml_node n, double x, double len);
+  std::string Toml();
+  std::string Scenario(const OrkSimulation& s) const;
+  std::string MotorFileFor(const OrkSimulation& s);
+
+  std::string file_;
+  ImportOptions opt_;
+  ImportResult result_;
+
+  // Body profile.
+  std::string name_;
+  std::string nose_shape_ = "ogive";
+  double nose_param_ = 1.0;
+  bool nose_param_given_ = false;
+  double nose_len_ = 0.0, nose_r_ = 0.0;
+  struct Tr {
+    double x, len, aft_d;
+  };
+  std::vector<Tr> transitions_;
+  double length_ = 0.0;
+  double max_r_ = 0.0;
+  std::string roughness_;
+  struct FinSet {
+    std::string name, shape;
+    int count;
+    double x, root, tip, span, sweep, thickness;
+    std::string cross_section;
+    std::vector<std::array<double, 2>> points;
+  };
+  std::vector<FinSet> fins_;
+  struct Protuberance {
+    bool button;
+    int count;
+    double x, sep, len, od, id, height, inner_height;
+  };
+  std::vector<Protuberance> protuberances_;
+  // Recovery.
+  double drogue_cds_ = 0.0, main_cds_ = 0.0, main_altitude_ = -1.0;
+  // Motor mount and the motors of each configuration.
+  std::optional<double> nozzle_station_;
+  struct MountMotor {
+    std::string maker, designation, delay;
+    double diameter = 0.0, length = 0.0;
+  };
+  std::map<std::string, MountMotor> motors_;  // by configuration id
+  std::string default_config_;
+  MassProps dry_;
+};
+
+void Importer::Body(pugi::xml_node stage) {
+  // First pass: the body components in order, with their radii ("auto" takes the neighbour's).
+  struct Part {
+    pugi::xml_node node;
+    std::string kind;
+    double len = 0.0;
+    MaybeAuto fore, aft;
+  };
+  std::vector<Part> parts;
+  for (pugi::xml_node c : stage.child("subcomponents").children()) {
+    const std::string kind = c.name();
+    if (kind == "nosecone" || kind == "bodytube" || kind == "transition") {
+      Part p{c, kind, Num(c, "length"), {}, {}};
+      if (kind == "bodytube") {
+        p.fore = p.aft = ParseAuto(c.child_value("radius"));
+      } else {
+        p.fore =
+            kind == "nosecone" ? MaybeAuto{false, 0.0} : ParseAuto(c.child_value("foreradius"));
+        p.aft = ParseAuto(c.child_value("aftradius"));
+      }
+      parts.push_back(p);
+    } else if (kind == "podset" || kind == "parallelstage") {
+      Unmapped(Name(c) + ": pods and boosters are not modelled");
+    } else {
+      Unmapped(Name(c) + ": not a body component (nose cone, body tube, transition)");
+    }
+  }
+  if (parts.empty() || parts.front().kind != "nosecone") {
+    Fail("the first stage does not start with a nose cone");
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    auto resolve = [&](MaybeAuto& v, bool fore) {
+      if (!v.is_auto) return;
+      if (fore && i > 0) {
+        v.value = parts[i - 1].aft.value;
+      } else if (!fore && i + 1 < parts.size() && !parts[i + 1].fore.is_auto) {
+        v.value = parts[i + 1].fore.value;
+      } else if (i > 0) {
+        v.value = parts[i - 1].aft.value;
+      }
+      v.is_auto = false;
+    };
+    if (parts[i].kind == "nosecone") {
+      resolve(parts[i].aft, false);
+    } else if (parts[i].kind == "bodytube") {
+      resolve(parts[i].fore, true);
+      parts[i].aft = parts[i].fore;
+    } else {
+      resolve(parts[i].fore, true);
+      resolve(parts[i].aft, false);
+    }
+  }
+  double x = 0.0, r = 0.0;
+  std::vector<MassProps> masses;
+  for (Part& p : parts) {
+    const pugi::xml_node c = p.node;
+    const double t = Num(c, "thickness");
+    const double rho = Density(c);
+    const bool filled = Flag(c, "filled");
+    MassProps own;
+    if (p.kind == "nosecone") {
+      nose_len_ = p.len;
+      nose_r_ = p.aft.value;
+      r = nose_r_;
+      const std::string shape = c.child_value("shape");
+      const double param = Num(c, "shapeparameter", 1.0);
+      if (Flag(c, "isflipped")) Unmapped(Name(c) + ": a flipped nose cone (modelled unflipped)");
+      NoseShape ns = NoseShape::kOgive;
+      if (shape == "ogive") {
+        nose_shape_ = "ogive";
+        if (std::abs(param - 1.0) > 1e-9) {
+          Unmapped(Name(c) + ": secant ogive (parameter " + F(param) +
+                   "), modelled as the tangent ogive");
+        }
+      } else if (shape == "conical") {
+        nose_shape_ = "conical";
+        ns = NoseShape::kConical;
+      } else if (shape == "ellipsoid") {
+        nose_shape_ = "ellipsoid";
+        ns = NoseShape::kEllipsoid;
+      } else if (shape == "power") {
+        nose_shape_ = "power";
+        ns = NoseShape::kPower;
+        nose_param_ = param;
+        nose_param_given_ = true;
+      } else if (shape == "parabolic") {
+        nose_shape_ = "parabolic_series";
+        ns = NoseShape::kParabolicSeries;
+        nose_param_ = param;
+        nose_param_given_ = true;
+      } else if (shape == "haack") {
+        nose_shape_ = "haack";
+        ns = NoseShape::kHaack;
+        nose_param_ = param;
+        nose_param_given_ = true;
+      } else {
+        Unmapped(Name(c) + ": nose shape \"" + shape + "\", modelled as a tangent ogive");
+      }
+      // The shell by slices: wall thickness t normal to the surface (solid when filled).
+      const double fineness = nose_len_ / (2.0 * nose_r_);
+      const int n = 200;
+      std::vector<MassProps> slices;
+      for (int i = 0; i < n; ++i) {
+        const double xa = p.len * i / n, xb = p.len * (i + 1) / n;
+        const double ra = nose_r_ * NoseRadiusFraction(ns, nose_param_, fineness, xa / p.len);
+        const double rb = nose_r_ * NoseRadiusFraction(ns, nose_param_, fineness, xb / p.len);
+        const double ro = 0.5 * (ra + rb);
+        const double slope = (rb - ra) / (xb - xa);
+        const double ri = filled ? 0.0 : ro - t * std::sqrt(1.0 + slope * slope);
+        slices.push_back(Tube(x + xa, xb - xa, ro, std::max(0.0, ri), rho));
+      }
+      own = Combine(slices);
+      // The shoulder, inside the next tube.
+      const double sl = Num(c, "aftshoulderlength"), sr = Num(c, "aftshoulderradius");
+      const double st = Num(c, "aftshoulderthickness");
+      if (sl > 0.0 && sr > 0.0) {
+        std::vector<MassProps> v = {own, Tube(x + p.len, sl, sr, sr - st, rho)};
+        if (Flag(c, "aftshouldercapped"))
+          v.push_back(Tube(x + p.len + sl - st, st, sr - st, 0.0, rho));
+        own = Combine(v);
+      }
+    } else if (p.kind == "bodytube") {
+      if (std::abs(p.fore.value - r) > 1e-6) {
+        transitions_.push_back({x, 0.0, 2.0 * p.fore.value});
+        Note(Name(c) + ": diameter step from " + F(2 * r) + " to " + F(2 * p.fore.value) +
+             " m, a zero-length transition");
+      }
+      r = p.fore.value;
+      own = Tube(x, p.len, r, filled ? 0.0 : r - t, rho);
+    } else {
+      if (std::abs(p.fore.value - r) > 1e-6) {
+        transitions_.push_back({x, 0.0, 2.0 * p.fore.value});
+        Note(Name(c) + ": diameter step at its fore end, a zero-length transition");
+      }
+      transitions_.push_back({x, p.len, 2.0 * p.aft.value});
+      const std::string shape = c.child_value("shape");
+      if (shape != "conical") {
+        Unmapped(Name(c) + ": transition shape \"" + shape + "\", modelled as conical");
+      }
+      if (Num(c, "foreshoulderlength") > 0.0 || Num(c, "aftshoulderlength") > 0.0) {
+        Unmapped(Name(c) + ": transition shoulders (their mass is left out)");
+      }
+      const int n = 50;
+      std::vector<MassProps> slices;
+      for (int i = 0; i < n; ++i) {
+        const double xa = p.len * i / n, xb = p.len * (i + 1) / n;
+        const double ro = p.fore.value + (p.aft.value - p.fore.value) * (xa + xb) / (2 * p.len);
+        const double slope = (p.aft.value - p.fore.value) / p.len;
+        slices.push_back(
+            Tube(x + xa, xb - xa, ro, filled ? 0.0 : ro - t * std::sqrt(1 + slope * slope), rho));
+      }
+      own = Combine(slices);
+      r = p.aft.value;
+    }
+    max_r_ = std::max({max_r_, p.fore.value, p.aft.value});
+    if (roughness_.empty()) roughness_ = c.child_value("finish");
+    const double ro = p.kind == "nosecone" ? nose_r_ : r;
+    const MassProps kids = Children(c, x, p.len, ro - t, ro);
+    masses.push_back(Overrides(c, own, kids));
+    x += p.len;
+  }
+  length_ = x;
+  dry_ = Overrides(stage, MassProps{}, Combine(masses));
+}
+
+MassProps Importer::Children(pugi::xml_node n, double x, double len, double ri, double ro) {
+  std::vector<MassProps> parts;
+  for (pugi::xml_node c : n.child("subcomponents").children()) {
+    parts.push_back(Component(c, x, len, ri, ro, n.child("subcomponents")));
+  }
+  return Combine(parts);
+}
+
+MassProps Importer::Overrides(pugi::xml_node n, MassProps own, MassProps children) {
+  const bool sub_mass = Flag(n, "overridesubcomponentsmass");
+  const bool sub_cg = Flag(n, "overridesubcomponentscg");
+  const pugi::xml_node om = n.child("overridemass");
+  const pugi::xml_node ocg = n.child("overridecg");
+  if (om && !sub_mass) own = Scaled(own, std::strtod(om.child_value(), nullptr));
+  if (ocg && !sub_cg) own.cg = std::strtod(ocg.child_value(), nullptr);
+  MassProps total = Combine({own, children});
+  // A subtree's mass override is a point mass at the subtree's centre of mass replacing the
+  // components' masses there, while their moments of inertia stay as computed (OpenRocket's
+  // MassCalculation: the children's CM weight goes to zero, their inertia bodies remain).
+  if (om && sub_mass) total.m = std::strtod(om.child_value(), nullptr);
+  if (ocg && sub_cg) total.cg = std::strtod(ocg.child_value(), nullptr);
+  if (n.child("overridecd")) {
+    Unmapped(Name(n) + ": C_d override " + n.child_value("overridecd") +
+             " (the geometry estimate is used)");
+  }
+  return total;
+}
+
+MassProps Importer::Component(pugi::xml_node c, double px, double plen, double pri, double pro,
+                              pugi::xml_node siblings) {
+  const std::string kind = c.name();
+  const double len = Num(c, "length");
+  const double x = Place(c, px, plen, len);
+  const double rho = Density(c);
+  const int count = std::max(1, static_cast<int>(Num(c, "instancecount", 1.0)));
+  const double sep = Num(c, "instanceseparation");
+  std::vector<MassProps> own;
+  auto instances = [&](MassProps one) {
+    for (int i = 0; i < count; ++i) {
+      MassProps p = one;
+      p.cg += i * sep;
+      own.push_back(p);
+    }
+  };
+  double child_ri = pri, child_ro = pro;
+  if (kind == "innertube") {
+    const double ro = Num(c, "outerradius"), t = Num(c, "thickness");
+    instances(Tube(x, len, ro, ro - t, rho));
+    if (std::string(c.child_value("clusterconfiguration")) != "single" &&
+        c.child("clusterconfiguration")) {
+      Unmapped(Name(c) + ": motor cluster \"" + c.child_value("clusterconfiguration") +
+               "\" (one motor modelled)");
+    }
+    if (c.child("motormount")) MotorMount(c, x, len);
+    child_ri = ro - t;
+    child_ro = ro;
+  } else if (kind == "tubecoupler") {
+    const MaybeAuto ro = ParseAuto(c.child_value("outerradius"));
+    const double r_out = ro.is_auto ? pri : ro.value, t = Num(c, "thickness");
+    instances(Tube(x, len, r_out, r_out - t, rho));
+    child_ri = r_out - t;
+    child_ro = r_out;
+  } else if (kind == "centeringring" || kind == "bulkhead" || kind == "engineblock") {
+    const MaybeAuto ro = ParseAuto(c.child_value("outerradius"));
+    const double r_out = ro.is_auto ? pri : ro.value;
+    double r_in = 0.0;
+    if (kind == "centeringring") {
+      const MaybeAuto ri = ParseAuto(c.child_value("innerradius"));
+      if (ri.is_auto) {
+        // The outer radius of an inner tube it overlaps.
+        for (pugi::xml_node s : siblings.children("innertube")) {
+          const double sl = Num(s, "length");
+          const double sx = Place(s, px, plen, sl);
+          if (x + len > sx && x < sx + sl) r_in = Num(s, "outerradius");
+        }
+      } else {
+        r_in = ri.value;
+      }
+    } else if (kind == "engineblock") {
+      r_in = r_out - Num(c, "thickness");
+    }
+    instances(Tube(x, len, r_out, r_in, rho));
+  } else if (kind == "launchlug") {
+    const double ro = Num(c, "radius"), t = Num(c, "thickness");
+    instances(Tube(x, len, ro, ro - t, rho));
+    protuberances_.push_back({false, count, x, sep, len, 2 * ro, 2 * (ro - t), 0.0, 0.0});
+  } else if (kind == "railbutton") {
+    const double od = Num(c, "outerdiameter"), id = Num(c, "innerdiameter");
+    const double h = Num(c, "height"), hb = Num(c, "baseheight"), hf = Num(c, "flangeheight");
+    const double inner_h = std::max(0.0, h - hb - hf);
+    const double vol = kPi / 4.0 * (od * od * (hb + hf) + id * id * inner_h);
+    instances(Packed(x - 0.5 * od, od, 0.5 * od, rho * vol));  // centred on its station
+    protuberances_.push_back({true, count, x, sep, 0.0, od, id, h, inner_h});
+  } else if (kind == "trapezoidfinset" || kind == "ellipticalfinset" || kind == "freeformfinset") {
+    Fins(c, px, plen, pro, own);
+  } else if (kind == "parachute" || kind == "streamer") {
+    const double plen2 = Num(c, "packedlength"), pr = Num(c, "packedradius");
+    const double xp = Place(c, px, plen, plen2);
+    double m = 0.0;
+    if (kind == "parachute") {
+      const double d = Num(c, "diameter");
+      m = Density(c) * kPi * d * d / 4.0 +
+          Num(c, "linecount") * Num(c, "linelength") * Density(c, "linematerial");
+      const std::string cd_text = c.child_value("cd");
+      const double cd =
+          cd_text == "auto" || cd_text.empty() ? 0.8 : std::strtod(cd_text.c_str(), nullptr);
+      const double cds = cd * kPi * d * d / 4.0;
+      const std::string event = c.child_value("deployevent");
+      const double delay = Num(c, "deploydelay");
+      if (delay > 0.0) {
+        Unmapped(Name(c) + ": deployment delay " + F(delay) + " s (deployed without delay)");
+      }
+      if (event == "altitude") {
+        main_cds_ += cds;
+        const double alt = Num(c, "deployaltitude");
+        if (main_altitude_ >= 0.0 && std::abs(alt - main_altitude_) > 1e-9) {
+          Unmapped(Name(c) + ": a second deployment altitude " + F(alt) + " m (all at " +
+                   F(main_altitude_) + " m)");
+        }
+        main_altitude_ = alt;
+      } else if (event == "apogee" || event == "ejection") {
+        drogue_cds_ += cds;
+        if (event == "ejection") {
+          Unmapped(Name(c) +
+                   ": deployed by the motor's ejection charge (burnout + delay) in "
+                   "OpenRocket, at apogee here");
+        }
+      } else {
+        Unmapped(Name(c) + ": deployment event \"" + event + "\" (not deployed)");
+      }
+    } else {
+      m = Density(c) * Num(c, "striplength") * Num(c, "stripwidth");
+      Unmapped(Name(c) + ": a streamer's drag (its mass is kept)");
+    }
+    own.push_back(Packed(xp, plen2, pr, m));
+  } else if (kind == "shockcord") {
+    const double plen2 = Num(c, "packedlength"), pr = Num(c, "packedradius");
+    own.push_back(Packed(Place(c, px, plen, plen2), plen2, pr, Num(c, "cordlength") * Density(c)));
+  } else if (kind == "masscomponent") {
+    const double plen2 = Num(c, "packedlength"), pr = Num(c, "packedradius");
+    own.push_back(Packed(Place(c, px, plen, plen2), plen2, pr, Num(c, "mass")));
+  } else {
+    Unmapped(Name(c) + ": component type not modelled");
+  }
+  const double child_len = kind == "innertube" || kind == "tubecoupler" ? len : plen;
+  const double child_x = kind == "innertube" || kind == "tubecoupler" ? x : px;
+  const MassProps kids = Children(c, child_x, child_len, child_ri, child_ro);
+  return Overrides(c, Combine(own), kids);
+}
+
+void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
+                    std::vector<MassProps>& parts) {
+  const std::string kind = c.name();
+  FinSet f;
+  f.name = c.child_value("name");
+  f.count = static_cast<int>(Num(c, "fincount", Num(c, "instancecount", 3)));
+  f.thickness = Num(c, "thickness");
+  const std::string cs = c.child_value("crosssection");
+  f.cross_section = cs == "square" ? "square" : cs == "airfoil" ? "airfoil" : "rounded";
+  std::vector<std::array<double, 2>> poly;
+  double root = 0.0;
+  if (kind == "trapezoidfinset") {
+    f.shape = "trapezoidal";
+    f.root = Num(c, "rootchord");
+    f.tip = Num(c, "tipchord");
+    f.span = Num(c, "height");
+    f.sweep = Num(c, "sweeplength");
+    root = f.root;
+    poly = {{0, 0}, {f.sweep, f.span}, {f.sweep + f.tip, f.span}, {f.root, 0}};
+  } else if (kind == "ellipticalfinset") {
+    f.shape = "elliptical";
+    f.root = Num(c, "rootchord");
+    f.span = Num(c, "height");
+    root = f.root;
+    for (int i = 0; i <= 40; ++i) {
+      const double th = kPi * i / 40.0;
+      poly.push_back({0.5 * f.root * (1 - std::cos(th)), f.span * std::sin(th)});
+    }
+  } else {
+    f.shape = "freeform";
+    for (pugi::xml_node p : c.child("finpoints").children("point")) {
+      f.points.push_back({p.attribute("x").as_double(), p.attribute("y").as_double()});
+    }
+    if (f.points.size() < 3) Fail(Name(c) + ": fewer than 3 fin points");
+    const double x0 = f.points.front()[0];
+    for (auto& q : f.points) q[0] -= x0;
+    root = f.points.back()[0];
+    poly = f.points;
+  }
+  f.root = root;
+  const double len = root;
+  f.x = Place(c, px, plen, len);
+  if (Num(c, "cant") != 0.0)
+    Unmapped(Name(c) + ": fin cant " + c.child_value("cant") + " (not modelled)");
+  if (Num(c, "filletradius") > 0.0) Unmapped(Name(c) + ": fin fillets (neither mass nor drag)");
+  if (f.count < 3 || f.count > 8) {
+    Unmapped(Name(c) + ": " + std::to_string(f.count) + " fins (3 to 8 are modelled; left out)");
+    return;
+  }
+  // Mass: planform area (polygon) times thickness, plus the tab; at the planform's centroid.
+  double area = 0.0, cx = 0.0, cy = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto& a = poly[i];
+    const auto& b = poly[(i + 1) % poly.size()];
+    const double cr = a[0] * b[1] - b[0] * a[1];
+    area += cr;
+    cx += (a[0] + b[0]) * cr;
+    cy += (a[1] + b[1]) * cr;
+  }
+  area *= 0.5;
+  if (std::abs(area) < 1e-12) Fail(Name(c) + ": a fin of zero area");
+  cx /= 6.0 * area;
+  cy /= 6.0 * area;
+  area = std::abs(area);
+  const double rho = Density(c);
+  const double tab = Num(c, "tabheight") * Num(c, "tablength");
+  const double m = f.count * rho * f.thickness * (area + tab);
+  const double rc = body_r + cy;
+  MassProps p;
+  p.m = m;
+  p.cg = f.x + cx;
+  p.ia = m * rc * rc;
+  p.it = m * (rc * rc / 2.0 + root * root / 18.0);
+  parts.push_back(p);
+  fins_.push_back(f);
+}
+
+void Importer::MotorMount(pugi::xml_node c, double x, double len) {
+  const pugi::xml_node mm = c.child("motormount");
+  nozzle_station_ = x + len + Num(mm, "overhang");
+  for (pugi::xml_node m : mm.children("motor")) {
+    MountMotor motor;
+    motor.maker = m.child_value("manufacturer");
+    motor.designation = m.child_value("designation");
+    motor.delay = m.child_value("delay");
+    motor.diameter = Num(m, "diameter");
+    motor.length = Num(m, "length");
+    motors_[m.attribute("configid").value()] = motor;
+  }
+  for (pugi::xml_node ic : mm.children("ignitionconfiguration")) {
+    const std::string event = ic.child_value("ignitionevent");
+    if ((event != "automatic" && event != "launch" && !event.empty()) ||
+        Num(ic, "ignitiondelay") > 0) {
+      Unmapped("motor configuration " + std::string(ic.attribute("configid").value()) +
+               ": ignition \"" + event + "\" delay " + ic.child_value("ignitiondelay") +
+               " s (ignited at launch)");
+    }
+  }
+}
+
+void Importer::Simulations(pugi::xml_node root) {
+  for (pugi::xml_node s : root.child("simulations").children("simulation")) {
+    OrkSimulation sim;
+    sim.name = s.child_value("name");
+    const pugi::xml_node c = s.child("conditions");
+    sim.config_id = c.child_value("configid");
+    if (auto it = motors_.find(sim.config_id); it != motors_.end()) {
+      sim.motor_maker = it->second.maker;
+      sim.motor_designation = it->second.designation;
+      sim.motor_diameter_m = it->second.diameter;
+      sim.motor_length_m = it->second.length;
+    }
+    sim.rod_length_m = Num(c, "launchrodlength");
+    sim.rod_angle_deg = Num(c, "launchrodangle");
+    sim.rod_direction_deg = Num(c, "launchroddirection");
+    sim.wind_speed_mps = Num(c, "windaverage");
+    sim.wind_direction_deg = Num(c, "winddirection") * 180.0 / kPi;
+    sim.wind_turbulence = Num(c, "windturbulence");
+    sim.site_altitude_m = Num(c, "launchaltitude");
+    if (const pugi::xml_node fd = s.child("flightdata")) {
+      auto attr = [&](const char* a) -> std::optional<double> {
+        const pugi::xml_attribute v = fd.attribute(a);
+        if (!v) return std::nullopt;
+        return v.as_double();
+      };
+      sim.apogee_m = attr("maxaltitude");
+      sim.time_to_apogee_s = attr("timetoapogee");
+      sim.max_speed_mps = attr("maxvelocity");
+      sim.rod_exit_speed_mps = attr("launchrodvelocity");
+    }
+    result_.simulations.push_back(sim);
+  }
+}
+
+// The motor file and designation for a simulation's motor: --motors, else the data directory's
+// motors. Matches maker (OpenRocket's names or the RASP abbreviations), diameter and length, and
+// the designation exactly or up to a trailing propellant letter (G64W ~ G64).
+std::string Importer::MotorFileFor(const OrkSimulation& s) {
+  if (!opt_.motors) {
+    Unmapped("motor " + s.motor_maker + " " + s.motor_designation +
+             ": no motor file given (--motors FILE); give one at run time with --motor");
+    return "";
+  }
+  static const std::map<std::string, std::vector<std::string>> kMakers = {
+      {"aerotech", {"at", "aerotech", "aerotech/rcs", "rcs"}},
+      {"estes", {"es", "estes"}},
+      {"cesaroni", {"cti", "cesaroni", "cesaroni technology"}},
+      {"quest", {"qu", "quest"}},
+      {"apogee", {"ap", "apogee"}},
+      {"loki", {"loki", "loki research"}},
+  };
+  const std::vector<MotorData> all = LoadAllMotors(*opt_.motors);
+  const std::string maker = Lower(s.motor_maker);
+  const auto maker_ok = [&](const std::string& m) {
+    const std::string lm = Lower(m);
+    if (lm == maker) return true;
+    if (auto it = kMakers.find(maker); it != kMakers.end()) {
+      return std::find(it->second.begin(), it->second.end(), lm) != it->second.end();
+    }
+    return false;
+  };
+  const MotorData* best = nullptr;
+  int best_score = 0;
+  for (const MotorData& m : all) {
+    if (!maker_ok(m.maker)) continue;
+    if (std::abs(m.diameter_m - s.motor_diameter_m) > 1.5e-3) continue;
+    if (std::abs(m.length_m - s.motor_length_m) > 3e-3) continue;
+    const std::string a = Lower(m.designation), b = Lower(s.motor_designation);
+    int score = 0;
+    if (a == b) {
+      score = 3;
+    } else if (b.rfind(a, 0) == 0 &&
+               std::all_of(b.begin() + static_cast<std::ptrdiff_t>(a.size()), b.end(),
+                           [](char ch) { return std::isalpha(ch); })) {
+      score = 2;
+    } else if (a.rfind(b, 0) == 0 &&
+               std::all_of(a.begin() + static_cast<std::ptrdiff_t>(b.size()), a.end(),
+                           [](char ch) { return std::isalpha(ch); })) {
+      score = 1;
+    }
+    if (score > best_score) {
+      best = &m;
+      best_score = score;
+    }
+  }
+  if (best == nullptr) {
+    Unmapped("motor " + s.motor_maker + " " + s.motor_designation + " (" +
+             F(s.motor_diameter_m * 1e3) + " x " + F(s.motor_length_m * 1e3) + " mm): not in " +
+             opt_.motors->string());
+    return "";
+  }
+  if (best_score < 3) {
+    Note("motor " + s.motor_maker + " " + s.motor_designation + " matched " + best->maker + " " +
+         best->designation + " (" + F(best->diameter_m * 1e3) + " x " + F(best->length_m * 1e3) +
+         " mm) in " + opt_.motors->string());
+  }
+  std::filesystem::path file = std::filesystem::absolute(*opt_.motors);
+  const std::filesystem::path out_dir = std::filesystem::absolute(opt_.out).parent_path();
+  // Relative to the airframe file when that stays near it, else absolute.
+  const std::filesystem::path rel = file.lexically_relative(out_dir);
+  int ups = 0;
+  for (const auto& part : rel) ups += part == "..";
+  if (!rel.empty() && ups <= 2) file = rel;
+  return file.generic_string() + ":" + best->maker + ":" + best->designation;
+}
+
+std::string Importer::Toml() {
+  const OrkSimulation* sim = nullptr;
+  if (!result_.simulations.empty()) {
+    if (opt_.simulation < 1 || opt_.simulation > static_cast<int>(result_.simulations.size())) {
+      Fail("--simulation " + std::to_string(opt_.simulation) + ": the design stores " +
+           std::to_string(result_.simulations.size()) + " simulations");
+    }
+    sim = &result_.simulations[opt_.simulation - 1];
+  } else if (opt_.simulation != 1) {
+    Fail("--simulation " + std::to_string(opt_.simulation) + ": the design stores none");
+  }
+  OrkSimulation none;
+  if (sim == nullptr) {
+    Unmapped(
+        "the design stores no simulation: rail length 1 m, motor of the default configuration");
+    none.rod_length_m = 1.0;
+    if (auto it = motors_.find(default_config_); it != motors_.end()) {
+      none.motor_maker = it->second.maker;
+      none.motor_designation = it->second.designation;
+      none.motor_diameter_m = it->second.diameter;
+      none.motor_length_m = it->second.length;
+    }
+    sim = &none;
+  }
+  if (!nozzle_station_) Fail("no motor mount (an inner tube with a motor) in the design");
+  if (dry_.m <= 0.0) Fail("the design's components add up to no mass");
+  const std::string motor_file = MotorFileFor(*sim);
+  const double motor_len = sim->motor_length_m > 0.0 ? sim->motor_length_m : 0.1;
+
+  std::string t;
+  t += fmt::format("# Imported from {} by tvc-tune import-ork ({}).\n", file_,
+                   sim == &none ? "no stored simulation" : "simulation \"" + sim->name + "\"");
+  t +=
+      "# Stations from the nose tip, SI units. Keys are documented in README.md (Airframe file).\n";
+  for (const auto& u : result_.unmapped) t += "# not mapped: " + u + "\n";
+  for (const auto& n : result_.notes) t += "# note: " + n + "\n";
+  t += fmt::format("name = \"{}\"\n\n", name_);
+  t += fmt::format("[body]\ndiameter_m = {}\nlength_m = {}\n\n", F(2 * nose_r_), F(length_));
+  t += fmt::format(
+      "[mass]            # rocket without motor, from the components' materials and overrides\n"
+      "mass_kg = {}\ncg_m = {}\ninertia_transverse_kgm2 = {}\ninertia_axial_kgm2 = {}\n\n",
+      F(dry_.m), F(dry_.cg), F(dry_.it), F(dry_.ia));
+  t += fmt::format("[nose]\nshape = \"{}\"\nlength_m = {}\n", nose_shape_, F(nose_len_));
+  if (nose_param_given_) t += fmt::format("shape_parameter = {}\n", F(nose_param_));
+  t += "\n";
+  for (const Tr& tr : transitions_) {
+    t += fmt::format("[[transitions]]\nposition_m = {}\nlength_m = {}\naft_diameter_m = {}\n\n",
+                     F(tr.x), F(tr.len), F(tr.aft_d));
+  }
+  if (fins_.empty()) t += "[fins]\ncount = 0\n\n";
+  for (const FinSet& f : fins_) {
+    t += fmt::format("[[fins]]             # \"{}\"\ncount = {}\nshape = \"{}\"\nposition_m = {}\n",
+                     f.name, f.count, f.shape, F(f.x));
+    if (f.shape == "freeform") {
+      t += "points = [";
+      for (std::size_t i = 0; i < f.points.size(); ++i) {
+        t += fmt::format("{}[{}, {}]", i ? ", " : "", F(f.points[i][0]), F(f.points[i][1]));
+      }
+      t += "]\n";
+    } else {
+      t += fmt::format("root_chord_m = {}\nspan_m = {}\n", F(f.root), F(f.span));
+      if (f.shape == "trapezoidal") {
+        t += fmt::format("tip_chord_m = {}\nsweep_m = {}\n", F(f.tip), F(f.sweep));
+      }
+    }
+    t += fmt::format("thickness_m = {}\ncross_section = \"{}\"\n\n", F(f.thickness),
+                     f.cross_section);
+  }
+  for (const Protuberance& q : protuberances_) {
+    if (q.button) {
+      t += fmt::format(
+          "[[rail_buttons]]\ncount = {}\nposition_m = {}\nseparation_m = {}\nouter_diameter_m = "
+          "{}\ninner_diameter_m = {}\nheight_m = {}\ninner_height_m = {}\n\n",
+          q.count, F(q.x), F(q.sep), F(q.od), F(q.id), F(q.height), F(q.inner_height));
+    } else {
+      t += fmt::format(
+          "[[launch_lugs]]\ncount = {}\nposition_m = {}\nlength_m = {}\nouter_diameter_m = {}\n"
+          "inner_diameter_m = {}\n\n",
+          q.count, F(q.x), F(q.len), F(q.od), F(q.id));
+    }
+  }
+  // OpenRocket's surface finishes (roughness heights, its ExternalComponent.Finish).
+  static const std::map<std::string, double> kFinish = {
+      {"rough", 500e-6},        {"unfinished", 150e-6}, {"normal", 60e-6}, {"smooth", 20e-6},
+      {"finishpolished", 2e-6}, {"polished", 2e-6},     {"mirror", 0.0}};
+  double roughness = 60e-6;
+  if (auto it = kFinish.find(roughness_); it != kFinish.end()) roughness = it->second;
+  t += "[aero]               # C_d(Mach) from the geometry (no aero.cd)\n";
+  t += fmt::format("surface_roughness_m = {}\n", F(roughness));
+  if (max_r_ > nose_r_ + 1e-9) {
+    t += fmt::format("reference_area_m2 = {}  # the widest body section, as OpenRocket\n",
+                     F(kPi * max_r_ * max_r_));
+  }
+  t += "\n[motor]\n";
+  if (!motor_file.empty()) {
+    t += fmt::format("file = \"{}\"\n", motor_file);
+  } else {
+    t += fmt::format("# file = ... ({} {} not found: give --motor at run time)\n", sim->motor_maker,
+                     sim->motor_designation);
+  }
+  t += fmt::format("position_m = {}   # nozzle exit: the mount's aft end plus its overhang\n\n",
+                   F(*nozzle_station_));
+  const double pivot = std::max(*nozzle_station_ - 0.25 * motor_len, dry_.cg + 0.01);
+  t += fmt::format(
+      "[gimbal]             # the design has none; for passive flights (--control off)\n"
+      "pivot_m = {}\nmax_angle_deg = 5.0\n\n",
+      F(pivot));
+  t += fmt::format("[rail]\nlength_m = {}\n\n", F(sim->rod_length_m));
+  const double drogue = drogue_cds_;
+  const double main = main_cds_ > 0.0 ? main_cds_ : drogue_cds_;
+  const double main_alt = main_cds_ > 0.0 ? main_altitude_ : 0.0;
+  if (drogue <= 0.0 && main <= 0.0) Unmapped("no parachute: a 0.01 m^2 main is written");
+  t += fmt::format("[recovery]\ndrogue_cds_m2 = {}\nmain_cds_m2 = {}\nmain_altitude_m = {}\n\n",
+                   F(drogue), F(main > 0.0 ? main : 0.01), F(main_alt));
+  t += fmt::format("[site]\nelevation_m = {}\n", F(sim->site_altitude_m));
+  return t;
+}
+
+std::string Importer::Scenario(const OrkSimulation& s) const {
+  std::string t;
+  t += fmt::format(
+      "# Launch conditions of simulation \"{}\" in {} (tvc-tune import-ork).\n"
+      "# OpenRocket's results: apogee {} m at {} s, max speed {} m/s, rod exit {} m/s.\n",
+      s.name, file_, s.apogee_m ? F(*s.apogee_m) : "-",
+      s.time_to_apogee_s ? F(*s.time_to_apogee_s) : "-",
+      s.max_speed_mps ? F(*s.max_speed_mps) : "-",
+      s.rod_exit_speed_mps ? F(*s.rod_exit_speed_mps) : "-");
+  if (s.wind_turbulence > 0.0) {
+    t += fmt::format("# not mapped: wind turbulence intensity {} (steady wind here)\n",
+                     F(s.wind_turbulence));
+  }
+  t += fmt::format("name = \"{}\"\n\n", s.name);
+  t += fmt::format(
+      "[wind]\nspeed_mps = {}\ndirection_deg = {}   # blows from, clockwise from North\n"
+      "shear_exponent = 0.0  # OpenRocket's average wind: the same at every height\n"
+      "turbulence = false\n\n",
+      F(s.wind_speed_mps), F(s.wind_direction_deg));
+  t += fmt::format(
+      "[thrust]\nmisalignment_deg = 0.0\noffset_m = 0.0\nscale = 0.0\nignition_delay_s = 0.0\n\n"
+      "[gimbal]\nzero_offset_deg = 0.0\n\n[imu]\nmounting_error_deg = 0.0\n\n"
+      "[rail]\ntilt_deg = {}\ntilt_direction_deg = {}\n\n"
+      "[airframe]\nmass = 0.0\ninertia = 0.0\ncd = 0.0\ncg_m = 0.0\n",
+      F(s.rod_angle_deg), F(s.rod_direction_deg));
+  return t;
+}
+
+ImportResult Importer::Run(const std::string& xml) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result ok = doc.load_buffer(xml.data(), xml.size());
+  if (!ok) Fail(std::string("rocket.ork is not well-formed XML: ") + ok.description());
+  const pugi::xml_node root = doc.child("openrocket");
+  if (!root) Fail("no <openrocket> document (not an OpenRocket design)");
+  const pugi::xml_node rocket = root.child("rocket");
+  if (!rocket) Fail("no <rocket> in the design");
+  name_ = rocket.child_value("name");
+  for (pugi::xml_node mc : rocket.children("motorconfiguration")) {
+    if (std::string(mc.attribute("default").value()) == "true") {
+      default_config_ = mc.attribute("configid").value();
+    }
+  }
+  const std::string ref = rocket.child_value("referencetype");
+  if (!ref.empty() && ref != "maximum") {
+    Unmapped("reference type \"" + ref + "\" (the widest body section is used)");
+  }
+  std::vector<pugi::xml_node> stages;
+  for (pugi::xml_node s : rocket.child("subcomponents").children("stage")) stages.push_back(s);
+  if (stages.empty()) Fail("no stage in the rocket");
+  for (std::size_t i = 1; i < stages.size(); ++i) {
+    Unmapped(Name(stages[i]) + ": upper stages and boosters (only the first stage is imported)");
+  }
+  Body(stages.front());
+  Simulations(root);
+  result_.mass_kg = dry_.m;
+  result_.cg_m = dry_.cg;
+  result_.inertia_transverse_kgm2 = dry_.it;
+  result_.inertia_axial_kgm2 = dry_.ia;
+  result_.airframe_toml = Toml();
+  if (!result_.simulations.empty()) {
+    result_.scenario_toml = Scenario(result_.simulations[opt_.simulation - 1]);
+  }
+  return std::move(result_);
+}
+
+}  // namespace
+
+std::string ReadOrkXml(const std::filesystem::path& ork) {
+  const std::string bytes = ReadFile(ork);
+  if (bytes.rfind("<?xml", 0) == 0 || bytes.rfind("<openrocket", 0) == 0) return bytes;
+  if (bytes.size() < 4 || bytes.compare(0, 2, "PK") != 0) {
+    throw std::runtime_error(ork.string() +
+                             ": neither a zip archive nor XML (not an OpenRocket .ork file)");
+  }
+  zip_error_t err;
+  zip_error_init(&err);
+  zip_source_t* src = zip_source_buffer_create(bytes.data(), bytes.size(), 0, &err);
+  if (src == nullptr) throw std::runtime_error(ork.string() + ": " + zip_error_strerror(&err));
+  zip_t* za = zip_open_from_source(src, ZIP_RDONLY, &err);
+  if (za == nullptr) {
+    zip_source_free(src);
+    const std::string what = zip_error_strerror(&err);
+    zip_error_fini(&err);
+    throw std::runtime_error(ork.string() + ": not a readable zip archive (" + what + ")");
+  }
+  std::unique_ptr<zip_t, int (*)(zip_t*)> archive(za, zip_close);
+  zip_int64_t index = zip_name_locate(za, "rocket.ork", 0);
+  if (index < 0) {
+    // Older files name the document after the design: take the first .ork entry.
+    for (zip_int64_t i = 0; i < zip_get_num_entries(za, 0); ++i) {
+      const std::string name = zip_get_name(za, static_cast<zip_uint64_t>(i), 0);
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".ork") == 0) {
+        index = i;
+        break;
+      }
+    }
+  }
+  if (index < 0) throw std::runtime_error(ork.string() + ": the archive holds no rocket.ork");
+  zip_stat_t st;
+  zip_stat_index(za, static_cast<zip_uint64_t>(index), 0, &st);
+  std::unique_ptr<zip_file_t, int (*)(zip_file_t*)> f(
+      zip_fopen_index(za, static_cast<zip_uint64_t>(index), 0), zip_fclose);
+  if (!f) throw std::runtime_error(ork.string() + ": cannot open rocket.ork in the archive");
+  std::string xml(static_cast<std::size_t>(st.size), '\0');
+  const zip_int64_t got = zip_fread(f.get(), xml.data(), st.size);
+  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) {
+    throw std::runtime_error(ork.string() + ": rocket.ork is truncated in the archive");
+  }
+  return xml;
+}
+
+ImportResult ImportOrk(const std::filesystem::path& ork, const ImportOptions& options) {
+  const std::string xml = ReadOrkXml(ork);
+  return Importer(ork.string(), options).Run(xml);
+}
+
+}  // namespace tvc::tuner
