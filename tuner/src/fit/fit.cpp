@@ -118,7 +118,7 @@ struct FitData {
   // the pad.
   bool in_flight = false;
   double start_altitude = 0.0;
-  int substeps = 2;
+  double max_step = 0.01;
   double huber_k = 3.0;
 };
 
@@ -185,10 +185,10 @@ class PointMassFlight {
   void Advance(std::size_t k) { AdvanceFrom(k, d_.t[k], d_.t[k + 1] - d_.t[k]); }
 
   // Integrates h_total seconds from time t0 in node k's interval (beyond the last node the axis
-  // is held at the last node's): substeps RK4 steps, each split at the forcing's kinks inside it
-  // as the 6-DoF model splits its steps.
+  // is held at the last node's): RK4 steps of at most max_step, each split at the forcing's kinks
+  // inside it as the 6-DoF model splits its steps.
   void AdvanceFrom(std::size_t k, double t0, double h_total) {
-    const int n = d_.substeps;
+    const int n = std::max(1, static_cast<int>(std::ceil(h_total / d_.max_step - 1e-9)));
     const double h = h_total / n;
     for (int i = 0; i < n; ++i) {
       const double a = t0 + i * h;
@@ -263,13 +263,12 @@ class TrajectoryResidual {
  public:
   TrajectoryResidual(const FitData* data, bool robust) : data_(data), robust_(robust) {}
 
-  static ceres::DynamicAutoDiffCostFunction<TrajectoryResidual, kParamCount>* Create(
-      const FitData* data) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<TrajectoryResidual, kParamCount>(
-        new TrajectoryResidual(data, true));
-    for (int i = 0; i < kParamCount; ++i) cost->AddParameterBlock(1);
-    cost->SetNumResiduals(static_cast<int>(data->obs.size()));
-    return cost;
+  // The cost function over all kParamCount one-value blocks. Ceres differentiates only the free
+  // ones, `stride` of them per pass of the trajectory, so the Jets are made exactly as wide as the
+  // free parameters: 5 for a default fit (C_d, v_e, t_ign and the two pad offsets), 1 or 2 for
+  // the ignition alignment, where kParamCount-wide ones would carry 3 to 7 zero derivatives.
+  static ceres::CostFunction* Create(const FitData* data, bool robust, int free_count) {
+    return CreateWithStride<1>(data, robust, std::max(free_count, 1));
   }
 
   template <class T>
@@ -321,6 +320,18 @@ class TrajectoryResidual {
   template <class T>
   static bool IsFinite(const Vec3<T>& v) {
     return std::isfinite(Val(v.x())) && std::isfinite(Val(v.y())) && std::isfinite(Val(v.z()));
+  }
+
+  template <int kStride>
+  static ceres::CostFunction* CreateWithStride(const FitData* data, bool robust, int stride) {
+    if constexpr (kStride < kParamCount) {
+      if (stride > kStride) return CreateWithStride<kStride + 1>(data, robust, stride);
+    }
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<TrajectoryResidual, kStride>(
+        new TrajectoryResidual(data, robust));
+    for (int i = 0; i < kParamCount; ++i) cost->AddParameterBlock(1);
+    cost->SetNumResiduals(static_cast<int>(data->obs.size()));
+    return cost;
   }
 
   const FitData* data_;
@@ -380,9 +391,13 @@ ceres::Solver::Options SolverOptions(int max_iterations) {
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = max_iterations;
-  o.function_tolerance = 1e-10;
+  // The cost is smooth only to about 1e-7 of itself (the RK4 steps split where the thrust
+  // curve's kinks fall, which moves with the ignition time; the rail exit and the flight-path
+  // switch fall between steps), so a tolerance below that chases noise: 1e-8 stops within
+  // 0.001 sigma of the optimum of C_d and v_e.
+  o.function_tolerance = 1e-8;
   o.gradient_tolerance = 1e-12;
-  o.parameter_tolerance = 1e-10;
+  o.parameter_tolerance = 1e-8;
   o.num_threads = 1;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
@@ -432,12 +447,14 @@ struct SolveOutcome {
   std::string message;
 };
 
-// The trajectory and the priors as a Ceres problem on pb.x (the held parameters constant);
-// returns the parameter blocks.
-std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& problem) {
+// The trajectory and the priors as a Ceres problem on pb.x (the held parameters constant), with
+// the Huber loss per sample or (robust false) plain least squares; returns the parameter blocks.
+std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& problem,
+                                              bool robust = true) {
   std::array<double*, kParamCount> blocks{};
   for (std::size_t i = 0; i < kParamCount; ++i) blocks[i] = &pb.x[i];
-  problem.AddResidualBlock(TrajectoryResidual::Create(&pb.data), nullptr,
+  const int free_count = static_cast<int>(std::count(pb.free.begin(), pb.free.end(), true));
+  problem.AddResidualBlock(TrajectoryResidual::Create(&pb.data, robust, free_count), nullptr,
                            std::vector<double*>(blocks.begin(), blocks.end()));
   for (std::size_t i = 0; i < kParamCount; ++i) {
     problem.AddResidualBlock(PriorResidual::Create(pb.x0[i], pb.w[i]), nullptr, blocks[i]);
@@ -446,7 +463,7 @@ std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& probl
   return blocks;
 }
 
-SolveOutcome Solve(Problem& pb, int max_iterations) {
+SolveOutcome Solve(Problem& pb, int max_iterations, bool robust = true) {
   // Nothing of the flight in the window (e.g. a time column in milliseconds read as seconds):
   // a clear error instead of the solver's abort on a residual block without residuals.
   if (pb.data.obs.empty() || pb.data.t.empty())
@@ -454,7 +471,7 @@ SolveOutcome Solve(Problem& pb, int max_iterations) {
         "fit: no logged sample lies in the fit window (is the time column in seconds? one in "
         "milliseconds reads 1000 times too long)");
   ceres::Problem problem;
-  BuildProblem(pb, problem);
+  BuildProblem(pb, problem, robust);
   ceres::Solver::Summary summary;
   ceres::Solve(SolverOptions(max_iterations), &problem, &summary);
   SolveOutcome out;
@@ -716,7 +733,7 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     d.rail_axis_W = Eigen::Vector3d(std::sin(tilt), 0.0, std::cos(tilt));
   }
   d.rail_length = vehicle.rail_length;
-  d.substeps = std::max(1, options.substeps);
+  d.max_step = options.max_step_s;
   d.huber_k = options.huber_k;
 
   pb.x0 = {std::log(vehicle.cd), std::log(vehicle.exhaust_velocity), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -987,9 +1004,14 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
              true,
              options.fit_baro_port,
              d.in_flight};
-  // Stage two: every parameter with the high-frequency noise levels; stage three: with each
-  // channel's sigma raised to its residual RMS where larger.
+  // Stage two: every parameter with the high-frequency noise levels, first in plain least
+  // squares, then under the Huber loss; stage three: with each channel's sigma raised to its
+  // residual RMS where larger. At the priors most residuals lie in the Huber loss's linear tail,
+  // where r' grows as sqrt|r| and each Gauss-Newton step goes only part of the way (15 to 30
+  // iterations); least squares gets there in 3 or 4, and the robust solve then starts inside
+  // its quadratic zone and finishes in 1 or 2.
   build_obs(noise, 1e300);
+  iterations += Solve(pb, options.max_iterations, false).iterations;
   SolveOutcome outcome = Solve(pb, options.max_iterations);
   iterations += outcome.iterations;
   const std::array<double, kChannelCount> sigma = ChannelSigmas(pb, noise, options.huber_k);

@@ -3,7 +3,7 @@
 //
 // Model: the core's translational dynamics (translational.hpp: thrust curve, mass history from
 // m_p(t) = m_p - s I(t - t_ign) / v_e, ISA density, axial drag; force_laws.hpp, the laws the
-// 6-DoF model calls) integrated with RK4 from node to node (`substeps` steps each, every step
+// 6-DoF model calls) integrated with RK4 from node to node (steps of at most max_step_s, every step
 // split at the forcing's kinks as the 6-DoF model splits its steps), the nodes being every
 // sample's time (a lagging sensor's less its latency), from rest on the pad, the pad holding the
 // rocket until the net force points up the rail and the rail keeping the motion along its axis
@@ -99,7 +99,8 @@ struct FitOptions {
   double prior_ignition_s = 0.2;
   double prior_baro_port_cp = 0.1;
   double huber_k = 3.0;  // Huber loss scale, in sigmas
-  int substeps = 2;      // RK4 steps per node interval (each split at the forcing's kinks)
+  // RK4 steps of at most this between nodes (the 6-DoF model's step), each split at the kinks.
+  double max_step_s = 0.01;
   int max_iterations = 100;
 };
 
