@@ -26,7 +26,8 @@ bool Contains(const std::string& s, const std::string& part) {
 TEST(OwnFlightLog, ReadsTheFixture) {
   const auto path = kFixtures / "own_log.csv";
   const LoggedFlight f = ReadFlightLog(path);
-  EXPECT_EQ(f.format, "tvc-flight-log 1");
+  EXPECT_EQ(f.format, LogFormat::kOwn);
+  EXPECT_EQ(LogFormatName(f.format), "tvc-flight-log 1");
   EXPECT_EQ(f.source, path.string());
   ASSERT_EQ(f.time_s.size(), 12u);
   EXPECT_DOUBLE_EQ(f.time_s.front(), 10.0);
@@ -41,8 +42,15 @@ TEST(OwnFlightLog, ReadsTheFixture) {
   EXPECT_DOUBLE_EQ(*f.burnout_time_s, 10.08);
   ASSERT_TRUE(f.axial_accel_mps2);
   EXPECT_DOUBLE_EQ((*f.axial_accel_mps2)[0], 9.807);  // +g at rest: specific force
-  ASSERT_TRUE(f.axial_accel_limit_mps2);
-  EXPECT_DOUBLE_EQ(*f.axial_accel_limit_mps2, 4.0 * kG0);
+  // The channels' facts: the IMU clips at 4 g and lags one 10 ms fusion period; the vertical
+  // speed is the firmware estimator's output, not a measurement.
+  ASSERT_TRUE(f.axial_accel_facts.clip_limit);
+  EXPECT_DOUBLE_EQ(*f.axial_accel_facts.clip_limit, 4.0 * kG0);
+  EXPECT_DOUBLE_EQ(f.axial_accel_facts.latency_s, 0.01);
+  EXPECT_TRUE(f.axial_accel_facts.measurement);
+  EXPECT_TRUE(f.altitude_facts.measurement);
+  EXPECT_FALSE(f.vertical_speed_facts.measurement);
+  EXPECT_EQ(f.altitude_facts.time_column, "time_s");
   ASSERT_TRUE(f.vertical_speed_mps);
   EXPECT_DOUBLE_EQ((*f.vertical_speed_mps)[9], 32.0);
   ASSERT_TRUE(f.q_WB);
@@ -114,7 +122,7 @@ TEST(OwnFlightLog, BadInputNamesFileAndLine) {
 
 TEST(AltosLog, ReadsTheFixture) {
   const LoggedFlight f = ReadFlightLog(kFixtures / "altos_telemetrum.csv");
-  EXPECT_EQ(f.format, "altos");
+  EXPECT_EQ(f.format, LogFormat::kAltos);
   // 12 rows, one repeating the previous row's time.
   ASSERT_EQ(f.time_s.size(), 11u);
   ASSERT_EQ(f.notes.size(), 1u);
@@ -130,7 +138,9 @@ TEST(AltosLog, ReadsTheFixture) {
   ASSERT_TRUE(f.axial_accel_mps2);
   EXPECT_NEAR((*f.axial_accel_mps2)[0], kG0, kConversionTol * kG0);
   EXPECT_NEAR((*f.axial_accel_mps2)[10], -9.81 + kG0, kConversionTol * kG0);
-  EXPECT_FALSE(f.axial_accel_limit_mps2);
+  EXPECT_FALSE(f.axial_accel_facts.clip_limit);
+  EXPECT_DOUBLE_EQ(f.axial_accel_facts.latency_s, 0.0);
+  EXPECT_FALSE(f.vertical_speed_facts.measurement);  // AltOS's Kalman filter's speed
   EXPECT_FALSE(f.q_WB);
   EXPECT_EQ(f.state[7], "coast");
 }
@@ -165,7 +175,10 @@ TEST(GenericLog, MappingConvertsUnits) {
   const LoggedFlight f =
       ReadFlightLog(path, std::string("time=t_ms:ms, altitude=alt_ft:ft,vertical_speed=vz_fps:fps,"
                                       "axial_accel=ax_g:g"));
-  EXPECT_EQ(f.format, "generic");
+  EXPECT_EQ(f.format, LogFormat::kGeneric);
+  // A mapped vertical speed is a measurement (e.g. GPS); each channel keeps its time column.
+  EXPECT_TRUE(f.vertical_speed_facts.measurement);
+  EXPECT_EQ(f.altitude_facts.time_column, "t_ms");
   ASSERT_EQ(f.time_s.size(), 10u);
   EXPECT_NEAR(f.time_s[3], 0.3, kConversionTol);
   EXPECT_NEAR(f.altitude_agl_m[3], 90.0 * 0.3048, kConversionTol * 100.0);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "tvc/tuner/cli/commands.hpp"
@@ -21,16 +22,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The format the arguments name ("" for auto); before the log is read, so that --format csv
+// The format the arguments name (none for auto); before the log is read, so that --format csv
 // without a mapping asks for it instead of failing to recognise the file.
-std::string WantedFormat(const FitArgs& args) {
+std::optional<LogFormat> WantedFormat(const FitArgs& args) {
   const std::string f = args.format.value_or("auto");
-  if (f == "auto") return "";
-  const std::string want = f == "tvc"     ? "tvc-flight-log 1"
-                           : f == "altos" ? "altos"
-                           : f == "csv"   ? "generic"
-                                          : "";
-  if (want.empty()) throw std::runtime_error("--format: must be auto, tvc, altos or csv, got " + f);
+  if (f == "auto") return std::nullopt;
+  const std::optional<LogFormat> want = f == "tvc"     ? std::optional(LogFormat::kOwn)
+                                        : f == "altos" ? std::optional(LogFormat::kAltos)
+                                        : f == "csv"   ? std::optional(LogFormat::kGeneric)
+                                                       : std::nullopt;
+  if (!want) throw std::runtime_error("--format: must be auto, tvc, altos or csv, got " + f);
   if (f == "csv" && !args.columns)
     throw std::runtime_error(
         "--format csv needs --columns (the column mapping, e.g. "
@@ -39,12 +40,12 @@ std::string WantedFormat(const FitArgs& args) {
 }
 
 void CheckFormat(const FitArgs& args, const LoggedFlight& log) {
-  const std::string want = WantedFormat(args);
-  if (want.empty()) return;
+  const std::optional<LogFormat> want = WantedFormat(args);
+  if (!want) return;
   const std::string f = args.format.value_or("auto");
-  if (log.format != want)
+  if (log.format != *want)
     throw std::runtime_error(args.log + ": --format " + f + " given, but the file reads as " +
-                             log.format);
+                             LogFormatName(log.format));
 }
 
 Json ReportJson(const FitArgs& args, const fs::path& airframe_path, const FitResult& r) {
@@ -66,12 +67,7 @@ Json ReportJson(const FitArgs& args, const fs::path& airframe_path, const FitRes
     params.push_back(std::move(o));
   }
   j["parameters"] = std::move(params);
-  j["prior_widths"] =
-      "C_d +-30 %, v_e +-15 %, thrust scale +-5 % (one sigma, on the logarithm); "
-      "ignition time +-0.2 s; accelerometer offset: the pad mean's standard error (3 mg "
-      "without pad rows); pad altitude: the pad samples' standard error (the altitude noise "
-      "without pad rows); static-port C_p (--fit-baro-port) 0 +-0.1; start speed (a log "
-      "starting in flight): the slope of its first samples, +-(20 % + 1 m/s)";
+  j["prior_widths"] = r.prior_widths;
   j["identifiability_rule"] =
       "not identifiable when the covariance is rank deficient or the posterior sigma exceeds "
       "half the prior width";
@@ -203,7 +199,7 @@ int RunFit(const FitArgs& args) {
 
   if (!args.quiet) {
     fmt::print("fit of {} ({}, {} rows, window {:.2f}-{:.2f} s, axis from the {})\n", args.log,
-               log.format, log.time_s.size(), r.t_start_s, r.t_end_s, r.axis_source);
+               LogFormatName(log.format), log.time_s.size(), r.t_start_s, r.t_end_s, r.axis_source);
     for (const FitParameter& p : r.parameters) {
       if (!p.fitted) {
         fmt::print("  {:<22} {:>12.6g}  (held; prior {:.6g})\n", p.name, p.value, p.prior);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bitset>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -62,8 +63,6 @@ constexpr double kGuessAltitude = 5.0;
 constexpr double kAlignWindow = 1.5;
 // The integration starts this long before the guessed ignition (the rocket at rest on the pad).
 constexpr double kLeadTime = 0.5;
-// The own log's IMU values lag the world by one 10 ms fusion period (DESIGN.md section 6).
-constexpr double kOwnLogImuLatency = 0.01;
 // Sample times this close are one integration node.
 constexpr double kNodeMerge = 1e-9;
 // A log that starts in flight: its start speed's prior comes from a quadratic through the
@@ -433,12 +432,27 @@ const FitParameter& FitResult::Get(const std::string& name) const {
 
 namespace {
 
+// Which parameters a solve fits (the others held at their values), named by Param:
+// ParamMask{{kIgnition, true}, {kStartSpeed, in_flight}}.
+class ParamMask {
+ public:
+  ParamMask() = default;
+  ParamMask(std::initializer_list<std::pair<Param, bool>> entries) {
+    for (const auto& [param, on] : entries) bits_.set(static_cast<std::size_t>(param), on);
+  }
+  bool operator[](std::size_t param) const { return bits_.test(param); }
+  int count() const { return static_cast<int>(bits_.count()); }
+
+ private:
+  std::bitset<kParamCount> bits_;
+};
+
 struct Problem {
   FitData data;
   std::array<double, kParamCount> x{};
   std::array<double, kParamCount> x0{};  // prior centres
   std::array<double, kParamCount> w{};   // prior widths (log units; seconds for the ignition)
-  std::array<bool, kParamCount> free{};
+  ParamMask free;
 };
 
 struct SolveOutcome {
@@ -453,7 +467,7 @@ std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& probl
                                               bool robust = true) {
   std::array<double*, kParamCount> blocks{};
   for (std::size_t i = 0; i < kParamCount; ++i) blocks[i] = &pb.x[i];
-  const int free_count = static_cast<int>(std::count(pb.free.begin(), pb.free.end(), true));
+  const int free_count = pb.free.count();
   problem.AddResidualBlock(TrajectoryResidual::Create(&pb.data, robust, free_count), nullptr,
                            std::vector<double*>(blocks.begin(), blocks.end()));
   for (std::size_t i = 0; i < kParamCount; ++i) {
@@ -706,17 +720,53 @@ void ReportParameters(const Problem& pb, const Vehicle& vehicle, double t_ign_pr
 
 }  // namespace
 
-FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const FitOptions& options) {
-  const auto clock_start = std::chrono::steady_clock::now();
-  const Vehicle vehicle = BuildVehicle(airframe);
+namespace {
+
+// One logged sample the fit compares with the model.
+struct Sample {
+  double t;  // of the state it shows (its time stamp less the channel's latency)
+  int channel;
+  std::size_t row;
+};
+
+// The fit prepared from the log and the airframe, before any solve: the problem (model, priors,
+// integration nodes), the samples of every channel with their values and noise levels, and the
+// report's notes so far.
+struct PreparedFit {
+  Problem pb;
+  std::vector<Sample> samples;                                // by time
+  std::array<std::vector<double>, kChannelCount> values;      // per channel, per log row
+  std::array<double, kChannelCount> noise{};                  // high-frequency noise levels
+  bool have_accel = false;                                    // axial acceleration samples used
+  double t_ign_guess = 0.0;
   FitResult res;
+
+  // The observations of the samples up to t_max, weighted by 1 / sigma per channel.
+  void BuildObservations(const std::array<double, kChannelCount>& sigma, double t_max) {
+    FitData& d = pb.data;
+    d.obs.clear();
+    for (const Sample& sm : samples) {
+      if (sm.t > t_max) break;
+      const auto cu = static_cast<std::size_t>(sm.channel);
+      const int node = static_cast<int>(
+          std::lower_bound(d.t.begin(), d.t.end(), sm.t - kNodeMerge) - d.t.begin());
+      d.obs.push_back(
+          {node, sm.channel, values[cu][sm.row], 1.0 / sigma[cu], static_cast<int>(sm.row)});
+    }
+  }
+};
+
+PreparedFit Prepare(const Vehicle& vehicle, const Airframe& airframe, const LoggedFlight& log,
+                    const FitOptions& options) {
+  PreparedFit prepared;
+  FitResult& res = prepared.res;
   const std::vector<double>& t = log.time_s;
   const std::vector<double>& alt = log.altitude_agl_m;
   const std::size_t n = t.size();
   if (n < kMinLogRows || alt.size() != n)
     throw std::runtime_error(log.source + ": too few rows to fit");
 
-  Problem pb;
+  Problem& pb = prepared.pb;
   FitData& d = pb.data;
   d.model = vehicle.Translational();
   if (airframe.site.elevation_m == 0.0 && log.site_elevation_m) {
@@ -867,7 +917,7 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
           "axial accelerometer offset from the pad rows: " + std::to_string(accel_bias) +
           " m/s^2 +- " + std::to_string(pb.w[kAccelOffset]) + ", removed");
     }
-    const double limit = log.axial_accel_limit_mps2.value_or(1e300) * kClipMargin;
+    const double limit = log.axial_accel_facts.clip_limit.value_or(1e300) * kClipMargin;
     int clipped = 0;
     for (std::size_t i = i0; i <= i1; ++i) {
       if (!finite(log.axial_accel_mps2, i)) continue;
@@ -882,13 +932,12 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
       res.notes.push_back(std::to_string(clipped) +
                           " axial acceleration rows at the sensor's clip limit skipped");
   }
-  const bool speed_is_measurement = log.format == "generic";
   if (options.use_vertical_speed && log.vertical_speed_mps) {
-    if (speed_is_measurement) {
+    if (log.vertical_speed_facts.measurement) {
       for (std::size_t i = i0; i <= i1; ++i)
         if (finite(log.vertical_speed_mps, i)) rows[kVerticalSpeed].push_back(static_cast<int>(i));
     } else {
-      res.notes.push_back("vertical speed not used: in a " + log.format +
+      res.notes.push_back("vertical speed not used: in a " + LogFormatName(log.format) +
                           " log it is an estimator's output, not a measurement");
     }
   }
@@ -925,15 +974,9 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     }
   }
   // A lagging sensor's sample at t shows the state at t - latency.
-  const double latency = options.accel_latency_s >= 0.0
-                             ? options.accel_latency_s
-                             : (log.format == "tvc-flight-log 1" ? kOwnLogImuLatency : 0.0);
-  struct Sample {
-    double t;  // of the state it shows
-    int channel;
-    std::size_t row;
-  };
-  std::vector<Sample> samples;
+  const double latency =
+      options.accel_latency_s >= 0.0 ? options.accel_latency_s : log.axial_accel_facts.latency_s;
+  std::vector<Sample>& samples = prepared.samples;
   for (int c = 0; c < kChannelCount; ++c) {
     const double lag = c == kAxialAccel ? latency : 0.0;
     for (const int i : rows[static_cast<std::size_t>(c)]) {
@@ -963,21 +1006,34 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
       }
     }
   }
-  auto node_of = [&](double ts) {
-    return static_cast<int>(std::lower_bound(d.t.begin(), d.t.end(), ts - kNodeMerge) -
-                            d.t.begin());
-  };
-  auto build_obs = [&](const std::array<double, kChannelCount>& sigma, double t_max) {
-    d.obs.clear();
-    for (const Sample& sm : samples) {
-      if (sm.t > t_max) break;
-      const auto cu = static_cast<std::size_t>(sm.channel);
-      d.obs.push_back({node_of(sm.t), sm.channel, (*values[cu])[sm.row], 1.0 / sigma[cu],
-                       static_cast<int>(sm.row)});
-    }
-  };
+  for (std::size_t c = 0; c < kChannelCount; ++c)
+    if (values[c] != nullptr) prepared.values[c] = *values[c];
+  prepared.noise = noise;
+  prepared.have_accel = !rows[kAxialAccel].empty();
+  prepared.t_ign_guess = t_ign_guess;
+  return prepared;
+}
 
+// The solve in three stages (see fit.hpp): the ignition alone on the early flight, then every
+// fitted parameter, then again with each channel's sigma raised to its residual RMS. Returns the
+// last solve's outcome with the iterations of all of them, and the sigmas of the last.
+struct Solved {
+  SolveOutcome outcome;
   int iterations = 0;
+  std::array<double, kChannelCount> sigma{};
+  double t_ign_prior = 0.0;
+};
+
+Solved SolveStages(PreparedFit& prepared, const FitOptions& options) {
+  Problem& pb = prepared.pb;
+  FitData& d = pb.data;
+  const std::array<double, kChannelCount>& noise = prepared.noise;
+  const double t_ign_guess = prepared.t_ign_guess;
+  auto build_obs = [&](const std::array<double, kChannelCount>& sigma, double t_max) {
+    prepared.BuildObservations(sigma, t_max);
+  };
+  Solved solved;
+  int& iterations = solved.iterations;
   // Stage one: the ignition time (and a log's start speed) alone on the early flight.
   {
     pb.x0[kIgnition] = pb.x[kIgnition] = t_ign_guess;
@@ -989,21 +1045,21 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     align.data.obs = d.obs;
     align.data.t.resize(k_end + 1);
     if (!align.data.axis_W.empty()) align.data.axis_W.resize(k_end + 1);
-    align.free = {false, false, false, true, false, false, false, d.in_flight};
+    align.free = {{kIgnition, true}, {kStartSpeed, d.in_flight}};
     iterations += Solve(align, options.max_iterations).iterations;
     pb.x0[kIgnition] = pb.x[kIgnition] = align.x[kIgnition];
     pb.x[kStartSpeed] = align.x[kStartSpeed];
   }
-  const double t_ign_prior = pb.x0[kIgnition];
+  solved.t_ign_prior = pb.x0[kIgnition];
 
-  pb.free = {true,
-             true,
-             options.fit_thrust_scale,
-             options.fit_time_offset,
-             !rows[kAxialAccel].empty(),
-             true,
-             options.fit_baro_port,
-             d.in_flight};
+  pb.free = {{kCd, true},
+             {kVe, true},
+             {kScale, options.fit_thrust_scale},
+             {kIgnition, options.fit_time_offset},
+             {kAccelOffset, prepared.have_accel},
+             {kAltitudeOffset, true},
+             {kBaroPortCp, options.fit_baro_port},
+             {kStartSpeed, d.in_flight}};
   // Stage two: every parameter with the high-frequency noise levels, first in plain least
   // squares, then under the Huber loss; stage three: with each channel's sigma raised to its
   // residual RMS where larger. At the priors most residuals lie in the Huber loss's linear tail,
@@ -1014,12 +1070,23 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
   iterations += Solve(pb, options.max_iterations, false).iterations;
   SolveOutcome outcome = Solve(pb, options.max_iterations);
   iterations += outcome.iterations;
-  const std::array<double, kChannelCount> sigma = ChannelSigmas(pb, noise, options.huber_k);
-  build_obs(sigma, 1e300);
+  solved.sigma = ChannelSigmas(pb, noise, options.huber_k);
+  build_obs(solved.sigma, 1e300);
   outcome = Solve(pb, options.max_iterations);
   iterations += outcome.iterations;
+  solved.outcome = outcome;
+  return solved;
+}
 
-  SummariseResiduals(pb, t, noise, sigma, res);
+// The report: residual summaries, the covariance and the parameters with their uncertainty,
+// the apogees of the fitted and the prior model.
+void Report(PreparedFit& prepared, const Solved& solved, const Vehicle& vehicle,
+            const LoggedFlight& log, const FitOptions& options) {
+  Problem& pb = prepared.pb;
+  const FitData& d = pb.data;
+  FitResult& res = prepared.res;
+  const SolveOutcome& outcome = solved.outcome;
+  SummariseResiduals(pb, log.time_s, prepared.noise, solved.sigma, res);
 
   // Covariance of the fitted parameters, priors included.
   std::vector<int> fitted;
@@ -1027,17 +1094,37 @@ FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const Fit
     if (pb.free[static_cast<std::size_t>(i)]) fitted.push_back(i);
   const Eigen::MatrixXd cov = FittedCovariance(pb, fitted, res);
 
-  ReportParameters(pb, vehicle, t_ign_prior, fitted, cov, res);
+  ReportParameters(pb, vehicle, solved.t_ign_prior, fitted, cov, res);
 
   res.predicted_apogee_m = ModelApogee(d, ParamsOf(pb.x), pb.x[kStartSpeed]);
   res.prior_apogee_m = ModelApogee(d, ParamsOf(pb.x0), pb.x0[kStartSpeed]);
-  res.iterations = iterations;
+  res.prior_widths = fmt::format(
+      "C_d +-{:g} %, v_e +-{:g} %, thrust scale +-{:g} % (one sigma, on the logarithm); "
+      "ignition time +-{:g} s; accelerometer offset: the pad mean's standard error ({:g} mg "
+      "without pad rows); pad altitude: the pad samples' standard error (the altitude noise "
+      "without pad rows); static-port C_p (--fit-baro-port) 0 +-{:g}; start speed (a log "
+      "starting in flight): the slope of its first samples, +-({:g} % + {:g} m/s)",
+      100.0 * options.prior_cd_rel, 100.0 * options.prior_ve_rel,
+      100.0 * options.prior_scale_rel, options.prior_ignition_s,
+      1000.0 * kAccelOffsetPriorNoPad / kG0, options.prior_baro_port_cp, 100.0 * kStartSpeedRel,
+      kStartSpeedAbs);
+  res.iterations = solved.iterations;
   res.converged = outcome.converged;
   res.termination = outcome.message;
   res.notes.insert(res.notes.end(), log.notes.begin(), log.notes.end());
-  res.solve_time_s =
+}
+
+}  // namespace
+
+FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const FitOptions& options) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  const Vehicle vehicle = BuildVehicle(airframe);
+  PreparedFit prepared = Prepare(vehicle, airframe, log, options);
+  const Solved solved = SolveStages(prepared, options);
+  Report(prepared, solved, vehicle, log, options);
+  prepared.res.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  return res;
+  return std::move(prepared.res);
 }
 
 }  // namespace tvc::tuner

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tvc/core/math.hpp"
+#include "tvc/fw/log_format.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 
 namespace tvc::tuner {
@@ -190,15 +191,49 @@ std::size_t FirstNonBlank(const std::vector<Line>& lines, const std::string& sou
 const std::vector<std::string> kOwnStates = {"INITIAL", "ASCENT", "CRUISE",
                                              "DROGUE",  "MAIN",   "GROUND"};
 
+// The own log's first line, "# tvc-flight-log 1", as the firmware writes it (fw::kLogVersionLine):
+// its magic and the version this reader knows.
+constexpr std::string_view kOwnLogMagic = "# tvc-flight-log";
+constexpr std::string_view OwnLogVersion() {
+  std::string_view line = fw::kLogVersionLine;
+  line.remove_prefix(kOwnLogMagic.size() + 1);
+  line.remove_suffix(1);  // the newline
+  return line;
+}
+static_assert(std::string_view(fw::kLogVersionLine).substr(0, kOwnLogMagic.size()) == kOwnLogMagic);
+// Whether `name` is one of the columns the firmware writes (fw::kLogColumns).
+constexpr bool IsOwnLogColumn(std::string_view name) {
+  std::string_view columns = fw::kLogColumns;
+  while (!columns.empty()) {
+    const std::size_t end = columns.find_first_of(",\n");
+    if (columns.substr(0, end) == name) return true;
+    if (end == std::string_view::npos) break;
+    columns.remove_prefix(end + 1);
+  }
+  return false;
+}
+// The own log's columns this reader uses, each checked at compile time against the firmware's.
+constexpr std::string_view kColTime = "time_s", kColState = "state",
+                           kColBaro = "baro_altitude_m", kColAxialAccel = "accel_z_mps2",
+                           kColVerticalSpeed = "vertical_speed_mps";
+constexpr std::array<std::string_view, 4> kColQuaternion = {"q_w", "q_x", "q_y", "q_z"};
+static_assert(IsOwnLogColumn(kColTime) && IsOwnLogColumn(kColState) &&
+              IsOwnLogColumn(kColBaro) && IsOwnLogColumn(kColAxialAccel) &&
+              IsOwnLogColumn(kColVerticalSpeed) && IsOwnLogColumn(kColQuaternion[0]) &&
+              IsOwnLogColumn(kColQuaternion[1]) && IsOwnLogColumn(kColQuaternion[2]) &&
+              IsOwnLogColumn(kColQuaternion[3]) && !IsOwnLogColumn("time"));
+// The IMU values of the own log lag the world by one 10 ms fusion period (DESIGN.md section 6).
+constexpr double kOwnLogImuLatency = 0.01;
+
 LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
                          const std::string& source) {
   const std::string_view version_line = Trim(lines[first].text);
-  const std::string_view version =
-      Trim(version_line.substr(std::string_view("# tvc-flight-log").size()));
-  if (version != "1") {
+  const std::string_view version = Trim(version_line.substr(kOwnLogMagic.size()));
+  if (version != OwnLogVersion()) {
     throw std::runtime_error(source + ":" + std::to_string(lines[first].number) +
                              ": unsupported tvc-flight-log version '" + std::string(version) +
-                             "' (this reader knows version 1)");
+                             "' (this reader knows version " + std::string(OwnLogVersion()) +
+                             ")");
   }
   if (first + 1 >= lines.size() || Trim(lines[first + 1].text).empty()) {
     throw std::runtime_error(source + ":" + std::to_string(lines[first].number + 1) +
@@ -206,13 +241,14 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
   }
   const std::size_t header_line = lines[first + 1].number;
   const Table t = ReadTable(lines, first + 1, source, false, false);
-  const std::string fmt = "tvc-flight-log 1";
-  const int c_time = t.Require("time_s", header_line, fmt);
-  const int c_state = t.Require("state", header_line, fmt);
-  const int c_baro = t.Require("baro_altitude_m", header_line, fmt);
-  const int c_az = t.Find("accel_z_mps2");
-  const int c_vz = t.Find("vertical_speed_mps");
-  const std::array<int, 4> c_q = {t.Find("q_w"), t.Find("q_x"), t.Find("q_y"), t.Find("q_z")};
+  const std::string fmt = LogFormatName(LogFormat::kOwn);
+  const int c_time = t.Require(kColTime, header_line, fmt);
+  const int c_state = t.Require(kColState, header_line, fmt);
+  const int c_baro = t.Require(kColBaro, header_line, fmt);
+  const int c_az = t.Find(kColAxialAccel);
+  const int c_vz = t.Find(kColVerticalSpeed);
+  std::array<int, 4> c_q{};
+  for (std::size_t k = 0; k < 4; ++k) c_q[k] = t.Find(kColQuaternion[k]);
   const int q_found =
       static_cast<int>(std::count_if(c_q.begin(), c_q.end(), [](int c) { return c >= 0; }));
   if (q_found != 0 && q_found != 4) t.Fail(header_line, "needs all of q_w, q_x, q_y, q_z or none");
@@ -221,14 +257,17 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
   CheckRows(t, n, header_line);
   LoggedFlight f;
   f.source = source;
-  f.format = fmt;
+  f.format = LogFormat::kOwn;
+  f.altitude_facts.time_column = kColTime;
+  // The firmware's vertical speed is its estimator's output, from the barometer and accelerometer.
+  f.vertical_speed_facts = {false, 0.0, std::nullopt, std::string(kColTime)};
+  f.axial_accel_facts = {true, kOwnLogImuLatency, kImuClipG * kG0, std::string(kColTime)};
   f.time_s.reserve(n);
   f.state.reserve(n);
   std::vector<double> baro;
   baro.reserve(n);
   if (c_az >= 0) {
     f.axial_accel_mps2.emplace();
-    f.axial_accel_limit_mps2 = kImuClipG * kG0;
   }
   if (c_vz >= 0) f.vertical_speed_mps.emplace();
   if (q_found == 4) f.q_WB.emplace();
@@ -299,7 +338,11 @@ LoggedFlight ParseAltos(const std::vector<Line>& lines, std::size_t first,
 
   LoggedFlight f;
   f.source = source;
-  f.format = "altos";
+  f.format = LogFormat::kAltos;
+  f.altitude_facts.time_column = "time";
+  // AltOS's speed is its Kalman filter's, from the barometer and the accelerometer.
+  f.vertical_speed_facts = {false, 0.0, std::nullopt, "time"};
+  f.axial_accel_facts.time_column = "time";
   f.launch_time_s = 0.0;  // AltOS time counts from launch detection
   std::vector<double> accel;
   std::vector<double> speed;
@@ -449,7 +492,10 @@ LoggedFlight ParseGeneric(const std::vector<Line>& lines, std::size_t first,
 
   LoggedFlight f;
   f.source = source;
-  f.format = "generic";
+  f.format = LogFormat::kGeneric;
+  f.altitude_facts.time_column = ch[kAlt].time->column;
+  if (ch[kVz].value) f.vertical_speed_facts.time_column = ch[kVz].time->column;
+  if (ch[kAx].value) f.axial_accel_facts.time_column = ch[kAx].time->column;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::array<std::vector<double>, 3> values;
   for (const Sample& x : samples) {
@@ -569,12 +615,25 @@ LoggedFlight ParseFlightLog(std::string_view text, std::string_view source_view,
     }
     return ParseGeneric(lines, first, source, map);
   }
-  if (head.starts_with("# tvc-flight-log")) return ParseOwnLog(lines, first, source);
+  if (head.starts_with(kOwnLogMagic)) return ParseOwnLog(lines, first, source);
   if (LooksLikeAltos(head)) return ParseAltos(lines, first, source);
   throw std::runtime_error(source + ":" + std::to_string(lines[first].number) +
-                           ": unknown log format (expected '# tvc-flight-log 1', an AltOS CSV "
+                           ": unknown log format (expected '" + std::string(kOwnLogMagic) + " " +
+                           std::string(OwnLogVersion()) + "', an AltOS CSV "
                            "export whose first line is '#version,serial,...', or a column "
                            "mapping for a generic CSV)");
+}
+
+std::string LogFormatName(LogFormat format) {
+  switch (format) {
+    case LogFormat::kOwn:
+      return std::string(kOwnLogMagic.substr(2)) + " " + std::string(OwnLogVersion());
+    case LogFormat::kAltos:
+      return "altos";
+    case LogFormat::kGeneric:
+      return "generic";
+  }
+  return "unknown";
 }
 
 LoggedFlight ReadFlightLog(const std::filesystem::path& path,

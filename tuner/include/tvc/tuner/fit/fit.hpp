@@ -53,6 +53,11 @@
 // prior model's time to climb 5 m), then refined by a fit of t_ign alone on the first 1.5 s of
 // the flight. Without fit_time_offset it then stays fixed; with it, it is fitted with the rest.
 //
+// Stages of FitFlight (fit.cpp): Prepare (the model, the priors, the window, every channel's
+// samples with its noise level, weighed by the log's ChannelFacts: measurement or estimate,
+// latency, clip limit), SolveStages (which parameters each solve frees is a mask named by
+// parameter) and Report (residuals, covariance, parameters, apogees).
+//
 // Uncertainty: ceres::Covariance (dense SVD) at the solution, over the fitted parameters, priors
 // included. Rule: a parameter is "not identifiable" when the covariance is rank deficient or its
 // posterior sigma exceeds half its prior width (the data less than halve what the prior knew).
@@ -154,6 +159,7 @@ struct FitResult {
   double predicted_apogee_m = 0.0;  // fitted model flown on to its apogee
   double prior_apogee_m = 0.0;      // the same with the file's values
   std::string axis_source;          // "logged attitude" or "flight path"
+  std::string prior_widths;         // the priors' widths as used, in words (for the report)
   std::vector<std::string> notes;
 
   const FitParameter& Get(const std::string& name) const;

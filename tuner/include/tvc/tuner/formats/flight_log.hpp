@@ -5,7 +5,7 @@
 //     "# tvc-flight-log 1", second the column names, one row per control tick. Columns are found by
 //     name. altitude_agl_m = baro_altitude_m minus the pad altitude (the mean over the INITIAL
 //     rows; the first row's when there are none); axial_accel_mps2 = accel_z_mps2 (the IMU's
-//     specific force along the body axis; it clips at +-4 g, given as axial_accel_limit_mps2);
+//     specific force along the body axis; it clips at +-4 g, its clip_limit, and lags by 10 ms);
 //     q_WB from q_w..q_z as logged (the fused quaternion the firmware read); vertical_speed_mps is
 //     the firmware estimator's (not a measurement); launch = first ASCENT row, burnout = first
 //     CRUISE row; site_elevation_m = the pad's barometric altitude.
@@ -50,9 +50,27 @@ namespace tvc::tuner {
 
 inline constexpr std::size_t kMinLogRows = 10;
 
+enum class LogFormat { kOwn, kAltos, kGeneric };
+
+// "tvc-flight-log 1", "altos", "generic": the names `fit --format` and the report use.
+std::string LogFormatName(LogFormat format);
+
+// What one logged channel's numbers are, as its format defines them: the fit weighs a channel by
+// these facts, not by the name of the format it came in.
+struct ChannelFacts {
+  // A sensor's reading (fitted); false: an estimator's output computed from other channels (the
+  // firmware's or AltOS's vertical speed), which adds no information and is not fitted.
+  bool measurement = true;
+  // The reading shows the world this long before its time stamp (the own log's IMU values are one
+  // 10 ms fusion period old, DESIGN.md section 6).
+  double latency_s = 0.0;
+  std::optional<double> clip_limit;  // |reading| at which the sensor saturates, if known
+  std::string time_column;           // the column its time stamps come from
+};
+
 struct LoggedFlight {
-  std::string source;          // file path
-  std::string format;          // "tvc-flight-log 1", "altos" or "generic"
+  std::string source;  // file path
+  LogFormat format = LogFormat::kOwn;
   std::vector<double> time_s;  // strictly increasing
   // Same length as time_s; NaN where a generic log's channel was not sampled (every other format:
   // all finite).
@@ -61,7 +79,7 @@ struct LoggedFlight {
   // Specific force along the body axis, +up through the nose: what an axial accelerometer reads
   // (+g at rest on the pad).
   std::optional<std::vector<double>> axial_accel_mps2;
-  std::optional<double> axial_accel_limit_mps2;  // |reading| at which the sensor clips, if known
+  ChannelFacts altitude_facts, vertical_speed_facts, axial_accel_facts;
   std::optional<std::vector<std::array<double, 4>>> q_WB;  // w, x, y, z as logged
   std::vector<std::string> state;  // per row, as logged (upper-case for the own log); or empty
   std::optional<double> launch_time_s;
