@@ -3,13 +3,44 @@
 
 #include <iterator>
 
+#include "tvc/fw/config_table.hpp"
 #include "tvc/fw/log_format.hpp"
 #include "tvc_gains.h"
+
+namespace tvc::fw {
+namespace header_fallback {
+
+// The value of an optional figure a header leaves out; a required one has none, and reading it
+// from a header that lacks it fails to compile.
+template <bool kOptional>
+struct Fallback {
+  double value;
+};
+#define TVC_FW_FALLBACK(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                        tuning)                                                             \
+  inline constexpr Fallback<(optional)> name{fallback};
+TVC_FW_HEADER_FIGURES(TVC_FW_FALLBACK)
+#undef TVC_FW_FALLBACK
+
+}  // namespace header_fallback
+}  // namespace tvc::fw
+
+// Qualified lookup takes a constant the header declares; only a constant it lacks is found
+// through the using-directive, i.e. the fallback.
+namespace tvc::gains {
+using namespace ::tvc::fw::header_fallback;
+}  // namespace tvc::gains
 
 namespace tvc::fw {
 namespace {
 
 constexpr float F(double v) { return static_cast<float>(v); }
+constexpr double Figure(double v) { return v; }
+template <bool kOptional>
+constexpr double Figure(header_fallback::Fallback<kOptional> f) {
+  static_assert(kOptional, "tvc_gains.h lacks a figure the flight software needs");
+  return f.value;
+}
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFoot_m = 0.3048;
 
@@ -25,57 +56,36 @@ void SetProvenance(Config& config, const char* text) {
 Config DefaultConfig() {
   namespace g = tvc::gains;
   Config c;
-  c.control_rate_hz = F(g::kControlRate_hz);
   c.control_enabled = true;
   c.use_gyro_attitude = true;
 
-  c.kp_per_s2 = F(g::kKp_per_s2);
-  c.ki_per_s3 = F(g::kKi_per_s3);
-  c.kd_per_s = F(g::kKd_per_s);
-  c.cutoff_hz = F(g::kCutoff_hz);
-  // The integral alone may ask for the angular acceleration full gimbal gives at the motor's
-  // sustain thrust (about 40 N * 0.4 m * sin 5 deg / 0.39 kg m^2 = 3.6 rad/s^2), doubled: enough
-  // to cancel a few degrees of thrust misalignment, not enough to hold a wound-up saturation.
+  // Every figure of the table from the header (config_table.hpp); an optional figure the header
+  // leaves out takes its fallback (header_fallback above).
+#define TVC_FW_READ_FIGURE(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                           tuning)                                                             \
+  c.member = F(Figure(g::name) * (scale));
+  TVC_FW_HEADER_FIGURES(TVC_FW_READ_FIGURE)
+#undef TVC_FW_READ_FIGURE
+#define TVC_FW_READ_CURVE(time_member, value_member, count_member, capacity, time_name, \
+                          value_name)                                                   \
+  static_assert(std::size(g::time_name) == std::size(g::value_name),                    \
+                "tvc_gains.h: " #time_name " and " #value_name " differ in length");    \
+  static_assert(std::size(g::time_name) <= static_cast<std::size_t>(capacity),          \
+                "tvc_gains.h: " #time_name " has more points than Config holds");       \
+  for (std::size_t i = 0; i < std::size(g::time_name); ++i) {                           \
+    c.time_member[i] = F(g::time_name[i]);                                              \
+    c.value_member[i] = F(g::value_name[i]);                                            \
+  }                                                                                     \
+  c.count_member = static_cast<uint32_t>(std::size(g::time_name));
+  TVC_FW_HEADER_CURVES(TVC_FW_READ_CURVE)
+#undef TVC_FW_READ_CURVE
+  // Not in the header: the integral alone may ask for the angular acceleration full gimbal gives
+  // at the motor's sustain thrust (about 40 N * 0.4 m * sin 5 deg / 0.39 kg m^2 = 3.6 rad/s^2),
+  // doubled: enough to cancel a few degrees of thrust misalignment, not enough to hold a
+  // wound-up saturation.
   c.integral_limit_radps2 = 8.0f;
-  c.max_gimbal_rad = F(g::kMaxGimbal_deg * kPi / 180.0);
-  c.servo_update_hz = F(g::kServoUpdate_hz);
   c.thrust_floor_n = 20.0f;  // a little under the burnout threshold
   c.moment_arm_floor_m = 0.05f;
-
-  c.rocket_mass_kg = F(g::kRocketMass_kg);
-  c.rocket_cg_m = F(g::kRocketCg_m);
-  c.rocket_inertia_transverse_kgm2 = F(g::kRocketInertiaTransverse_kgm2);
-  c.casing_mass_kg = F(g::kCasingMass_kg);
-  c.propellant_mass_kg = F(g::kPropellantMass_kg);
-  c.motor_cg_m = F(g::kMotorCg_m);
-  c.motor_length_m = F(g::kMotorLength_m);
-  c.casing_radius_m = F(g::kCasingRadius_m);
-  c.propellant_radius_m = F(g::kPropellantRadius_m);
-  c.pivot_m = F(g::kPivot_m);
-  c.cd = F(g::kCd);
-  c.reference_area_m2 = F(g::kReferenceArea_m2);
-  c.exhaust_velocity_mps = F(g::kExhaustVelocity_mps);
-  c.site_elevation_m = F(g::kSiteElevation_m);
-  constexpr std::size_t kCurvePoints = std::size(g::kThrustCurveTime_s);
-  static_assert(kCurvePoints == std::size(g::kThrustCurve_n),
-                "tvc_gains.h: the thrust curve's time and thrust arrays differ in length");
-  static_assert(kCurvePoints <= static_cast<std::size_t>(kMaxThrustCurvePoints),
-                "tvc_gains.h: the thrust curve has more points than Config holds");
-  for (std::size_t i = 0; i < kCurvePoints; ++i) {
-    c.thrust_curve_time_s[i] = F(g::kThrustCurveTime_s[i]);
-    c.thrust_curve_n[i] = F(g::kThrustCurve_n[i]);
-  }
-  c.thrust_curve_count = static_cast<uint32_t>(kCurvePoints);
-  constexpr std::size_t kDragPoints = std::size(g::kDragCurveMach);
-  static_assert(kDragPoints == std::size(g::kDragCurveRatio),
-                "tvc_gains.h: the drag curve's Mach and ratio arrays differ in length");
-  static_assert(kDragPoints <= static_cast<std::size_t>(kMaxDragCurvePoints),
-                "tvc_gains.h: the drag curve has more points than Config holds");
-  for (std::size_t i = 0; i < kDragPoints; ++i) {
-    c.drag_curve_mach[i] = F(g::kDragCurveMach[i]);
-    c.drag_curve_ratio[i] = F(g::kDragCurveRatio[i]);
-  }
-  c.drag_curve_count = static_cast<uint32_t>(kDragPoints);
   // The BNO055 accelerometer's 4 g, less and plus 0.1 m/s^2: 8x its 0.012 m/s^2 rms noise,
   // 10 LSB. A reading clipped at the range sits within one LSB of it (noise and bias are added
   // before the clip), and an unclipped reading this close differs from the truth by under 0.3 %.
@@ -125,7 +135,6 @@ Config DefaultConfig() {
   // a rocket of thrust-to-weight 1.5 in 1.4 s, so 3 s never undoes a real launch.
   c.launch_confirm_agl_m = 5.0f;
   c.launch_confirm_s = 3.0f;
-  c.main_altitude_m = F(g::kMainAltitude_m);
   c.main_delay_s = 2.0f;  // as AltOS does when apogee is below the main altitude
   c.ground_altitude_m = F(2.0 * kFoot_m);
   c.ground_hold_s = 0.5f;

@@ -1,4 +1,4 @@
-// DefaultConfig() against the header the host build compiles (the reference header,
+// DefaultConfig() built from the header the host build compiles (the reference header,
 // firmware/reference/tvc_gains.h: the hand-chosen default gains), and the run-time biquad design
 // against the header's coefficients.
 #include <gtest/gtest.h>
@@ -15,36 +15,19 @@ namespace {
 
 namespace g = tvc::gains;
 
-TEST(DefaultConfig, MatchesTheGeneratedHeader) {
+// Every figure of the header reaches DefaultConfig through config_table.hpp: the tuner's reader
+// of the same header gives the same Config (tests/tuner/test_gains_header.cpp, ConfigTable.*).
+// What DefaultConfig sets beyond the header:
+TEST(DefaultConfig, SetsTheFlightLogicBeyondTheHeader) {
   const Config c = DefaultConfig();
-  EXPECT_EQ(c.kp_per_s2, static_cast<float>(g::kKp_per_s2));
-  EXPECT_EQ(c.ki_per_s3, static_cast<float>(g::kKi_per_s3));
-  EXPECT_EQ(c.kd_per_s, static_cast<float>(g::kKd_per_s));
-  EXPECT_EQ(c.cutoff_hz, static_cast<float>(g::kCutoff_hz));
-  EXPECT_EQ(c.control_rate_hz, static_cast<float>(g::kControlRate_hz));
-  EXPECT_EQ(c.rocket_mass_kg, static_cast<float>(g::kRocketMass_kg));
-  EXPECT_EQ(c.rocket_cg_m, static_cast<float>(g::kRocketCg_m));
-  EXPECT_EQ(c.rocket_inertia_transverse_kgm2, static_cast<float>(g::kRocketInertiaTransverse_kgm2));
-  EXPECT_EQ(c.casing_mass_kg, static_cast<float>(g::kCasingMass_kg));
-  EXPECT_EQ(c.propellant_mass_kg, static_cast<float>(g::kPropellantMass_kg));
-  EXPECT_EQ(c.motor_cg_m, static_cast<float>(g::kMotorCg_m));
-  EXPECT_EQ(c.motor_length_m, static_cast<float>(g::kMotorLength_m));
-  EXPECT_EQ(c.casing_radius_m, static_cast<float>(g::kCasingRadius_m));
-  EXPECT_EQ(c.propellant_radius_m, static_cast<float>(g::kPropellantRadius_m));
-  EXPECT_EQ(c.pivot_m, static_cast<float>(g::kPivot_m));
-  EXPECT_EQ(c.cd, static_cast<float>(g::kCd));
-  EXPECT_EQ(c.reference_area_m2, static_cast<float>(g::kReferenceArea_m2));
-  EXPECT_EQ(c.exhaust_velocity_mps, static_cast<float>(g::kExhaustVelocity_mps));
-  EXPECT_EQ(c.site_elevation_m, static_cast<float>(g::kSiteElevation_m));
-  EXPECT_EQ(c.main_altitude_m, static_cast<float>(g::kMainAltitude_m));
-  EXPECT_NEAR(c.max_gimbal_rad, g::kMaxGimbal_deg * 3.14159265358979323846 / 180.0, 1e-7);
-  EXPECT_EQ(c.servo_update_hz, static_cast<float>(g::kServoUpdate_hz));
   EXPECT_EQ(std::string(c.provenance).rfind("tool=", 0), 0u);
   EXPECT_NE(std::string(c.provenance).find(g::kProvenanceObjective), std::string::npos);
   EXPECT_TRUE(c.control_enabled);
   EXPECT_TRUE(c.use_gyro_attitude);
   EXPECT_NEAR(c.burnout_thrust_n, 22.24, 0.01);    // 5 lbf
   EXPECT_NEAR(c.ground_altitude_m, 0.6096, 1e-6);  // 2 ft
+  // The gimbal limit crosses from the header's degrees to radians.
+  EXPECT_NEAR(c.max_gimbal_rad, g::kMaxGimbal_deg * 3.14159265358979323846 / 180.0, 1e-7);
 }
 
 TEST(DefaultConfig, RuntimeBiquadMatchesTheHeader) {

@@ -367,5 +367,92 @@ TEST(GainsHeader, WriterRefusesWhatCannotBeCompiled) {
   EXPECT_THROW(FormatGainsHeader(h), std::runtime_error);
 }
 
+// All a header sets in a Config: every figure of the table, both curves, the provenance.
+void ExpectSameConfig(const fw::Config& a, const fw::Config& b) {
+  const auto same = [&](const HeaderFigure& f) { EXPECT_EQ(a.*f.config, b.*f.config) << f.name; };
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) same(kTunedFigures[i].figure);
+  for (std::size_t i = 0; i < kLoopFigureCount; ++i) same(kLoopFigures[i]);
+  for (std::size_t i = 0; i < kVehicleFigureCount; ++i) same(kVehicleFigures[i]);
+  ASSERT_EQ(a.thrust_curve_count, b.thrust_curve_count);
+  for (uint32_t i = 0; i < a.thrust_curve_count; ++i) {
+    EXPECT_EQ(a.thrust_curve_time_s[i], b.thrust_curve_time_s[i]) << i;
+    EXPECT_EQ(a.thrust_curve_n[i], b.thrust_curve_n[i]) << i;
+  }
+  ASSERT_EQ(a.drag_curve_count, b.drag_curve_count);
+  for (uint32_t i = 0; i < a.drag_curve_count; ++i) {
+    EXPECT_EQ(a.drag_curve_mach[i], b.drag_curve_mach[i]) << i;
+    EXPECT_EQ(a.drag_curve_ratio[i], b.drag_curve_ratio[i]) << i;
+  }
+  EXPECT_STREQ(a.provenance, b.provenance);
+}
+
+// The firmware's compile-time reading of the header it is built with (DefaultConfig expands the
+// table over tvc::gains) and the tuner's run-time reading of the same file agree on every figure.
+TEST(ConfigTable, TheFirmwareAndTheTunerReadTheReferenceHeaderAlike) {
+  ExpectSameConfig(fw::DefaultConfig(), ConfigFromHeader(ReadGainsHeader(kReference)));
+}
+
+// The configuration a tuning candidate is flown with (the airframe's, its gains replaced) is the
+// one the header written for it gives the flight software: Config -> header text -> Config.
+TEST(ConfigTable, ConfigToHeaderTextToConfigIsTheIdentity) {
+  const Gains start = GainsFromHeader(ReadGainsHeader(kReference));
+  const Gains g{120.5, 80.25, 14.125, 20.0625};
+  for (const char* file : {"data/airframes/default.toml", "data/airframes/finless_F39T.toml"}) {
+    SCOPED_TRACE(file);
+    const Airframe a = LoadAirframe(std::filesystem::path(TVC_SOURCE_DIR) / file);
+    const fw::Config scored = WithGains(ConfigForAirframe(a, start), g, "test");
+    const std::string text = FormatGainsHeader(MakeGainsHeader(a, g, {}));
+    const fw::Config flashed = ConfigFromHeader(ParseGainsHeader(text, "tvc_gains.h"));
+    ExpectSameConfig(scored, flashed);
+    EXPECT_EQ(GainsFromConfig(flashed).kp_per_s2, static_cast<double>(static_cast<float>(120.5)));
+    // And the text is the writer's fixed point.
+    EXPECT_EQ(FormatGainsHeader(ParseGainsHeader(text, "tvc_gains.h")), text);
+  }
+}
+
+// Every committed header reads to the same Config as the writer's text of it.
+TEST(ConfigTable, CommittedHeadersReadBackThroughTheirOwnText) {
+  const std::filesystem::path root(TVC_SOURCE_DIR);
+  for (const std::filesystem::path& p :
+       {kCommitted, kReference, root / "data/examples/finless_F39T_gains.h",
+        root / "data/examples/finless_F39T_reference.h"}) {
+    SCOPED_TRACE(p.string());
+    const GainsHeader h = ReadGainsHeader(p);
+    ExpectSameConfig(ConfigFromHeader(h),
+                     ConfigFromHeader(ParseGainsHeader(FormatGainsHeader(h), p.string())));
+  }
+}
+
+// Every figure of the table is written, and a value just outside its range is refused with the
+// file, line and key, the range and what the figure is.
+TEST(ConfigTable, EveryFigureIsWrittenAndCheckedAgainstItsRange) {
+  const std::string text = FormatGainsHeader(MakeGainsHeader(
+      LoadAirframe(kDefaultAirframe), GainsFromHeader(ReadGainsHeader(kReference)), {}));
+  const GainsHeader good = ParseGainsHeader(text, "t.h");
+  std::vector<const HeaderFigure*> all;
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) all.push_back(&kTunedFigures[i].figure);
+  for (std::size_t i = 0; i < kLoopFigureCount; ++i) all.push_back(&kLoopFigures[i]);
+  for (std::size_t i = 0; i < kVehicleFigureCount; ++i) all.push_back(&kVehicleFigures[i]);
+  for (const HeaderFigure* f : all) {
+    SCOPED_TRACE(f->name);
+    if (f->optional && !good.HasNumber(f->name)) continue;  // at its fallback: left out
+    ASSERT_TRUE(good.HasNumber(f->name));
+    const double lo = f->lo.times == nullptr ? f->lo.value : f->lo.value * good.Number(f->lo.times);
+    const double hi = f->hi.times == nullptr ? f->hi.value : f->hi.value * good.Number(f->hi.times);
+    for (const double bad : {f->lo.open ? lo : lo - 1.0, f->hi.open ? hi : hi + 1.0}) {
+      GainsHeader h = good;
+      h.SetNumber(f->name, bad);
+      // The biquad follows the cutoff and the rate; leave it out for those two.
+      for (const char* b : {"kBiquadB0", "kBiquadB1", "kBiquadB2", "kBiquadA1", "kBiquadA2"})
+        std::erase_if(h.numbers, [&](const auto& n) { return n.first == b; });
+      const std::string error =
+          ErrorOf([&] { ConfigFromHeader(ParseGainsHeader(FormatGainsHeader(h), "edited.h")); });
+      EXPECT_NE(error.find(fmt::format("edited.h:")), std::string::npos) << error;
+      EXPECT_NE(error.find(std::string(f->name) + ": must lie in "), std::string::npos) << error;
+      EXPECT_NE(error.find(f->what), std::string::npos) << error;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tvc::tuner

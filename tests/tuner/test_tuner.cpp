@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "tvc/tuner/campaign/montecarlo.hpp"
+#include "tvc/tuner/campaign/objective.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
-#include "tvc/tuner/campaign/montecarlo.hpp"
-#include "tvc/tuner/campaign/objective.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
 
 namespace tvc::tuner {
@@ -160,22 +160,14 @@ TEST(Tuner, AStopRequestEndsTheSearchWithTheBestSoFarAndNoValidation) {
   EXPECT_EQ(r.best.kp_per_s2, start.kp_per_s2);
 }
 
-// The header written for an airframe carries its estimator figures, and reads back into the
-// configuration the candidate was scored with.
-TEST(Gains, HeaderRoundTripsToTheScoredConfig) {
+// One source for the servo rate: the airframe's gimbal.update_hz, through the header. (That the
+// header reads back into the configuration a candidate is scored with, every figure of it:
+// ConfigTable.ConfigToHeaderTextToConfigIsTheIdentity.)
+TEST(Gains, TheServoRateIsTheAirframes) {
   const Airframe a = DefaultAirframe();
   const Gains g{120.0, 80.0, 14.0, 20.0};
-  const fw::Config scored = ConfigForAirframe(a, g);
   const fw::Config flashed =
       ConfigFromHeader(ParseGainsHeader(FormatGainsHeader(MakeGainsHeader(a, g, {})), "test"));
-  EXPECT_EQ(scored.kp_per_s2, flashed.kp_per_s2);
-  EXPECT_EQ(scored.cutoff_hz, flashed.cutoff_hz);
-  EXPECT_EQ(scored.cd, flashed.cd);
-  EXPECT_EQ(scored.exhaust_velocity_mps, flashed.exhaust_velocity_mps);
-  EXPECT_EQ(scored.motor_cg_m, flashed.motor_cg_m);
-  EXPECT_EQ(scored.propellant_mass_kg, flashed.propellant_mass_kg);
-  EXPECT_EQ(scored.max_gimbal_rad, flashed.max_gimbal_rad);
-  // One source for the servo rate: the airframe's gimbal.update_hz, through the header.
   EXPECT_EQ(flashed.servo_update_hz, static_cast<float>(a.gimbal.update_hz));
   Airframe analog = a;
   analog.gimbal.update_hz = 50.0;

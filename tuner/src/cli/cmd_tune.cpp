@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "tvc/tuner/cli/commands.hpp"
-#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/cli/commands.hpp"
+#include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
-#include "tvc/tuner/cli/world.hpp"
 
 namespace tvc::tuner {
 
@@ -26,12 +26,19 @@ void PrintProgress(const Progress& p) {
   std::fflush(stderr);
 }
 
-std::string TraceCsv(const std::vector<TraceEntry>& trace) {
-  CsvWriter csv({"evaluation", "kp_per_s2", "ki_per_s3", "kd_per_s", "cutoff_hz", "score", "best",
-                 "margin_shortfall"});
-  for (const TraceEntry& t : trace)
-    csv.AddRow({static_cast<double>(t.evaluation), t.gains.kp_per_s2, t.gains.ki_per_s3,
-                t.gains.kd_per_s, t.gains.cutoff_hz, t.score, t.best, t.shortfall});
+// One column per searched figure (config_table.hpp's tuned list).
+std::string TraceCsv(const std::vector<TraceEntry>& trace, const TuningBounds& bounds) {
+  const std::vector<const TunedFigure*> searched = SearchedFigures(bounds);
+  std::vector<std::string> columns = {"evaluation"};
+  for (const TunedFigure* f : searched) columns.push_back(f->figure.member);
+  for (const char* c : {"score", "best", "margin_shortfall"}) columns.push_back(c);
+  CsvWriter csv(columns);
+  for (const TraceEntry& t : trace) {
+    std::vector<double> row = {static_cast<double>(t.evaluation)};
+    for (const TunedFigure* f : searched) row.push_back(t.gains.*f->gain);
+    for (const double v : {t.score, t.best, t.shortfall}) row.push_back(v);
+    csv.AddRow(row);
+  }
   return csv.str();
 }
 
@@ -154,7 +161,7 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   const bool write = !args.dry_run && !was_interrupted && (refusal.empty() || args.force);
   report["header_written"] = write ? Json(out_path) : Json();
   const std::string report_text = DumpJson(report);
-  const std::string trace_text = args.trace_csv ? TraceCsv(r.trace) : std::string();
+  const std::string trace_text = args.trace_csv ? TraceCsv(r.trace, o.bounds) : std::string();
 
   // An interrupted run writes nothing: every old output stays as it was.
   bool published = false;
@@ -169,9 +176,12 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   fmt::print(
       "objective {} | {} training flights, {} validation flights | {} evaluations in {:.1f} s\n",
       p.objective, o.flights, o.validation_flights, r.evaluations, r.seconds);
-  const auto gains_line = [](const Gains& g) {
-    return fmt::format("Kp {:8.4g} /s^2  Ki {:8.4g} /s^3  Kd {:8.4g} /s  cutoff {:6.3g} Hz",
-                       g.kp_per_s2, g.ki_per_s3, g.kd_per_s, g.cutoff_hz);
+  const auto gains_line = [&](const Gains& g) {
+    std::string line;
+    for (const TunedFigure* f : SearchedFigures(o.bounds))
+      line += fmt::format("{}{} {:8.4g} {}", line.empty() ? "" : "  ", f->figure.label, g.*f->gain,
+                          f->figure.unit);
+    return line;
   };
   fmt::print("  start: {}\n", gains_line(r.start));
   fmt::print("  best:  {}\n", gains_line(r.best));

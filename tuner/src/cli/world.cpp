@@ -10,9 +10,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
-#include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
@@ -103,13 +103,9 @@ std::vector<std::string> HeaderMismatchWarnings(const GainsHeader& header,
                        [&](const char* m) { return name == m; });
   };
   std::vector<std::string> airframe_diffs, motor_diffs;
-  bool past_biquad = false;  // the vehicle figures follow the gains, the rate and the biquad
-  for (const auto& [name, value] : expected.numbers) {
-    if (name == "kBiquadA2") {
-      past_biquad = true;
-      continue;
-    }
-    if (!past_biquad || name.rfind("kProvenance", 0) == 0) continue;
+  for (std::size_t i = 0; i < kVehicleFigureCount; ++i) {
+    const std::string name = kVehicleFigures[i].name;
+    const double value = expected.Number(name);
     std::string text;
     if (!header.HasNumber(name)) {
       text = fmt::format("{} missing in the header ({:.6g} flown)", name, value);
@@ -347,11 +343,12 @@ Json FaultStatisticsJson(const FaultStatistics& s) {
 }
 
 Json GainsJson(const Gains& g) {
+  // As the header carries them: an optional figure at its fallback is left out.
   Json j = Json::object();
-  j["kp_per_s2"] = g.kp_per_s2;
-  j["ki_per_s3"] = g.ki_per_s3;
-  j["kd_per_s"] = g.kd_per_s;
-  j["cutoff_hz"] = g.cutoff_hz;
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) {
+    const TunedFigure& t = kTunedFigures[i];
+    if (!t.figure.optional || g.*t.gain != t.figure.fallback) j[t.figure.member] = g.*t.gain;
+  }
   return j;
 }
 

@@ -4,18 +4,20 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iterator>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "tvc/core/vehicle.hpp"
 #include "tvc/fw/filter.hpp"
-#include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/base/revision.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
 
 namespace tvc::tuner {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 float F(double v) { return static_cast<float>(v); }
 
 double TrapezoidImpulse(const std::vector<double>& t, const std::vector<double>& f) {
@@ -138,39 +140,115 @@ FirmwareThrustCurve FirmwareCurveForAirframe(const Airframe& a) {
   return SimplifyThrustCurve(a.motor_data.time_s, a.motor_data.thrust_n, fw::kMaxThrustCurvePoints);
 }
 
-Gains GainsFromHeader(const GainsHeader& h) {
-  return {h.Number("kKp_per_s2"), h.Number("kKi_per_s3"), h.Number("kKd_per_s"),
-          h.Number("kCutoff_hz")};
+namespace {
+
+const std::array<double, 2>* Active(const std::array<double, 2>& b) { return &b; }
+[[maybe_unused]] const std::array<double, 2>* Active(
+    const std::optional<std::array<double, 2>>& b) {
+  return b ? &*b : nullptr;
 }
 
-Gains GainsFromConfig(const fw::Config& c) {
-  return {c.kp_per_s2, c.ki_per_s3, c.kd_per_s, c.cutoff_hz};
-}
+}  // namespace
 
-static void SetGains(fw::Config& c, const Gains& g) {
-  c.kp_per_s2 = F(g.kp_per_s2);
-  c.ki_per_s3 = F(g.ki_per_s3);
-  c.kd_per_s = F(g.kd_per_s);
-  c.cutoff_hz = F(g.cutoff_hz);
+#define TVC_TUNER_FIGURE(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                         tuning)                                                             \
+  HeaderFigure{#member, #name, label,    unit,    &fw::Config::member, scale, fw::lo,        \
+               fw::hi,  what,  optional, fallback},
+#define TVC_TUNER_TUNED(member, name, label, unit, scale, lo, hi, what, optional, fallback,        \
+                        tuning)                                                                    \
+  TunedFigure{TVC_TUNER_FIGURE(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                               tuning) &                                                           \
+                  Gains::member,                                                                   \
+              "tuning." #tuning, [](const TuningBounds& b) { return Active(b.tuning); }},
+const TunedFigure kTunedFigures[] = {TVC_FW_TUNED_FIGURES(TVC_TUNER_TUNED)};
+const std::size_t kTunedFigureCount = std::size(kTunedFigures);
+const HeaderFigure kLoopFigures[] = {TVC_FW_LOOP_FIGURES(TVC_TUNER_FIGURE)};
+const std::size_t kLoopFigureCount = std::size(kLoopFigures);
+const HeaderFigure kVehicleFigures[] = {TVC_FW_VEHICLE_FIGURES(TVC_TUNER_FIGURE)};
+const std::size_t kVehicleFigureCount = std::size(kVehicleFigures);
+#undef TVC_TUNER_TUNED
+#undef TVC_TUNER_FIGURE
+
+std::vector<const TunedFigure*> SearchedFigures(const TuningBounds& bounds) {
+  std::vector<const TunedFigure*> out;
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i)
+    if (kTunedFigures[i].bounds(bounds) != nullptr) out.push_back(&kTunedFigures[i]);
+  return out;
 }
 
 namespace {
 
-// A header figure within [lo, hi] (open ends where `open_lo` / `open_hi`), else an error naming
-// the file, line and key; `what` says what the figure is.
-double Figure(const GainsHeader& h, const char* name, double lo, double hi, bool open_lo,
-              bool open_hi, const char* what) {
-  const double v = h.Number(name);
-  const bool ok = (open_lo ? v > lo : v >= lo) && (open_hi ? v < hi : v <= hi);
+// Every figure of the table, the loop's first (the cutoff's bound is read from the rate), then
+// the tuned ones, then the vehicle's: the order of the checks.
+std::vector<const HeaderFigure*> AllFigures() {
+  std::vector<const HeaderFigure*> all;
+  for (std::size_t i = 0; i < kLoopFigureCount; ++i) all.push_back(&kLoopFigures[i]);
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) all.push_back(&kTunedFigures[i].figure);
+  for (std::size_t i = 0; i < kVehicleFigureCount; ++i) all.push_back(&kVehicleFigures[i]);
+  return all;
+}
+
+const HeaderFigure& FindFigure(std::string_view name) {
+  for (const HeaderFigure* f : AllFigures())
+    if (name == f->name) return *f;
+  throw std::logic_error("config_table.hpp: no figure " + std::string(name));
+}
+
+// `v` within the figure's range, else an error "<where>: must lie in [lo, hi] (what), got v";
+// `value_of` gives the figure a bound is a multiple of.
+template <class ValueOf>
+void CheckFigure(const HeaderFigure& f, double v, const std::string& where,
+                 const ValueOf& value_of) {
+  const auto end = [&](const fw::FigureBound& b) {
+    return b.times == nullptr ? b.value : b.value * value_of(b.times);
+  };
+  const double lo = end(f.lo);
+  const double hi = end(f.hi);
+  const bool ok = (f.lo.open ? v > lo : v >= lo) && (f.hi.open ? v < hi : v <= hi);
   if (!ok) {
-    throw std::runtime_error(fmt::format("{}: must lie in {}{}, {}{} ({}), got {}", h.Where(name),
-                                         open_lo ? "(" : "[", FormatDouble(lo), FormatDouble(hi),
-                                         open_hi ? ")" : "]", what, FormatDouble(v)));
+    throw std::runtime_error(fmt::format("{}: must lie in {}{}, {}{} ({}), got {}", where,
+                                         f.lo.open ? "(" : "[", FormatDouble(lo), FormatDouble(hi),
+                                         f.hi.open ? ")" : "]", f.what, FormatDouble(v)));
   }
-  return v;
+}
+
+// A header's figure, its fallback when optional and left out.
+double HeaderValue(const GainsHeader& h, const HeaderFigure& f) {
+  return f.optional && !h.HasNumber(f.name) ? f.fallback : h.Number(f.name);
 }
 
 }  // namespace
+
+Gains GainsFromHeader(const GainsHeader& h) {
+  Gains g;
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i)
+    g.*kTunedFigures[i].gain = HeaderValue(h, kTunedFigures[i].figure);
+  return g;
+}
+
+Gains GainsFromConfig(const fw::Config& c) {
+  Gains g;
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) {
+    const HeaderFigure& f = kTunedFigures[i].figure;
+    g.*kTunedFigures[i].gain = static_cast<double>(c.*f.config) / f.scale;
+  }
+  return g;
+}
+
+fw::Config WithGains(const fw::Config& config, const Gains& g, const std::string& source) {
+  const auto value_of = [&](const char* name) {
+    const HeaderFigure& f = FindFigure(name);
+    return static_cast<double>(config.*f.config) / f.scale;
+  };
+  fw::Config c = config;
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) {
+    const HeaderFigure& f = kTunedFigures[i].figure;
+    const double v = g.*kTunedFigures[i].gain;
+    CheckFigure(f, v, source + ": " + f.name, value_of);
+    c.*f.config = F(v * f.scale);
+  }
+  return c;
+}
 
 fw::Config ConfigFromHeader(const GainsHeader& h) {
   // Every figure is checked as strictly as the airframe file it came from (a header can be
@@ -190,46 +268,18 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
         text("kProvenanceScenarioHash"), text("kProvenanceObjective"));
     fw::SetProvenance(c, line.c_str());
   }
-  const double rate = Figure(h, "kControlRate_hz", 10.0, 1000.0, false, false,
-                             "the flight computer's loop rate in Hz");
-  Gains g;
-  g.kp_per_s2 = Figure(h, "kKp_per_s2", 0.0, 1e6, false, false, "1/s^2");
-  g.ki_per_s3 = Figure(h, "kKi_per_s3", 0.0, 1e6, false, false, "1/s^3");
-  g.kd_per_s = Figure(h, "kKd_per_s", 0.0, 1e4, false, false, "1/s");
-  g.cutoff_hz = Figure(h, "kCutoff_hz", 0.0, rate / 2.0, true, true,
-                       "Hz, below the Nyquist frequency, half the control rate");
-  SetGains(c, g);
-  c.control_rate_hz = F(rate);
-  c.rocket_mass_kg = F(Figure(h, "kRocketMass_kg", 0.0, 1e4, true, false, "kg"));
-  c.rocket_cg_m = F(Figure(h, "kRocketCg_m", 0.0, 100.0, true, false, "m from the nose tip"));
-  c.rocket_inertia_transverse_kgm2 =
-      F(Figure(h, "kRocketInertiaTransverse_kgm2", 0.0, 1e6, true, false, "kg m^2"));
-  c.casing_mass_kg = F(Figure(h, "kCasingMass_kg", 0.0, 1e3, false, false, "kg"));
-  c.propellant_mass_kg = F(Figure(h, "kPropellantMass_kg", 0.0, 1e3, false, false, "kg"));
-  c.motor_cg_m = F(Figure(h, "kMotorCg_m", 0.0, 100.0, true, false, "m from the nose tip"));
-  c.motor_length_m = F(Figure(h, "kMotorLength_m", 0.0, 10.0, true, false, "m"));
-  const double casing_radius = Figure(h, "kCasingRadius_m", 0.0, 1.0, true, false, "m");
-  c.casing_radius_m = F(casing_radius);
-  c.propellant_radius_m = F(Figure(h, "kPropellantRadius_m", 0.0, casing_radius, true, false,
-                                   "m, at most the casing radius"));
-  const double cg = h.Number("kRocketCg_m");
-  c.pivot_m = F(Figure(h, "kPivot_m", cg, 100.0, true, false,
-                       "m from the nose tip, aft of the rocket's centre of mass kRocketCg_m, or "
-                       "the gimbal steers the wrong way"));
-  c.cd = F(Figure(h, "kCd", 0.0, 10.0, true, false, "a drag coefficient"));
-  c.reference_area_m2 = F(Figure(h, "kReferenceArea_m2", 0.0, 10.0, true, false, "m^2"));
-  c.exhaust_velocity_mps = F(Figure(h, "kExhaustVelocity_mps", 0.0, 1e4, true, false, "m/s"));
-  c.max_gimbal_rad =
-      F(Figure(h, "kMaxGimbal_deg", 0.0, 30.0, true, false, "deg, as an airframe's") * kDeg);
-  c.servo_update_hz = F(Figure(h, "kServoUpdate_hz", 0.0, 1000.0, true, false,
-                               "Hz, the servo PWM frame rate (gimbal.update_hz)"));
-  c.site_elevation_m =
-      F(Figure(h, "kSiteElevation_m", -500.0, 9000.0, false, false, "m, dry land on Earth"));
-  c.main_altitude_m = F(Figure(h, "kMainAltitude_m", 0.0, 1e4, false, false, "m above the pad"));
+  const auto value_of = [&](const char* name) { return HeaderValue(h, FindFigure(name)); };
+  for (const HeaderFigure* f : AllFigures()) {
+    const double v = HeaderValue(h, *f);
+    CheckFigure(*f, v, h.Where(f->name), value_of);
+    c.*f->config = F(v * f->scale);
+  }
+  const double rate = h.Number("kControlRate_hz");
+  const double cutoff = h.Number("kCutoff_hz");
   // The biquad is recorded for the reader; the flight software designs its own from the cutoff,
   // so coefficients that do not match it mean the header was edited inconsistently.
   const fw::BiquadCoefficients bq =
-      fw::DesignButterworthLowPass(static_cast<float>(rate), static_cast<float>(g.cutoff_hz));
+      fw::DesignButterworthLowPass(static_cast<float>(rate), static_cast<float>(cutoff));
   const std::pair<const char*, double> coeffs[] = {{"kBiquadB0", bq.b0},
                                                    {"kBiquadB1", bq.b1},
                                                    {"kBiquadB2", bq.b2},
@@ -240,8 +290,8 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
       throw std::runtime_error(fmt::format(
           "{}: {} does not match the Butterworth low-pass for kCutoff_hz {} at kControlRate_hz "
           "{} ({})",
-          h.Where(name), FormatDouble(h.Number(name)), FormatDouble(g.cutoff_hz),
-          FormatDouble(rate), FormatDouble(want)));
+          h.Where(name), FormatDouble(h.Number(name)), FormatDouble(cutoff), FormatDouble(rate),
+          FormatDouble(want)));
     }
   }
   const bool has_time = h.HasArray("kThrustCurveTime_s");
@@ -269,19 +319,60 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
 }
 
 fw::Config ConfigForAirframe(const Airframe& a, const Gains& g) {
-  // Through the header the winner will be written as, so the configuration a candidate is scored
-  // with is by construction the one the flashed firmware flies: one mapping of the figures.
+  // The writer's figures through the reader's checks and narrowing: the one mapping of the
+  // figures (the table), so the configuration is the one the flashed firmware would fly. The
+  // tuner makes it once per run and scores each candidate through WithGains.
   GainsHeader h = MakeGainsHeader(a, g, {});
   h.source = "airframe " + a.source;
   return ConfigFromHeader(h);
 }
 
-GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance& p) {
+namespace {
+
+// The loop's and the vehicle's figures of the table, named as in the header, in its units:
+// where each comes from. A figure the table gains and this leaves out stays NaN, which the
+// writer refuses (FormatGainsHeader: not finite).
+struct AirframeFigures {
+#define TVC_TUNER_SOURCE(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                         tuning)                                                             \
+  double name = std::numeric_limits<double>::quiet_NaN();
+  TVC_FW_LOOP_FIGURES(TVC_TUNER_SOURCE)
+  TVC_FW_VEHICLE_FIGURES(TVC_TUNER_SOURCE)
+#undef TVC_TUNER_SOURCE
+};
+
+AirframeFigures FiguresFor(const Airframe& a) {
   const Vehicle v = BuildVehicle(a);
-  const fw::Config base = fw::DefaultConfig();
-  const double rate = base.control_rate_hz;
+  AirframeFigures f;
+  f.kControlRate_hz = fw::DefaultConfig().control_rate_hz;  // the flight software's own
+  f.kRocketMass_kg = a.mass.mass_kg;
+  f.kRocketCg_m = a.mass.cg_m;
+  f.kRocketInertiaTransverse_kgm2 = a.mass.inertia_transverse_kgm2;
+  f.kCasingMass_kg = v.mass.casing_mass;
+  f.kPropellantMass_kg = v.mass.propellant_mass;
+  f.kMotorCg_m = v.mass.motor_cg_m;
+  f.kMotorLength_m = v.mass.motor_length;
+  f.kCasingRadius_m = v.mass.casing_radius;
+  f.kPropellantRadius_m = v.mass.propellant_radius;
+  f.kPivot_m = a.gimbal.pivot_m;
+  f.kCd = a.aero.cd;
+  f.kReferenceArea_m2 = v.reference_area;
+  f.kExhaustVelocity_mps = v.exhaust_velocity;
+  f.kMaxGimbal_deg = a.gimbal.max_angle_deg;
+  // The servo PWM rate: the airframe's gimbal.update_hz, the one figure the simulator's gimbal
+  // model latches commands at and the firmware drives its servos at.
+  f.kServoUpdate_hz = a.gimbal.update_hz;
+  f.kSiteElevation_m = a.site.elevation_m;
+  f.kMainAltitude_m = a.recovery.main_altitude_m;
+  return f;
+}
+
+}  // namespace
+
+GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance& p) {
+  const AirframeFigures f = FiguresFor(a);
   // The double-precision design, printed round-trip exact (the firmware redesigns in float).
-  const fw::Biquad<double> bq = fw::DesignButterworth<double>(rate, g.cutoff_hz);
+  const fw::Biquad<double> bq = fw::DesignButterworth<double>(f.kControlRate_hz, g.cutoff_hz);
   GainsHeader h;
   h.comment_lines = {
       fmt::format("tool: tvc-tune {}, source revision {}", ToolVersion(), SourceRevision()),
@@ -298,35 +389,23 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   };
   for (const std::string& note : p.notes) h.comment_lines.push_back(note);
   auto num = [&](const char* name, double value) { h.numbers.emplace_back(name, value); };
-  num("kKp_per_s2", g.kp_per_s2);
-  num("kKi_per_s3", g.ki_per_s3);
-  num("kKd_per_s", g.kd_per_s);
-  num("kCutoff_hz", g.cutoff_hz);
-  num("kControlRate_hz", rate);
+  // The table's order: the tuned figures (an optional one only when not at its fallback), the
+  // loop's, the biquad, the vehicle's.
+  for (std::size_t i = 0; i < kTunedFigureCount; ++i) {
+    const TunedFigure& t = kTunedFigures[i];
+    if (!t.figure.optional || g.*t.gain != t.figure.fallback) num(t.figure.name, g.*t.gain);
+  }
+#define TVC_TUNER_WRITE(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                        tuning)                                                             \
+  num(#name, f.name);
+  TVC_FW_LOOP_FIGURES(TVC_TUNER_WRITE)
   num("kBiquadB0", bq.b0);
   num("kBiquadB1", bq.b1);
   num("kBiquadB2", bq.b2);
   num("kBiquadA1", bq.a1);
   num("kBiquadA2", bq.a2);
-  num("kRocketMass_kg", a.mass.mass_kg);
-  num("kRocketCg_m", a.mass.cg_m);
-  num("kRocketInertiaTransverse_kgm2", a.mass.inertia_transverse_kgm2);
-  num("kCasingMass_kg", v.mass.casing_mass);
-  num("kPropellantMass_kg", v.mass.propellant_mass);
-  num("kMotorCg_m", v.mass.motor_cg_m);
-  num("kMotorLength_m", v.mass.motor_length);
-  num("kCasingRadius_m", v.mass.casing_radius);
-  num("kPropellantRadius_m", v.mass.propellant_radius);
-  num("kPivot_m", a.gimbal.pivot_m);
-  num("kCd", a.aero.cd);
-  num("kReferenceArea_m2", v.reference_area);
-  num("kExhaustVelocity_mps", v.exhaust_velocity);
-  num("kMaxGimbal_deg", a.gimbal.max_angle_deg);
-  // The servo PWM rate: the airframe's gimbal.update_hz, the one figure the simulator's gimbal
-  // model latches commands at and the firmware drives its servos at.
-  num("kServoUpdate_hz", a.gimbal.update_hz);
-  num("kSiteElevation_m", a.site.elevation_m);
-  num("kMainAltitude_m", a.recovery.main_altitude_m);
+  TVC_FW_VEHICLE_FIGURES(TVC_TUNER_WRITE)
+#undef TVC_TUNER_WRITE
   const FirmwareThrustCurve curve = FirmwareCurveForAirframe(a);
   h.arrays.emplace_back("kThrustCurveTime_s", curve.time_s);
   h.arrays.emplace_back("kThrustCurve_n", curve.thrust_n);

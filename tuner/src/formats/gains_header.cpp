@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tvc/fw/config_table.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 
 namespace tvc::tuner {
@@ -13,7 +14,16 @@ namespace {
 constexpr std::string_view kNamespaceOpen = "namespace tvc::gains {";
 constexpr std::string_view kDoublePrefix = "inline constexpr double ";
 constexpr std::string_view kCharPrefix = "inline constexpr char ";
-const char* const kRequired[] = {"kKp_per_s2", "kKi_per_s3", "kKd_per_s", "kCutoff_hz"};
+// The tuned figures a header must carry (config_table.hpp; an optional one may be left out).
+struct TunedName {
+  const char* name;
+  bool optional;
+};
+#define TVC_TUNER_TUNED_NAME(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
+                             tuning)                                                             \
+  TunedName{#name, optional},
+constexpr TunedName kTunedNames[] = {TVC_FW_TUNED_FIGURES(TVC_TUNER_TUNED_NAME)};
+#undef TVC_TUNER_TUNED_NAME
 
 bool IsIdentifier(std::string_view s) {
   if (s.empty() || s.size() > 100 || std::isdigit(static_cast<unsigned char>(s.front())))
@@ -330,8 +340,9 @@ GainsHeader ParseGainsHeader(std::string_view text, std::string_view source_view
   if (!pragma) fail(line_no, "missing '#pragma once'");
   if (where == kBefore) fail(line_no, "missing 'namespace tvc::gains {'");
   if (where == kInside) fail(line_no, "namespace tvc::gains is not closed with '}'");
-  for (const char* name : kRequired) {
-    if (!h.HasNumber(name)) throw std::runtime_error(h.source + ": missing " + name);
+  for (const TunedName& t : kTunedNames) {
+    if (!t.optional && !h.HasNumber(t.name))
+      throw std::runtime_error(h.source + ": missing " + t.name);
   }
   return h;
 }

@@ -59,12 +59,20 @@ const AlgorithmSpec& FindAlgorithm(const std::string& name) {
   throw std::runtime_error("unknown algorithm '" + name + "' (known: " + known + ")");
 }
 
-std::array<double, 4> ToX(const Gains& g) {
-  return {std::log(g.kp_per_s2), std::log(g.ki_per_s3), std::log(g.kd_per_s),
-          std::log(g.cutoff_hz)};
+// x: ln of each searched figure (SearchedFigures), in the table's order.
+using Point = std::vector<double>;
+using Searched = std::vector<const TunedFigure*>;
+
+Point ToX(const Searched& searched, const Gains& g) {
+  Point x;
+  for (const TunedFigure* f : searched) x.push_back(std::log(g.*f->gain));
+  return x;
 }
-Gains FromX(const double* x) {
-  return {std::exp(x[0]), std::exp(x[1]), std::exp(x[2]), std::exp(x[3])};
+// The figures the search leaves alone keep their values in `start`.
+Gains FromX(const Searched& searched, const Gains& start, const double* x) {
+  Gains g = start;
+  for (std::size_t i = 0; i < searched.size(); ++i) g.*searched[i]->gain = std::exp(x[i]);
+  return g;
 }
 
 // Stop value of the DIRECT stage, and what the objective returns to reach it.
@@ -74,6 +82,10 @@ constexpr double kDirectStop = -2e300;
 // State shared with NLopt's callbacks (captureless functions with a void*, as NLopt 2.7 needs).
 struct SearchState {
   const Airframe* airframe;
+  const fw::Config* base;  // the airframe's configuration; a candidate replaces its gains
+  const Searched* searched;
+  const Gains* start;
+  std::string source;  // "airframe <path>", for messages
   const FlightSet* set;
   const TuneOptions* options;
   const std::atomic<bool>* stop;
@@ -89,15 +101,20 @@ struct SearchState {
   double best = std::numeric_limits<double>::infinity();
   // The constraints of the last point asked about (NLopt asks for the objective and the
   // constraints of the same point one after the other).
-  std::array<double, 4> cached_x{};
+  Point cached_x{};
   bool have_cache = false;
   std::vector<double> cached_shortfalls = {};
 };
 
+// The typed configuration a candidate is flown and its margins computed with.
+fw::Config CandidateConfig(const SearchState& s, const Gains& g) {
+  return WithGains(*s.base, g, s.source);
+}
+
 const std::vector<double>& Shortfalls(SearchState& s, const double* x) {
-  const std::array<double, 4> key = {x[0], x[1], x[2], x[3]};
+  const Point key(x, x + s.searched->size());
   if (!s.have_cache || key != s.cached_x) {
-    const fw::Config config = ConfigForAirframe(*s.airframe, FromX(x));
+    const fw::Config config = CandidateConfig(s, FromX(*s.searched, *s.start, x));
     std::vector<Margins> m;
     for (const FlightCondition& c : *s.conditions) m.push_back(ComputeMargins(config, c, s.timing));
     s.cached_shortfalls = MarginShortfalls(m, s.options->margin_limits, s.timing.control_rate_hz);
@@ -137,7 +154,7 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
     return std::isfinite(s.best) ? s.best : s.options->objective.failure_penalty_deg;
   }
   --s.calls_left;
-  const Gains g = FromX(x);
+  const Gains g = FromX(*s.searched, *s.start, x);
   const double shortfall = MaxShortfall(Shortfalls(s, x));
   const bool feasible = shortfall <= 0.0;
   TuneResult& r = *s.result;
@@ -150,7 +167,7 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
   --s.budget_left;
   double score = std::numeric_limits<double>::infinity();
   try {
-    score = ScoreGains(*s.airframe, g, *s.set, *s.options);
+    score = ScoreConfig(*s.airframe, CandidateConfig(s, g), *s.set, *s.options);
   } catch (const std::exception&) {
     score = s.options->objective.failure_penalty_deg;
   }
@@ -174,15 +191,16 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
 }
 
 // One NLopt stage from x (updated to the stage's best feasible point).
-void RunStage(nlopt_algorithm algorithm, SearchState& s, std::array<double, 4>& x,
-              const std::array<double, 4>& lo, const std::array<double, 4>& hi) {
+void RunStage(nlopt_algorithm algorithm, SearchState& s, Point& x, const Point& lo,
+              const Point& hi) {
   const bool native = TakesConstraints(algorithm);
-  nlopt_opt opt = nlopt_create(native ? algorithm : NLOPT_AUGLAG, 4);
+  const unsigned n = static_cast<unsigned>(x.size());
+  nlopt_opt opt = nlopt_create(native ? algorithm : NLOPT_AUGLAG, n);
   nlopt_opt inner = nullptr;
-  std::array<double, 4> step;
-  for (int i = 0; i < 4; ++i) step[i] = (hi[i] - lo[i]) / 8.0;
+  Point step(n);
+  for (unsigned i = 0; i < n; ++i) step[i] = (hi[i] - lo[i]) / 8.0;
   if (!native) {
-    inner = nlopt_create(algorithm, 4);
+    inner = nlopt_create(algorithm, n);
     nlopt_set_xtol_rel(inner, 1e-4);
     nlopt_set_initial_step(inner, step.data());
     nlopt_set_local_optimizer(opt, inner);
@@ -211,7 +229,7 @@ void RunStage(nlopt_algorithm algorithm, SearchState& s, std::array<double, 4>& 
   nlopt_destroy(opt);
   if (inner) nlopt_destroy(inner);
   s.current = nullptr;
-  if (s.result->best_feasible) x = ToX(s.result->best);
+  if (s.result->best_feasible) x = ToX(*s.searched, s.result->best);
 }
 
 // The largest margin shortfall at x, for the restoration below.
@@ -224,17 +242,17 @@ double NloptWorstShortfall(unsigned n, const double* x, double* grad, void* data
 // Restoration: from x (infeasible), the nearest gains that meet the margin limits with a little
 // to spare, found by Nelder-Mead on the worst shortfall alone (margins only, no flights: a few
 // hundred cheap evaluations). Leaves x where it ended.
-void RestoreFeasibility(SearchState& s, std::array<double, 4>& x, const std::array<double, 4>& lo,
-                        const std::array<double, 4>& hi) {
-  nlopt_opt opt = nlopt_create(NLOPT_LN_NELDERMEAD, 4);
+void RestoreFeasibility(SearchState& s, Point& x, const Point& lo, const Point& hi) {
+  const unsigned n = static_cast<unsigned>(x.size());
+  nlopt_opt opt = nlopt_create(NLOPT_LN_NELDERMEAD, n);
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, NloptWorstShortfall, &s);
   nlopt_set_stopval(opt, -0.05);  // 5 % inside every limit
   nlopt_set_maxeval(opt, 600);
   nlopt_set_xtol_rel(opt, 1e-6);
-  std::array<double, 4> step;
-  for (int i = 0; i < 4; ++i) step[i] = (hi[i] - lo[i]) / 16.0;
+  Point step(n);
+  for (unsigned i = 0; i < n; ++i) step[i] = (hi[i] - lo[i]) / 16.0;
   nlopt_set_initial_step(opt, step.data());
   double f = 0.0;
   nlopt_optimize(opt, x.data(), &f);
@@ -254,19 +272,17 @@ std::string AlgorithmHelp() {
 void CheckAlgorithm(const std::string& name) { FindAlgorithm(name); }
 
 void CheckBounds(const TuningBounds& b) {
-  const std::pair<const char*, std::array<double, 2>> all[] = {{"tuning.kp", b.kp},
-                                                               {"tuning.ki", b.ki},
-                                                               {"tuning.kd", b.kd},
-                                                               {"tuning.cutoff_hz", b.cutoff_hz}};
-  for (const auto& [name, v] : all)
+  for (const TunedFigure* f : SearchedFigures(b)) {
+    const std::array<double, 2>& v = *f->bounds(b);
     if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && v[0] > 0.0 && v[0] < v[1]))
-      throw std::runtime_error(std::string(name) + ": bounds must be 0 < min < max, got [" +
-                               std::to_string(v[0]) + ", " + std::to_string(v[1]) + "]");
+      throw std::runtime_error(std::string(f->tuning_key) +
+                               ": bounds must be 0 < min < max, got [" + std::to_string(v[0]) +
+                               ", " + std::to_string(v[1]) + "]");
+  }
 }
 
-double ScoreGains(const Airframe& airframe, const Gains& gains, const FlightSet& set,
-                  const TuneOptions& options, std::vector<FlightMetrics>* flights) {
-  const fw::Config config = ConfigForAirframe(airframe, gains);
+double ScoreConfig(const Airframe& airframe, const fw::Config& config, const FlightSet& set,
+                   const TuneOptions& options, std::vector<FlightMetrics>* flights) {
   std::vector<FlightMetrics> m = FlyAll(airframe, config, set, options.sil, options.threads);
   const double score = Score(options.objective, m);
   if (flights) *flights = std::move(m);
@@ -289,14 +305,15 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   r.best = start;
   const FlightSet training = MakeFlightSet(scenario, options.seed, 0, options.flights);
 
-  const TuningBounds& b = options.bounds;
-  const std::array<double, 4> lo = {std::log(b.kp[0]), std::log(b.ki[0]), std::log(b.kd[0]),
-                                    std::log(b.cutoff_hz[0])};
-  const std::array<double, 4> hi = {std::log(b.kp[1]), std::log(b.ki[1]), std::log(b.kd[1]),
-                                    std::log(b.cutoff_hz[1])};
+  const Searched searched = SearchedFigures(options.bounds);
+  Point lo, hi;
+  for (const TunedFigure* f : searched) {
+    lo.push_back(std::log((*f->bounds(options.bounds))[0]));
+    hi.push_back(std::log((*f->bounds(options.bounds))[1]));
+  }
   // The starting point, clamped into the bounds, is also the first candidate.
-  std::array<double, 4> x = ToX(start);
-  for (int i = 0; i < 4; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
+  Point x = ToX(searched, start);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
 
   CheckMarginLimits(options.margin_limits, airframe.source);
   // The flight conditions do not depend on the gains: found once, from the nominal flight.
@@ -304,18 +321,21 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   const LoopTiming timing = TimingFor(airframe, scenario, base, options.sil.step_s);
   const std::vector<FlightCondition> conditions = KeyConditions(NominalConditions(airframe, base));
 
-  SearchState s{&airframe, &training, &options, stop, &progress, t0, &r, &conditions, timing};
+  SearchState s{&airframe, &base,       &searched, &start,    "airframe " + airframe.source,
+                &training, &options,    stop,      &progress, t0,
+                &r,        &conditions, timing};
+  const unsigned dims = static_cast<unsigned>(x.size());
   s.budget_left = options.max_evals;
   s.calls_left = 2;  // the start and the restored start
-  r.start_training = NloptObjective(4, x.data(), nullptr, &s);
+  r.start_training = NloptObjective(dims, x.data(), nullptr, &s);
   if (!r.best_feasible) r.best_training = r.start_training;
   // Starting gains that miss the margins: the nearest ones that meet them are the second
   // candidate, and the local stage's start unless the global stage finds better.
   if (!r.best_feasible && !r.interrupted) {
-    std::array<double, 4> xr = x;
+    Point xr = x;
     RestoreFeasibility(s, xr, lo, hi);
     if (MaxShortfall(Shortfalls(s, xr.data())) <= 0.0) {
-      NloptObjective(4, xr.data(), nullptr, &s);
+      NloptObjective(dims, xr.data(), nullptr, &s);
       x = xr;
     }
   }
@@ -333,10 +353,10 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
     RunStage(algorithm.local, s, x, lo, hi);
   if (r.stop_reason.empty())
     r.stop_reason = r.interrupted ? "interrupted" : "evaluation budget or tolerance reached";
-  r.start_margins = MarginsAtKeyConditions(airframe, scenario, ConfigForAirframe(airframe, start),
-                                           options.sil.step_s);
-  r.best_margins = MarginsAtKeyConditions(airframe, scenario, ConfigForAirframe(airframe, r.best),
-                                          options.sil.step_s);
+  r.start_margins =
+      MarginsAtKeyConditions(airframe, scenario, CandidateConfig(s, start), options.sil.step_s);
+  r.best_margins =
+      MarginsAtKeyConditions(airframe, scenario, CandidateConfig(s, r.best), options.sil.step_s);
 
   if (!r.interrupted) {
     const FlightSet validation =
@@ -345,7 +365,7 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
     // the flights, the same as one FlyAll).
     const auto validate = [&](const Gains& g, std::vector<FlightMetrics>& m) {
       constexpr std::size_t kSlice = 64;
-      const fw::Config config = ConfigForAirframe(airframe, g);
+      const fw::Config config = CandidateConfig(s, g);
       m.clear();
       for (std::size_t i = 0; i < validation.draws.size() && !r.interrupted; i += kSlice) {
         const std::size_t n = std::min(kSlice, validation.draws.size() - i);

@@ -1,32 +1,71 @@
 // The tuned values and the flight software's configuration, and the generated header that
 // carries both to the firmware build (DESIGN.md section 7).
 //
-// Two ways to make a tvc::fw::Config:
+// Every figure the header carries is an entry of the one table firmware/include/tvc/fw/
+// config_table.hpp; the reader, the writer, the checks and the tuned variables below expand it.
+// Ways to make a tvc::fw::Config:
 //   - ConfigFromHeader: what a firmware built with that header flies with (its gains and the
 //     vehicle figures it was generated with). `tvc-tune sim` and `evaluate` use it.
-//   - ConfigForAirframe: candidate gains with the vehicle figures of the airframe being tuned,
-//     i.e. ConfigFromHeader(MakeGainsHeader(airframe, gains)): the tuner scores candidates with
-//     exactly what the winner's header will make the firmware fly.
+//   - ConfigForAirframe: gains with the vehicle figures of the airframe being tuned, checked
+//     and narrowed as ConfigFromHeader does the header MakeGainsHeader(airframe, gains) writes
+//     (tests/tuner/test_gains_header.cpp: Config -> header text -> Config is the identity).
+//   - WithGains: a Config with its tuned figures replaced: the tuner's candidates.
 // Everything else (thresholds, delays, rates) is the firmware's DefaultConfig().
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "tvc/core/params.hpp"
 #include "tvc/fw/config.hpp"
+#include "tvc/fw/config_table.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
 
 namespace tvc::tuner {
 
-// The decision variables of the tuner.
+// The decision variables of the tuner: the table's tuned figures, in the header's unit and in
+// double (the header prints them round-trip exact), an optional one at its fallback.
 struct Gains {
-  double kp_per_s2 = 0.0;
-  double ki_per_s3 = 0.0;
-  double kd_per_s = 0.0;
-  double cutoff_hz = 0.0;
+#define TVC_TUNER_GAIN(member, name, label, unit, scale, lo, hi, what, optional, fallback, tuning) \
+  double member = fallback;
+  TVC_FW_TUNED_FIGURES(TVC_TUNER_GAIN)
+#undef TVC_TUNER_GAIN
 };
+
+// A figure of the table, for code that walks it at run time.
+struct HeaderFigure {
+  const char* member;  // the fw::Config member's name (also the JSON and CSV column name)
+  const char* name;    // the header constant
+  const char* label;
+  const char* unit;
+  float fw::Config::*config;
+  double scale;  // Config value = header value * scale
+  fw::FigureBound lo, hi;
+  const char* what;
+  bool optional;
+  double fallback;
+};
+// A tuned figure: its Gains member and its [tuning] bounds (nullptr when the bounds leave the
+// figure out of the search).
+struct TunedFigure {
+  HeaderFigure figure;
+  double Gains::*gain;
+  const char* tuning_key;  // "tuning.kp"
+  const std::array<double, 2>* (*bounds)(const TuningBounds&);
+};
+extern const TunedFigure kTunedFigures[];
+extern const std::size_t kTunedFigureCount;
+// The loop's and the vehicle's figures (config_table.hpp's lists in order).
+extern const HeaderFigure kLoopFigures[];
+extern const std::size_t kLoopFigureCount;
+extern const HeaderFigure kVehicleFigures[];
+extern const std::size_t kVehicleFigureCount;
+
+// The tuned figures the bounds search (a required one always; an optional one when bounded).
+std::vector<const TunedFigure*> SearchedFigures(const TuningBounds& bounds);
 
 // A thrust curve as the firmware carries it: piecewise linear from (0, 0), at most
 // fw::kMaxThrustCurvePoints points.
@@ -56,6 +95,9 @@ Gains GainsFromConfig(const fw::Config& config);
 // than fw::kMaxThrustCurvePoints, not starting at (0, 0), times not increasing, thrust < 0).
 fw::Config ConfigFromHeader(const GainsHeader& header);
 fw::Config ConfigForAirframe(const Airframe& airframe, const Gains& gains);
+// `config` with the tuned figures set to `gains` (checked as the header reader checks them,
+// against config's own control rate); throws std::runtime_error naming `source`.
+fw::Config WithGains(const fw::Config& config, const Gains& gains, const std::string& source);
 
 // Where a header's values came from; printed in it, never a wall-clock time.
 struct Provenance {

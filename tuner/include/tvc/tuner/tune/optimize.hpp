@@ -1,13 +1,14 @@
 // The tuner: Kp, Ki, Kd and the Butterworth cutoff that minimise an objective over a Monte Carlo
 // set of SIL flights, with NLopt's derivative-free algorithms.
 //
-// Decision variables: x = ln(Kp, Ki, Kd, cutoff) within the airframe's (or scenario's) [tuning]
-// bounds: the gains span decades and act multiplicatively, so log space makes the search
-// well-scaled. Every candidate is flown on the same N training flights (common random numbers),
-// so differences between candidates are differences of the gains, not of the weather.
-// Default search: a global stage (DIRECT-L, 60 % of the budget) then a local polish (BOBYQA)
-// from the global stage's best. The winner and the starting gains are then both flown on M fresh
-// validation flights (indices from kValidationIndexBase on, disjoint from training).
+// Decision variables: x = ln of each tuned figure of firmware/include/tvc/fw/config_table.hpp
+// (Kp, Ki, Kd, cutoff) within the airframe's (or scenario's) [tuning] bounds: the gains span
+// decades and act multiplicatively, so log space makes the search well-scaled. Every candidate is
+// flown on the same N training flights (common random numbers), so differences between candidates
+// are differences of the gains, not of the weather. Default search: a global stage (DIRECT-L, 60 %
+// of the budget) then a local polish (BOBYQA) from the global stage's best. The winner and the
+// starting gains are then both flown on M fresh validation flights (indices from
+// kValidationIndexBase on, disjoint from training).
 #pragma once
 
 #include <atomic>
@@ -18,10 +19,10 @@
 
 #include "tvc/core/params.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/campaign/objective.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 
@@ -90,8 +91,9 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
                 const TuneOptions& options, const std::atomic<bool>* stop,
                 const std::function<void(const Progress&)>& progress);
 
-// Scores `gains` on `set`: the training/validation score used above.
-double ScoreGains(const Airframe& airframe, const Gains& gains, const FlightSet& set,
-                  const TuneOptions& options, std::vector<FlightMetrics>* flights = nullptr);
+// Scores a configuration on `set`: the training/validation score used above (a candidate is
+// WithGains(ConfigForAirframe(airframe, start), gains)).
+double ScoreConfig(const Airframe& airframe, const fw::Config& config, const FlightSet& set,
+                   const TuneOptions& options, std::vector<FlightMetrics>* flights = nullptr);
 
 }  // namespace tvc::tuner
