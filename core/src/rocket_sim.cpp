@@ -104,11 +104,18 @@ const RocketSim::MotorState& RocketSim::MotorAt(double t, std::size_t& hint) con
     motor_.t = t;
     const MotorSample<double> m = tvc::MotorAt(veh_.curve, 1.0, t_motor, hint);
     motor_.thrust = m.thrust;
-    motor_.mp = veh_.mass.Properties(m.impulse, veh_.exhaust_velocity);
+    // After burnout (and before ignition) the impulse stands still, and so do the mass figures.
+    if (m.impulse != motor_.impulse || !(motor_.mp.mass > 0.0)) {
+      motor_.impulse = m.impulse;
+      motor_.mp = veh_.mass.Properties(m.impulse, veh_.exhaust_velocity);
+    }
   }
   return motor_;
 }
 
+// Written out in scalars, each expression in the order Eigen evaluated the vector form it
+// replaces (x^T y as (x0 y0 + x1 y1) + x2 y2, matrix rows likewise), so the numbers are the same
+// bit for bit; the vector form spent half its time moving packets.
 template <bool kTranslationOnly>
 RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst& c,
                                        std::size_t& hint) const {
@@ -116,77 +123,108 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   const double thrust = motor.thrust;
   const MassProperties& mp = motor.mp;
 
-  const Eigen::Vector3d v_W = x.segment<3>(3);
-  const Eigen::Quaterniond q(x[6], x[7], x[8], x[9]);
-  const Eigen::Matrix3d R_WB = q.toRotationMatrix();
-  const Eigen::Vector3d v_air_W = v_W - c.wind_W;
+  const double vx = x[3], vy = x[4], vz = x[5];
+  // R_WB of q = (w, x, y, z), as Eigen's Quaternion::toRotationMatrix forms it.
+  const double qw = x[6], qx = x[7], qy = x[8], qz = x[9];
+  const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
+  const double twx = tx * qw, twy = ty * qw, twz = tz * qw;
+  const double txx = tx * qx, txy = ty * qx, txz = tz * qx;
+  const double tyy = ty * qy, tyz = tz * qy, tzz = tz * qz;
+  const double r00 = 1.0 - (tyy + tzz), r01 = txy - twz, r02 = txz + twy;
+  const double r10 = txy + twz, r11 = 1.0 - (txx + tzz), r12 = tyz - twx;
+  const double r20 = txz - twy, r21 = tyz + twx, r22 = 1.0 - (txx + tyy);
+  const double ax = vx - c.wind_W.x(), ay = vy - c.wind_W.y(), az = vz - c.wind_W.z();
   const double rho = density_(veh_.site_elevation_m + x[2]);
   const double area = veh_.reference_area;
 
   State dx;
-  dx.segment<3>(0) = v_W;
-  dx.segment<6>(6).setZero();
-  dx.segment<3>(10).setZero();
+  dx[0] = vx;
+  dx[1] = vy;
+  dx[2] = vz;
+  for (int i = 6; i < 13; ++i) dx[i] = 0.0;
 
   if (phase_ == FlightPhase::kUnderChute) {
-    const Eigen::Vector3d z_W = R_WB.col(2);
-    const double cds = DragCoefficient(v_air_W.squaredNorm(), x[2]) * area + ChuteCds(t);
-    const Eigen::Vector3d f_W = thrust * z_W - 0.5 * rho * v_air_W.norm() * cds * v_air_W;
-    dx.segment<3>(3) = f_W * (1.0 / mp.mass) + Eigen::Vector3d(0.0, 0.0, -GravityAt(x[2]));
+    const double speed2 = (ax * ax + ay * ay) + az * az;
+    const double cds = DragCoefficient(speed2, x[2]) * area + ChuteCds(t);
+    const double k = 0.5 * rho * std::sqrt(speed2) * cds;
+    const double inv_m = 1.0 / mp.mass;
+    dx[3] = (thrust * r02 - k * ax) * inv_m + 0.0;
+    dx[4] = (thrust * r12 - k * ay) * inv_m + 0.0;
+    dx[5] = (thrust * r22 - k * az) * inv_m + -GravityAt(x[2]);
     return dx;
   }
 
-  const Eigen::Vector3d v_air_B = R_WB.transpose() * v_air_W;
-  const double speed = v_air_B.norm();
+  // v_air_B = R_WB^T v_air_W.
+  const double bx = (r00 * ax + r10 * ay) + r20 * az;
+  const double by = (r01 * ax + r11 * ay) + r21 * az;
+  const double bz = (r02 * ax + r12 * ay) + r22 * az;
+  const double speed = std::sqrt((bx * bx + by * by) + bz * bz);
   const double qbar = 0.5 * rho * speed * speed;
 
   // Forces in body axes.
-  const Eigen::Vector3d f_thrust_B = thrust * c.d_B;
-  Eigen::Vector3d f_aero_B(
-      0.0, 0.0,
-      (v_air_B.z() >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed * speed, x[2]) * area);
-  Eigen::Vector3d f_normal_B = Eigen::Vector3d::Zero();
+  const double ftx = thrust * c.d_B.x(), fty = thrust * c.d_B.y(), ftz = thrust * c.d_B.z();
+  const double f_axial =
+      (bz >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed * speed, x[2]) * area;
+  double fnx = 0.0, fny = 0.0;
   if (speed > kTinySpeed) {
     const double k = -veh_.cn_alpha * qbar * area / speed;
-    f_normal_B = Eigen::Vector3d(k * v_air_B.x(), k * v_air_B.y(), 0.0);
+    fnx = k * bx;
+    fny = k * by;
   }
-  f_aero_B += f_normal_B;
-  const Eigen::Vector3d f_B = f_thrust_B + f_aero_B;
-  const Eigen::Vector3d g_W(0.0, 0.0, -GravityAt(x[2]));
+  const double fx = ftx + (0.0 + fnx), fy = fty + (0.0 + fny), fz = ftz + (f_axial + 0.0);
+  const double g = -GravityAt(x[2]);
+  const double inv_m = 1.0 / mp.mass;
+  // a_W = R_WB f_B / m + g_W (Eigen summed the third row's products the other way round).
+  const double awx = ((r00 * fx + r01 * fy) + r02 * fz) * inv_m + 0.0;
+  const double awy = ((r10 * fx + r11 * fy) + r12 * fz) * inv_m + 0.0;
+  const double awz = (r20 * fx + (r21 * fy + r22 * fz)) * inv_m + g;
 
   if (phase_ == FlightPhase::kPad || phase_ == FlightPhase::kRail) {
-    const Eigen::Vector3d a_W = R_WB * f_B * (1.0 / mp.mass) + g_W;
     // The pad (the rail's lower stop) holds the rocket until the net force points up the rail.
-    const double a_along = RailAcceleration(
-        rail_axis_W_.dot(a_W), rail_axis_W_.dot(x.segment<3>(0)), rail_axis_W_.dot(v_W));
-    dx.segment<3>(3) = a_along * rail_axis_W_;
+    const Eigen::Vector3d& u = rail_axis_W_;
+    const double a_along = RailAcceleration((u.x() * awx + u.y() * awy) + u.z() * awz,
+                                            (u.x() * x[0] + u.y() * x[1]) + u.z() * x[2],
+                                            (u.x() * vx + u.y() * vy) + u.z() * vz);
+    dx[3] = a_along * u.x();
+    dx[4] = a_along * u.y();
+    dx[5] = a_along * u.z();
     return dx;
   }
 
-  dx.segment<3>(3) = R_WB * f_B * (1.0 / mp.mass) + g_W;
+  dx[3] = awx;
+  dx[4] = awy;
+  dx[5] = awz;
   if constexpr (kTranslationOnly) return dx;
 
-  // Free flight: moments about the CG in body axes.
+  // Free flight: moments about the CG in body axes, (r_pivot + r_off) x f_thrust + r_cp x f_n.
   const double cg = mp.cg_m;
-  const Eigen::Vector3d r_pivot_B(0.0, 0.0, cg - veh_.pivot_m);
-  const Eigen::Vector3d r_cp_B(0.0, 0.0, cg - veh_.cp_m);
-  Eigen::Vector3d tau_B = (r_pivot_B + c.r_off_B).cross(f_thrust_B) + r_cp_B.cross(f_normal_B);
-  const Eigen::Vector3d w_B = x.segment<3>(10);
+  const double rpx = 0.0 + c.r_off_B.x(), rpy = 0.0 + c.r_off_B.y();
+  const double rpz = (cg - veh_.pivot_m) + c.r_off_B.z();
+  const double rcz = cg - veh_.cp_m;
+  double taux = (rpy * ftz - rpz * fty) + (0.0 * 0.0 - rcz * fny);
+  double tauy = (rpz * ftx - rpx * ftz) + (rcz * fnx - 0.0 * 0.0);
+  const double tauz = (rpx * fty - rpy * ftx) + (0.0 * fny - 0.0 * fnx);
+  const double wx = x[10], wy = x[11], wz = x[12];
   const double sum_cna_x2 =
       veh_.damping_s2 - 2.0 * cg * veh_.damping_s1 + cg * cg * veh_.damping_s0;
   const double d = veh_.reference_diameter;
   const double damping =
       -0.5 * rho * speed * area * sum_cna_x2 + 0.25 * rho * speed * area * d * d * veh_.extra_cmq;
-  tau_B.x() += damping * w_B.x();
-  tau_B.y() += damping * w_B.y();
+  taux += damping * wx;
+  tauy += damping * wy;
 
-  const Eigen::Vector4d q_coeffs = x.segment<4>(6);
-  dx.segment<4>(6) = QuaternionRate<double>(q_coeffs, w_B);
+  // dq/dt = q (x) (0, w_B) / 2 (rigid_body.hpp's QuaternionRate).
+  dx[6] = 0.5 * (-qx * wx - qy * wy - qz * wz);
+  dx[7] = 0.5 * (qw * wx + qy * wz - qz * wy);
+  dx[8] = 0.5 * (qw * wy + qz * wx - qx * wz);
+  dx[9] = 0.5 * (qw * wz + qx * wy - qy * wx);
   // Euler's equations for the axisymmetric body, with one division per distinct moment.
-  const Eigen::Vector3d inertia(mp.inertia_transverse, mp.inertia_transverse, mp.inertia_axial);
-  const double inv_t = 1.0 / mp.inertia_transverse;
-  const Eigen::Vector3d inv_inertia(inv_t, inv_t, 1.0 / mp.inertia_axial);
-  dx.segment<3>(10) = (tau_B - w_B.cross(inertia.cwiseProduct(w_B))).cwiseProduct(inv_inertia);
+  const double it = mp.inertia_transverse, ia = mp.inertia_axial;
+  const double hx = it * wx, hy = it * wy, hz = ia * wz;
+  const double inv_t = 1.0 / it;
+  dx[10] = (taux - (wy * hz - wz * hy)) * inv_t;
+  dx[11] = (tauy - (wz * hx - wx * hz)) * inv_t;
+  dx[12] = (tauz - (wx * hy - wy * hx)) * (1.0 / ia);
   return dx;
 }
 

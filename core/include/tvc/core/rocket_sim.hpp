@@ -159,6 +159,7 @@ class RocketSim {
   struct MotorState {
     double t = std::numeric_limits<double>::quiet_NaN();  // of the figures below; NaN: none yet
     double thrust = 0.0;
+    double impulse = 0.0;  // of mp
     MassProperties mp{};
   };
   mutable MotorState motor_;
