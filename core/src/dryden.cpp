@@ -88,8 +88,10 @@ double DrydenTurbulence::Out(const Pair& s) { return kSqrt3 * s.p1 + (1.0 - kSqr
 
 // One exact step of the cascade p1' = (n - p1)/T, p2' = (p1 - p2)/T over h = dt/T (phi = e^-h),
 // with the white noise n scaled so that the stationary output has unit variance. Transition
-// e^-h [[1, 0], [h, 1]]; noise covariance Q = integral_0^h e^(-2s) [[1, s], [s, s^2]] ds.
-void DrydenTurbulence::StepPair(Pair& s, double h, double phi) {
+// e^-h [[1, 0], [h, 1]]; noise covariance Q = integral_0^h e^(-2s) [[1, s], [s, s^2]] ds, applied
+// through its Cholesky factor (a function of h alone: shared by v and w when their h agree, as
+// they do above 1000 ft where L_v = L_w).
+DrydenTurbulence::Factor DrydenTurbulence::PairFactor(double h, double phi) {
   Covariance q{};
   if (h < kSeriesBelow) {
     q = SeriesCovariance(h);
@@ -99,13 +101,20 @@ void DrydenTurbulence::StepPair(Pair& s, double h, double phi) {
     q.q12 = 0.25 * (1.0 - phi2 * (2.0 * h + 1.0));
     q.q22 = 0.25 * (1.0 - phi2 * (2.0 * h * h + 2.0 * h + 1.0));
   }
-  const double l11 = std::sqrt(q.q11);
-  const double l21 = q.q12 / l11;
-  const double l22 = std::sqrt(std::max(q.q22 - l21 * l21, 0.0));
+  Factor f;
+  f.h = h;
+  f.phi = phi;
+  f.l11 = std::sqrt(q.q11);
+  f.l21 = q.q12 / f.l11;
+  f.l22 = std::sqrt(std::max(q.q22 - f.l21 * f.l21, 0.0));
+  return f;
+}
+
+void DrydenTurbulence::StepPair(Pair& s, const Factor& f) {
   const double n1 = rng_.Normal();
   const double n2 = rng_.Normal();
-  const double p1 = phi * s.p1 + l11 * n1;
-  const double p2 = phi * (h * s.p1 + s.p2) + l21 * n1 + l22 * n2;
+  const double p1 = f.phi * s.p1 + f.l11 * n1;
+  const double p2 = f.phi * (f.h * s.p1 + s.p2) + f.l21 * n1 + f.l22 * n2;
   s.p1 = p1;
   s.p2 = p2;
 }
@@ -125,9 +134,11 @@ void DrydenTurbulence::Step(double dt, double airspeed_mps, const DrydenParams& 
   a_ = phi_u * a_ + std::sqrt(1.0 - phi_u * phi_u) * rng_.Normal();
   const double hv = xi / p.L_v;
   const double phi_v = p.L_v == p.L_u ? phi_u : std::exp(-hv);  // L_v = L_u in both bands
-  StepPair(v_, hv, phi_v);
+  const Factor fv = PairFactor(hv, phi_v);
+  StepPair(v_, fv);
   const double hw = xi / p.L_w;
-  StepPair(w_, hw, p.L_w == p.L_v ? phi_v : std::exp(-hw));
+  // phi is e^-h in every case, so equal h give equal factors.
+  StepPair(w_, hw == hv ? fv : PairFactor(hw, p.L_w == p.L_v ? phi_v : std::exp(-hw)));
 }
 
 }  // namespace tvc

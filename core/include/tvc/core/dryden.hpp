@@ -68,8 +68,12 @@ class DrydenTurbulence {
     double p1 = 0.0;
     double p2 = 0.0;
   };
+  struct Factor {  // one step's transition (h, phi = e^-h) and noise Cholesky factor
+    double h, phi, l11, l21, l22;
+  };
   static double Out(const Pair& s);
-  void StepPair(Pair& s, double h, double phi);
+  static Factor PairFactor(double h, double phi);
+  void StepPair(Pair& s, const Factor& f);
 
   Rng rng_;
   double a_ = 0.0;  // first-order state (unit variance)
