@@ -8,9 +8,9 @@
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
-#include "tvc/tuner/campaign/montecarlo.hpp"
 
 namespace {
 
@@ -20,7 +20,7 @@ void BM_SilFlightToApogee(benchmark::State& state) {
   const Airframe a = tuner::LoadAirframe(TVC_DATA_DIR "/airframes/default.toml");
   const fw::Config c =
       tuner::ConfigFromHeader(tuner::ReadGainsHeader(tuner::ReferenceGainsHeaderPath()));
-  Scenario s;
+  Scenario s = tuner::LoadScenario(TVC_DATA_DIR "/scenarios/default.toml");
   s.nominal = true;
   const Disturbances d = SampleDisturbances(s, 1, 0);
   SilOptions o;

@@ -6,11 +6,14 @@
 #include <cmath>
 
 #include "tvc/core/disturbances.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
 
 namespace tvc {
 namespace {
 
-Disturbances Draw() { return SampleDisturbances(Scenario{}, 1, 0); }
+Disturbances Draw() {
+  return SampleDisturbances(tuner::LoadScenario(TVC_DATA_DIR "/scenarios/default.toml"), 1, 0);
+}
 
 ImuTruth Truth(double t) {
   ImuTruth x;

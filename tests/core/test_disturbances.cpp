@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core_test_util.hpp"
 #include "tvc/core/disturbances.hpp"
 
 namespace tvc {
@@ -15,7 +16,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 TEST(SampleDisturbances, NominalTurnsEveryDisturbanceOffButKeepsTheSensors) {
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.nominal = true;
   s.sensors.baro_noise_m = 0.7;
   const Disturbances d = SampleDisturbances(s, 1, 0);
@@ -41,7 +42,7 @@ TEST(SampleDisturbances, NominalTurnsEveryDisturbanceOffButKeepsTheSensors) {
 }
 
 TEST(SampleDisturbances, SameSeedAndFlightGiveTheSameDraw) {
-  const Scenario s;
+  const Scenario s = test::ClubFieldScenario();
   const Disturbances a = SampleDisturbances(s, 7, 3);
   const Disturbances b = SampleDisturbances(s, 7, 3);
   EXPECT_EQ(DescribeDisturbances(a), DescribeDisturbances(b));
@@ -56,7 +57,7 @@ TEST(SampleDisturbances, SameSeedAndFlightGiveTheSameDraw) {
 }
 
 TEST(SampleDisturbances, ChangingOneSpreadLeavesTheOthersAlone) {
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   Scenario t = s;
   t.thrust.scale = Spread{};              // off
   t.wind.speed_mps = Spread::Fixed(3.0);  // fixed
@@ -79,7 +80,7 @@ TEST(SampleDisturbances, ChangingOneSpreadLeavesTheOthersAlone) {
 TEST(SampleDisturbances, DrawsFollowTheScenarioDistributions) {
   // Over M flights the sample mean of a draw has standard error sigma / sqrt(M) and the sample
   // standard deviation a relative 1 / sqrt(2 M); tolerances are 5 of them.
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.thrust.misalignment_deg = Spread::Fixed(3.0);
   const int m = 4000;
   double sum_scale = 0.0;
@@ -120,7 +121,7 @@ TEST(SampleDisturbances, DrawsFollowTheScenarioDistributions) {
 TEST(SampleDisturbances, HardwareDrawsFollowTheScenario) {
   // The default scenario's hardware spreads: every draw inside its documented range, the phase
   // uniform on [0, 1), and the means within 5 standard errors over M flights.
-  const Scenario s;
+  const Scenario s = test::ClubFieldScenario();
   const int m = 2000;
   double sum_rate = 0.0;
   double sum_phase = 0.0;
@@ -190,7 +191,7 @@ TEST(SampleDisturbances, HardwareDrawsFollowTheScenario) {
 }
 
 TEST(SampleDisturbances, BadSpreadNamesTheScenarioAndKey) {
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.source = "data/scenarios/broken.toml";
   s.rail.tilt_deg = Spread::Uniform(3.0, 1.0);
   try {
@@ -206,7 +207,7 @@ TEST(SampleDisturbances, BadSpreadNamesTheScenarioAndKey) {
 }
 
 TEST(SampleDisturbances, WorldModelsBuildFromTheDraw) {
-  const Disturbances d = SampleDisturbances(Scenario{}, 3, 1);
+  const Disturbances d = SampleDisturbances(test::ClubFieldScenario(), 3, 1);
   WindField w1 = MakeWindField(d);
   WindField w2 = MakeWindField(d);
   ImuModel imu = MakeImu(d);

@@ -114,7 +114,7 @@ TEST(Faults, EveryKindAloneNeverFiresEarlyOrOnThePadNorMissesADeployment) {
   // none of them takes out both the barometer and the IMU for long (i2c_failure drops half the
   // reads of each), so every deployment must come, and none early.
   const Airframe a = test::DefaultAirframe();
-  const Scenario s;
+  const Scenario s = test::ClubFieldScenario();
   FaultScenario fs;
   SilOptions o;
   o.stop = StopAt::kLanding;
@@ -159,7 +159,7 @@ TEST(Faults, AResetInFlightResetsOnceAndStillDeploysOnTime) {
   // (pad included), resumes from its saved flight and deploys both chutes on time; flown again
   // it gives the same flight, and the draw depends only on (seed, flight).
   const Airframe a = test::DefaultAirframe();
-  const Scenario s;
+  const Scenario s = test::ClubFieldScenario();
   FaultScenario fs;
   fs.kinds[static_cast<size_t>(FaultKind::kFcReset)].probability = 1.0;
   SilOptions o;
@@ -216,7 +216,7 @@ TEST(Faults, StackedFaultsThatFiredTheDrogueEarly) {
   SilOptions o;
   o.stop = StopAt::kLanding;
   {
-    Scenario s;
+    Scenario s = test::ClubFieldScenario();
     Disturbances d = SampleDisturbances(s, 13, 195);
     FaultScenario fs;
     fs.baro_spike_m = 100.0;
@@ -236,7 +236,7 @@ TEST(Faults, StackedFaultsThatFiredTheDrogueEarly) {
     EXPECT_NE(m.main, Deployment::kEarly);
   }
   {
-    Scenario s;
+    Scenario s = test::ClubFieldScenario();
     Disturbances d = SampleDisturbances(s, 12, 1633);
     ForceFault(FaultScenario{}, 12, 1633, FaultKind::kBaroStuck, d.faults);
     const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, o).metrics;
@@ -249,7 +249,7 @@ TEST(Faults, StackedFaultsThatFiredTheDrogueEarly) {
 
 TEST(Faults, AFailingLogSinkChangesNothingButTheLog) {
   const Airframe a = test::DefaultAirframe();
-  const Scenario s;
+  const Scenario s = test::ClubFieldScenario();
   SilOptions o;
   o.stop = StopAt::kApogee;
   o.record_log = true;

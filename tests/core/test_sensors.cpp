@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core_test_util.hpp"
 #include "tvc/core/sensors.hpp"
 
 namespace tvc {
@@ -17,7 +18,7 @@ constexpr double kG0 = ImuSpec::kG0;
 constexpr double kDt = 0.01;  // 100 Hz
 
 SensorScenario Perfect() {
-  SensorScenario s;
+  SensorScenario s = test::ClubFieldSensors();
   s.imu_noise = false;
   s.imu_bias = false;
   s.imu_quantisation = false;
@@ -56,7 +57,7 @@ TEST(ImuModel, AtRestFusionStaysOnTruthAndLinearAccelerationIsNearZero) {
   // about 0.01 deg in all; 0.1 deg is many times that. lin_accel is then the accelerometer noise
   // (0.0116 m/s^2) and rounding (0.01 / sqrt(12)) plus g0 times the tilt error: RMS about
   // 0.012 m/s^2, bounded here by 2 sigma_a.
-  SensorScenario s;
+  SensorScenario s = test::ClubFieldSensors();
   s.imu_bias = false;
   const ImuSpec spec;
   ImuModel imu(s, Eigen::Vector3d::Zero(), Rng(1, 0));
@@ -174,7 +175,7 @@ TEST(ImuModel, AccelerometerClipsAtFourG) {
 }
 
 TEST(ImuModel, OutputsAreQuantised) {
-  SensorScenario s;
+  SensorScenario s = test::ClubFieldSensors();
   s.imu_bias = false;
   const ImuSpec spec;
   ImuModel imu(s, Eigen::Vector3d::Zero(), Rng(7, 0));
@@ -404,16 +405,16 @@ TEST(ImuModel, BiasSwitchLeavesTheNoiseUnchanged) {
 }
 
 TEST(ImuModel, NonFiniteTruthGivesAnInvalidReading) {
-  ImuModel imu(SensorScenario{}, Eigen::Vector3d::Zero(), Rng(11, 0));
+  ImuModel imu(test::ClubFieldSensors(), Eigen::Vector3d::Zero(), Rng(11, 0));
   ImuTruth x = AtRest(0.0, Eigen::Quaterniond::Identity());
   EXPECT_TRUE(imu.Sample(x).valid);
   x.t = kDt;
   x.specific_force_B.x() = std::nan("");
-  SensorScenario no_latency;
+  SensorScenario no_latency = test::ClubFieldSensors();
   no_latency.imu_latency = false;
   ImuModel now(no_latency, Eigen::Vector3d::Zero(), Rng(11, 0));
   EXPECT_FALSE(now.Sample(x).valid);
-  SensorScenario bad;
+  SensorScenario bad = test::ClubFieldSensors();
   bad.fusion_tilt_gain = -1.0;
   EXPECT_THROW(ImuModel(bad, Eigen::Vector3d::Zero(), Rng(1, 0)), std::runtime_error);
 }
@@ -422,7 +423,7 @@ TEST(Barometer, RateNoiseAndSiteElevation) {
   // Read at 100 Hz, converting at 50 Hz: every other call is fresh. Over 20000 conversions the
   // sample mean has standard error 0.25 m / sqrt(20000) = 1.8 mm and the RMS a relative 0.5 %;
   // the tolerances are 5 of those.
-  SensorScenario s;
+  SensorScenario s = test::ClubFieldSensors();
   Barometer baro(s, 300.0, Rng(12, 0));
   const int n = 40000;
   int fresh = 0;
@@ -454,7 +455,7 @@ TEST(Barometer, HoldsBetweenConversionsAndModelsThePortError) {
   EXPECT_FALSE(b.fresh);
   EXPECT_DOUBLE_EQ(b.altitude_m, a.altitude_m);
   EXPECT_DOUBLE_EQ(baro.Sample(0.02, 60.0, 0.0).altitude_m, 60.0);
-  SensorScenario bad;
+  SensorScenario bad = test::ClubFieldSensors();
   bad.baro_rate_hz = 0.0;
   EXPECT_THROW(Barometer(bad, 0.0, Rng(1, 0)), std::runtime_error);
 }

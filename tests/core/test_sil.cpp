@@ -19,7 +19,7 @@ namespace {
 constexpr double kDeg = kPi / 180.0;
 
 Scenario Nominal() {
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.nominal = true;
   return s;
 }
@@ -112,7 +112,7 @@ TEST(Sil, MisalignmentTiltsThePassiveRocketAndTheControllerHoldsIt) {
 // The same flight twice gives the same numbers bit for bit.
 TEST(Sil, FlightsAreReproducible) {
   const Airframe a = test::DefaultAirframe();
-  Scenario s;  // the default disturbances
+  Scenario s = test::ClubFieldScenario();  // the default disturbances
   SilOptions o;
   o.stop = StopAt::kApogee;
   const FlightMetrics m1 = FlySil(a, fw::DefaultConfig(), SampleDisturbances(s, 11, 4), o).metrics;
@@ -127,7 +127,7 @@ TEST(Sil, FlightsAreReproducible) {
 // same as flown through the whole grace period, for flights with the default disturbances.
 TEST(Sil, EndingOnceJudgedKeepsEveryMetric) {
   const Airframe a = test::DefaultAirframe();
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   SilOptions full;
   full.stop = StopAt::kApogee;
   SilOptions early = full;

@@ -48,7 +48,7 @@ std::vector<LogRow> ParseLog(const std::string& text, double pad_time_s) {
 
 TEST(SilEstimator, NominalFlightThrustMassBurnoutAndSpeedAgainstTheTruth) {
   const Airframe a = test::DefaultAirframe();
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.nominal = true;  // no disturbances; the sensors as configured: noise, bias, clipping on
   SilOptions o;
   o.stop = StopAt::kApogee;

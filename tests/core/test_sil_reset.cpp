@@ -22,7 +22,7 @@ const FlightEvent* Find(const FlightMetrics& m, const std::string& name) {
 TEST(SilReset, AResetAnywhereResumesWithoutAnEarlyPyroAndStillDeploys) {
   const Airframe a = test::DefaultAirframe();
   const fw::Config c = fw::DefaultConfig();
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.nominal = true;
   const Disturbances d = SampleDisturbances(s, 7, 0);
   SilOptions o;
@@ -67,7 +67,7 @@ TEST(SilReset, AResetAnywhereResumesWithoutAnEarlyPyroAndStillDeploys) {
 TEST(SilReset, TheVerticalFilterRestartsOnANoisyBarometer) {
   const Airframe a = test::DefaultAirframe();
   const fw::Config c = fw::DefaultConfig();
-  Scenario s;
+  Scenario s = test::ClubFieldScenario();
   s.nominal = true;
   s.sensors.baro_noise = true;
   s.sensors.baro_noise_m = 5.0;

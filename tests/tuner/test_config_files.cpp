@@ -6,10 +6,11 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "../core/core_test_util.hpp"
 #include "io_test_util.hpp"
 #include "tvc/core/vehicle.hpp"
-#include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
 
 namespace tvc::tuner {
 namespace {
@@ -282,9 +283,11 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
   EXPECT_TRUE(Contains(e, "absent.toml: cannot read")) << e;
 }
 
-TEST(ScenarioFile, DefaultFileEqualsStructDefaults) {
+TEST(ScenarioFile, DefaultFileIsTheClubFieldTheCoreTestsFly) {
+  // A default-constructed Scenario is calm (what a file that omits every key gets); the core tests
+  // fly test::ClubFieldScenario(), which must be what data/scenarios/default.toml says.
   const Scenario s = LoadScenario(kDefaultScenario);
-  const Scenario d;
+  const Scenario d = test::ClubFieldScenario();
   EXPECT_FALSE(s.nominal);
   ExpectSameSpread(s.wind.speed_mps, d.wind.speed_mps, "wind.speed_mps");
   ExpectSameSpread(s.wind.direction_deg, d.wind.direction_deg, "wind.direction_deg");
@@ -420,7 +423,9 @@ TEST(ScenarioFile, BadValuesNameTheKey) {
   e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"rail.tilt_deg=[0, 45]"}); });
   EXPECT_TRUE(Contains(e, "rail.tilt_deg: values must lie in [0, 30]")) << e;
   e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"sensors.baro_port_cp=1.5"}); });
-  EXPECT_TRUE(Contains(e, "sensors.baro_port_cp: a static-port pressure coefficient")) << e;
+  EXPECT_TRUE(
+      Contains(e, "sensors.baro_port_cp: must lie in [-2, 1] (a static-port pressure coefficient)"))
+      << e;
   e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"wind.turbulence=1"}); });
   EXPECT_TRUE(Contains(e, "wind.turbulence: expected true or false")) << e;
   e = ErrorOf([&] { LoadScenario(kDefaultScenario, {"wind.gusts=1"}); });

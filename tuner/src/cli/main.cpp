@@ -13,13 +13,14 @@
 #include <exception>
 #include <string>
 
-#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/base/distributed.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/base/revision.hpp"
 #include "tvc/tuner/campaign/objective.hpp"
-#include "tvc/tuner/tune/optimize.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/config_schema.hpp"
+#include "tvc/tuner/tune/optimize.hpp"
 
 namespace {
 
@@ -102,7 +103,8 @@ int Run(int argc, char** argv) {
       "Without a subcommand it tunes Kp, Ki, Kd and the Butterworth cutoff over Monte Carlo SIL\n"
       "flights and writes the firmware's generated header.",
       "tvc-tune"};
-  app.set_version_flag("--version", std::string("tvc-tune ") + tvc::tuner::ToolVersion() + " (" + tvc::tuner::SourceRevision() + ")");
+  app.set_version_flag("--version", std::string("tvc-tune ") + tvc::tuner::ToolVersion() + " (" +
+                                        tvc::tuner::SourceRevision() + ")");
   app.require_subcommand(0, 1);
 
   TuneArgs tune;
@@ -241,6 +243,16 @@ int Run(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   import_cmd->add_flag("--quiet", import_ork.quiet, "No summary on stdout");
 
+  std::string keys_file;
+  std::string keys_format = "markdown";
+  CLI::App* keys_cmd = app.add_subcommand(
+      "keys", "Print every key an airframe or scenario file may hold (README's key reference)");
+  keys_cmd->add_option("file", keys_file, "airframe or scenario")
+      ->required()
+      ->check(CLI::IsMember({"airframe", "scenario"}));
+  keys_cmd->add_option("--format", keys_format, "Output format (markdown)")
+      ->check(CLI::IsMember({"markdown"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -278,6 +290,10 @@ int Run(int argc, char** argv) {
     if (margins_cmd->parsed()) return RunMargins(margins);
     if (robust_cmd->parsed()) return RunRobustness(robust);
     if (import_cmd->parsed()) return RunImportOrk(import_ork);
+    if (keys_cmd->parsed()) {
+      std::fputs(KeysMarkdown(keys_file).c_str(), stdout);
+      return std::fflush(stdout) == 0 ? 0 : 2;
+    }
     return RunTune(tune, StopRequested());
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "tvc-tune: error: out of memory\n");

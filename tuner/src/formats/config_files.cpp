@@ -14,10 +14,9 @@
 #include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/drag_estimate.hpp"
 #include "tvc/core/fault_params.hpp"
-#include "tvc/core/sensors.hpp"
-#include "tvc/core/vehicle_variation.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/config_schema.hpp"
 #include "tvc/tuner/formats/motor_file.hpp"
 
 namespace tvc::tuner {
@@ -26,163 +25,56 @@ namespace {
 
 std::string Num(double v) { return FormatDouble(v); }
 
-// The keys each file may hold. Spread-valued scenario keys appear twice: "x" and "x_sigma".
-const std::vector<std::string> kAirframeKeys = {
-    "name",
-    "body.diameter_m",
-    "body.length_m",
-    "mass.mass_kg",
-    "mass.cg_m",
-    "mass.inertia_transverse_kgm2",
-    "mass.inertia_axial_kgm2",
-    "nose.shape",
-    "nose.length_m",
-    "nose.shape_parameter",
-    "transitions.position_m",
-    "transitions.length_m",
-    "transitions.aft_diameter_m",
-    "fins.count",
-    "fins.shape",
-    "fins.root_chord_m",
-    "fins.tip_chord_m",
-    "fins.span_m",
-    "fins.sweep_m",
-    "fins.position_m",
-    "fins.thickness_m",
-    "fins.cross_section",
-    "fins.points",
-    "rail_buttons.count",
-    "rail_buttons.position_m",
-    "rail_buttons.separation_m",
-    "rail_buttons.outer_diameter_m",
-    "rail_buttons.inner_diameter_m",
-    "rail_buttons.height_m",
-    "rail_buttons.inner_height_m",
-    "launch_lugs.count",
-    "launch_lugs.position_m",
-    "launch_lugs.length_m",
-    "launch_lugs.outer_diameter_m",
-    "launch_lugs.inner_diameter_m",
-    "aero.cd",
-    "aero.cd_mach",
-    "aero.cd_mach_file",
-    "aero.cd_scale",
-    "aero.surface_roughness_m",
-    "aero.reference_area_m2",
-    "aero.cn_alpha_per_rad",
-    "aero.cp_m",
-    "aero.pitch_damping",
-    "motor.file",
-    "motor.position_m",
-    "motor.cg_from_nozzle_m",
-    "motor.casing_radius_m",
-    "motor.exhaust_velocity_mps",
-    "gimbal.pivot_m",
-    "gimbal.max_angle_deg",
-    "gimbal.rate_limit_dps",
-    "gimbal.time_constant_s",
-    "gimbal.deadband_deg",
-    "gimbal.resolution_deg",
-    "gimbal.update_hz",
-    "rail.length_m",
-    "recovery.drogue_cds_m2",
-    "recovery.main_cds_m2",
-    "recovery.main_altitude_m",
-    "recovery.inflation_time_s",
-    "site.elevation_m",
-    "site.gravity_inverse_square",
-    "tuning.kp",
-    "tuning.ki",
-    "tuning.kd",
-    "tuning.cutoff_hz",
-    "tuning.min_gain_margin_db",
-    "tuning.min_phase_margin_deg",
-    "tuning.min_delay_margin_ticks",
-};
-
-const std::vector<std::string> kScenarioSpreads = {
-    "wind.speed_mps",
-    "wind.direction_deg",
-    "wind.turbulence_scale",
-    "thrust.misalignment_deg",
-    "thrust.offset_m",
-    "thrust.scale",
-    "thrust.ignition_delay_s",
-    "gimbal.zero_offset_deg",
-    "imu.mounting_error_deg",
-    "rail.tilt_deg",
-    "rail.tilt_direction_deg",
-    "airframe.mass",
-    "airframe.inertia",
-    "airframe.cd",
-    "airframe.cg_m",
-    // Hardware uncertainty: thrust-curve shape, servos and linkage, IMU timing, vibration.
-    "thrust.burn_time",
-    "thrust.shape_warp",
-    "gimbal.rate_limit",
-    "gimbal.time_constant",
-    "gimbal.deadband_deg",
-    "gimbal.backlash_deg",
-    "gimbal.update_hz",
-    "gimbal.linkage_gain",
-    "gimbal.pivot_m",
-    "imu.latency_s",
-    "vibration.scale",
-    "vibration.frequency_hz",
-};
-
-std::vector<std::string> MakeScenarioKeys() {
-  std::vector<std::string> keys = {
-      "name",
-      "nominal",
-      "wind.reference_height_m",
-      "wind.shear_exponent",
-      "wind.turbulence",
-      "sensors.imu_noise",
-      "sensors.imu_bias",
-      "sensors.imu_quantisation",
-      "sensors.imu_latency",
-      "sensors.fusion_tilt_gain",
-      "sensors.baro_noise",
-      "sensors.baro_noise_m",
-      "sensors.baro_rate_hz",
-      "sensors.baro_port_cp",
-      "imu.latency_jitter_s",
-      "flight_computer.loop_jitter_s",
-      "vibration.accel_tone_mps2",
-      "vibration.accel_broadband_mps2",
-      "vibration.gyro_tone_dps",
-      "vibration.gyro_broadband_dps",
-      "tuning.kp",
-      "tuning.ki",
-      "tuning.kd",
-      "tuning.cutoff_hz",
-  };
-  for (const auto& s : kScenarioSpreads) {
-    keys.push_back(s);
-    keys.push_back(s + "_sigma");
+template <class O>
+void AddKeys(std::vector<std::string>& keys, std::set<std::string>& text,
+             const std::vector<KeyRow<O>>& rows) {
+  for (const auto& row : rows) {
+    keys.push_back(row.key);
+    if (row.type == KeyType::kSpread) keys.push_back(row.key + "_sigma");
+    if (row.type == KeyType::kString) text.insert(row.key);
   }
-  for (const char* k :
-       {"faults.onset_s", "faults.duration_s", "faults.baro_spike_m", "faults.baro_spike_fraction",
-        "faults.i2c_fail_fraction", "faults.servo_slow_dps", "faults.loop_overrun_fraction"})
-    keys.push_back(k);
-  for (int k = 0; k < kFaultKindCount; ++k) {
-    const auto kind = static_cast<FaultKind>(k);
-    if (!FaultSupported(kind)) continue;
-    const std::string name = std::string("faults.") + FaultName(kind);
-    keys.push_back(name);
-    if (kind == FaultKind::kFcReset) continue;  // drawn over the flight, down reset_down_s
-    keys.push_back(name + "_onset_s");
-    keys.push_back(name + "_duration_s");
-  }
-  return keys;
 }
 
-const std::vector<std::string> kScenarioKeys = MakeScenarioKeys();
+// The keys each file may hold (spreads twice: "x" and "x_sigma"), and those whose value is text
+// (a --set value that is not a TOML string is taken verbatim), from the schema.
+struct KeySets {
+  std::vector<std::string> keys;
+  std::set<std::string> text;
+};
 
-// Keys whose value is text: a --set value that is not a TOML string is taken verbatim.
-const std::set<std::string> kStringKeys = {"name",       "nose.shape",         "motor.file",
-                                           "fins.shape", "fins.cross_section", "aero.cd_mach_file"};
+KeySets MakeAirframeKeys() {
+  KeySets k;
+  const AirframeSchema& s = AirframeKeySchema();
+  AddKeys(k.keys, k.text, s.top);
+  AddKeys(k.keys, k.text, s.transitions);
+  AddKeys(k.keys, k.text, s.fins);
+  AddKeys(k.keys, k.text, s.rail_buttons);
+  AddKeys(k.keys, k.text, s.launch_lugs);
+  AddKeys(k.keys, k.text, s.tuning);
+  return k;
+}
+
+KeySets MakeScenarioKeys() {
+  KeySets k;
+  const ScenarioSchema& s = ScenarioKeySchema();
+  AddKeys(k.keys, k.text, s.top);
+  AddKeys(k.keys, k.text, s.faults);
+  AddKeys(k.keys, k.text, s.tuning);
+  return k;
+}
+
+const KeySets& AirframeKeySets() {
+  static const KeySets k = MakeAirframeKeys();
+  return k;
+}
+const KeySets& ScenarioKeySets() {
+  static const KeySets k = MakeScenarioKeys();
+  return k;
+}
+
+bool IsTextKey(const std::string& key) {
+  return AirframeKeySets().text.count(key) > 0 || ScenarioKeySets().text.count(key) > 0;
+}
 
 // Sections that may also be arrays of tables ([[fins]] for several fin sets); their entries are
 // named "fins[1]", "fins[2]", ... in messages.
@@ -226,15 +118,14 @@ toml::table ParseSetValue(const std::string& key, const std::string& text) {
   const std::string doc = "v = " + text + "\n";
   try {
     toml::table t = toml::parse(doc);
-    if (kStringKeys.count(key) && !t["v"].is_string()) {
+    if (IsTextKey(key) && !t["v"].is_string()) {
       toml::table s;
       s.insert("v", text);
       return s;
     }
     return t;
   } catch (const toml::parse_error& e) {
-    if (kStringKeys.count(key) ||
-        (text.find_first_of("\"'[]{}=") == std::string::npos && !text.empty())) {
+    if (IsTextKey(key) || (text.find_first_of("\"'[]{}=") == std::string::npos && !text.empty())) {
       toml::table s;
       s.insert("v", text);
       return s;
@@ -514,7 +405,7 @@ class Reader {
     return Spread::Fixed(*OptNumber(key));
   }
 
-  // Range checks on a spread's possible values.
+  // Range checks on a spread's possible values (NaN limits: no bound on that side).
   void SpreadWithin(const std::string& key, const Spread& s, double lo, double hi,
                     const std::string& why) const {
     if (s.kind == Spread::Kind::kNormal) {
@@ -525,20 +416,67 @@ class Reader {
       }
     } else if (s.kind == Spread::Kind::kUniform) {
       if (s.lo < lo || s.hi > hi) {
-        Fail(key, "values must lie in [" + Num(lo) + ", " + Num(hi) + "] (" + why + "), got [" +
+        Fail(key, "values must lie in [" + Num(lo) + ", " +
+                      (std::isnan(hi) ? "inf)" : Num(hi) + "]") + " (" + why + "), got [" +
                       Num(s.lo) + ", " + Num(s.hi) + "]");
       }
     }
   }
 
-  // An optional number in [lo, hi]; absent: `fallback`.
-  double NumberWithin(const std::string& key, double fallback, double lo, double hi,
-                      const std::string& why) const {
-    const double v = NumberOr(key, fallback);
-    if (v < lo || v > hi) {
-      Fail(key, "must lie in [" + Num(lo) + ", " + Num(hi) + "] (" + why + "), got " + Num(v));
+  // A number against a schema row's limits.
+  void Check(const std::string& key, double v, const Limits& l, const std::string& unit) const {
+    if (!l.Bounded()) return;
+    const bool low_ok = std::isnan(l.lo) || (l.lo_open ? v > l.lo : v >= l.lo);
+    const bool high_ok = std::isnan(l.hi) || (l.hi_open ? v < l.hi : v <= l.hi);
+    if (low_ok && high_ok) return;
+    if (std::isnan(l.hi) && l.lo == 0.0) {
+      Fail(key, std::string(l.lo_open ? "must be > 0" : "must be >= 0") + ", got " + Num(v));
     }
-    return v;
+    std::string interval = std::string(l.lo_open ? "(" : "[") +
+                           (std::isnan(l.lo) ? "-inf" : Num(l.lo)) + ", " +
+                           (std::isnan(l.hi) ? "inf" : Num(l.hi)) + (l.hi_open ? ")" : "]");
+    if (*l.why != '\0') {
+      interval += std::string(" (") + l.why + ")";
+    } else if (!unit.empty()) {
+      interval += " " + unit;
+    }
+    Fail(key, "must lie in " + interval + ", got " + Num(v));
+  }
+
+  // Reads one schema row into its member (rows without a member are read by hand).
+  template <class O>
+  void Read(const KeyRow<O>& row, O& owner, const std::string& key) const {
+    if (row.number) {
+      double& v = row.number(owner);
+      v = row.Required() ? Number(key) : NumberOr(key, v);
+      Check(key, v, row.limits, row.unit);
+    } else if (row.flag) {
+      bool& b = row.flag(owner);
+      b = OptBool(key).value_or(b);
+    } else if (row.spread) {
+      Spread& sp = row.spread(owner);
+      if (Has(key) || Has(key + "_sigma")) sp = ReadSpread(key);
+      if (row.limits.Bounded()) {
+        SpreadWithin(key, sp, std::isnan(row.limits.lo) ? -HUGE_VAL : row.limits.lo, row.limits.hi,
+                     row.limits.why);
+      }
+      if (*row.limits.no_sigma != '\0' && sp.kind == Spread::Kind::kNormal) {
+        Fail(key + "_sigma", row.limits.no_sigma);
+      }
+    } else if (row.bounds) {
+      auto& b = row.bounds(owner);
+      b = Bounds(key, b);
+    }
+  }
+
+  // Every row with a member, in the schema's order; `entry` names the table of a repeatable
+  // section ("fins[2]"), empty for the rows' own section.
+  template <class O>
+  void ReadRows(const std::vector<KeyRow<O>>& rows, O& owner, const std::string& entry = "") const {
+    for (const auto& row : rows) {
+      if (!row.Generic()) continue;
+      Read(row, owner, entry.empty() ? row.key : entry + row.key.substr(row.key.find('.')));
+    }
   }
 
   void Positive(const std::string& key, double v) const {
@@ -579,6 +517,7 @@ std::uint64_t HashWithSets(const std::string& text, const std::vector<std::strin
 // [faults] (fault_params.hpp): per kind a probability and its onset and duration ranges, with
 // table-wide default ranges, and the size of each kind's effect.
 void ReadFaults(const Reader& r, FaultScenario& f) {
+  r.ReadRows(ScenarioKeySchema().faults, f);
   auto range = [&](const std::string& key, std::array<double, 2> fallback, double min,
                    const std::string& what) {
     const auto p = r.OptPair(key);
@@ -612,13 +551,6 @@ void ReadFaults(const Reader& r, FaultScenario& f) {
         kind == FaultKind::kImuReset ? std::array<double, 2>{0.65, 1.0} : duration;
     spec.duration_s = range(name + "_duration_s", kind_duration, 0.0, "a duration");
   }
-  f.baro_spike_m = r.NumberOr("faults.baro_spike_m", f.baro_spike_m);
-  r.Positive("faults.baro_spike_m", f.baro_spike_m);
-  f.baro_spike_fraction = fraction("faults.baro_spike_fraction", f.baro_spike_fraction);
-  f.i2c_fail_fraction = fraction("faults.i2c_fail_fraction", f.i2c_fail_fraction);
-  f.servo_slow_dps = r.NumberOr("faults.servo_slow_dps", f.servo_slow_dps);
-  r.Positive("faults.servo_slow_dps", f.servo_slow_dps);
-  f.loop_overrun_fraction = fraction("faults.loop_overrun_fraction", f.loop_overrun_fraction);
 }
 
 NoseShape ParseNoseShape(const Reader& r, const std::string& text) {
@@ -697,26 +629,25 @@ std::pair<std::string, std::string> SplitSetOption(const std::string& set,
   return {key, value};
 }
 
-const std::vector<std::string>& AirframeKeys() { return kAirframeKeys; }
-const std::vector<std::string>& ScenarioKeys() { return kScenarioKeys; }
+const std::vector<std::string>& AirframeKeys() { return AirframeKeySets().keys; }
+const std::vector<std::string>& ScenarioKeys() { return ScenarioKeySets().keys; }
 
 Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::string>& sets,
                       const std::optional<std::filesystem::path>& motor_override) {
   const std::string text = ReadFile(path, kMaxConfigBytes, "an airframe file");
   const std::string file = path.string();
   toml::table root = ParseFile(path, text);
-  Reader r(root, file, kAirframeKeys);
+  Reader r(root, file, AirframeKeys());
   for (const auto& s : sets) r.ApplySet(s);
   r.RejectUnknown();
 
+  // Every key with a member (schema rows), then the keys read by hand and the checks across keys.
+  const AirframeSchema& schema = AirframeKeySchema();
   Airframe a;
   a.source = file;
   a.name = r.OptString("name").value_or(path.stem().string());
+  r.ReadRows(schema.top, a);
 
-  a.body.diameter_m = r.Number("body.diameter_m");
-  a.body.length_m = r.Number("body.length_m");
-  r.Positive("body.diameter_m", a.body.diameter_m);
-  r.Positive("body.length_m", a.body.length_m);
   const double length = a.body.length_m;
   const double radius = a.body.diameter_m / 2.0;
   const auto within_body = [&](const std::string& key, double station) {
@@ -726,14 +657,7 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     }
   };
 
-  a.mass.mass_kg = r.Number("mass.mass_kg");
-  a.mass.cg_m = r.Number("mass.cg_m");
-  a.mass.inertia_transverse_kgm2 = r.Number("mass.inertia_transverse_kgm2");
-  a.mass.inertia_axial_kgm2 = r.Number("mass.inertia_axial_kgm2");
-  r.Positive("mass.mass_kg", a.mass.mass_kg);
   within_body("mass.cg_m", a.mass.cg_m);
-  r.Positive("mass.inertia_transverse_kgm2", a.mass.inertia_transverse_kgm2);
-  r.Positive("mass.inertia_axial_kgm2", a.mass.inertia_axial_kgm2);
   // Triangle inequality of a rigid body's principal moments: I_axial <= I_x + I_y = 2 I_t.
   if (a.mass.inertia_axial_kgm2 > 2.0 * a.mass.inertia_transverse_kgm2) {
     r.Fail("mass.inertia_axial_kgm2",
@@ -743,8 +667,6 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   }
 
   if (auto shape = r.OptString("nose.shape")) a.nose.shape = ParseNoseShape(r, *shape);
-  a.nose.length_m = r.Number("nose.length_m");
-  r.Positive("nose.length_m", a.nose.length_m);
   if (a.nose.length_m >= length) {
     r.Fail("nose.length_m", "nose (" + Num(a.nose.length_m) + " m) is not shorter than the body (" +
                                 Num(length) + " m)");
@@ -758,11 +680,7 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   double profile_end = a.nose.length_m;
   for (const std::string& t : r.Entries("transitions")) {
     TransitionParams tr;
-    tr.position_m = r.Number(t + ".position_m");
-    tr.length_m = r.Number(t + ".length_m");
-    tr.aft_diameter_m = r.Number(t + ".aft_diameter_m");
-    r.NonNegative(t + ".length_m", tr.length_m);
-    r.Positive(t + ".aft_diameter_m", tr.aft_diameter_m);
+    r.ReadRows(schema.transitions, tr, t);
     if (tr.position_m < profile_end - 1e-9) {
       r.Fail(t + ".position_m", "station " + Num(tr.position_m) +
                                     " m lies inside the nose or the previous transition (which end "
@@ -813,8 +731,7 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
                "unknown cross-section \"" + *cs + "\" (square, rounded, airfoil)");
       }
     }
-    fins.thickness_m = r.NumberOr(f + ".thickness_m", fins.thickness_m);
-    r.Positive(f + ".thickness_m", fins.thickness_m);
+    r.ReadRows(schema.fins, fins, f);
     const bool needed = fins.count > 0;
     // A finless set may keep its (unused) geometry in the file; it is read for type checks.
     const auto get = [&](const std::string& key, double fallback) {
@@ -868,20 +785,15 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     q.count = static_cast<int>(count);
     q.position_m = r.Number(b + ".position_m");
     within_body(b + ".position_m", q.position_m);
-    q.separation_m = r.NumberOr(b + ".separation_m", 0.0);
-    r.NonNegative(b + ".separation_m", q.separation_m);
+    r.ReadRows(schema.rail_buttons, q, b);
     if (q.position_m + (q.count - 1) * q.separation_m > length) {
       r.Fail(b + ".separation_m", "the last button lies past the aft end");
     }
-    q.outer_diameter_m = r.Number(b + ".outer_diameter_m");
-    r.Positive(b + ".outer_diameter_m", q.outer_diameter_m);
     q.inner_diameter_m = r.NumberOr(b + ".inner_diameter_m", q.outer_diameter_m);
     r.Positive(b + ".inner_diameter_m", q.inner_diameter_m);
     if (q.inner_diameter_m > q.outer_diameter_m) {
       r.Fail(b + ".inner_diameter_m", "the waist is wider than the flange");
     }
-    q.height_m = r.Number(b + ".height_m");
-    r.Positive(b + ".height_m", q.height_m);
     q.inner_height_m = r.NumberOr(b + ".inner_height_m", 0.0);
     if (q.inner_height_m < 0.0 || q.inner_height_m > q.height_m) {
       r.Fail(b + ".inner_height_m", "must lie in [0, height_m], got " + Num(q.inner_height_m));
@@ -897,12 +809,7 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     q.count = static_cast<int>(count);
     q.position_m = r.Number(l + ".position_m");
     within_body(l + ".position_m", q.position_m);
-    q.length_m = r.Number(l + ".length_m");
-    r.Positive(l + ".length_m", q.length_m);
-    q.outer_diameter_m = r.Number(l + ".outer_diameter_m");
-    r.Positive(l + ".outer_diameter_m", q.outer_diameter_m);
-    q.inner_diameter_m = r.Number(l + ".inner_diameter_m");
-    r.NonNegative(l + ".inner_diameter_m", q.inner_diameter_m);
+    r.ReadRows(schema.launch_lugs, q, l);
     if (q.inner_diameter_m >= q.outer_diameter_m) {
       r.Fail(l + ".inner_diameter_m", "the bore must be narrower than the tube");
     }
@@ -911,8 +818,6 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
 
   a.aero.reference_area_m2 = r.OptNumber("aero.reference_area_m2");
   if (a.aero.reference_area_m2) r.Positive("aero.reference_area_m2", *a.aero.reference_area_m2);
-  a.aero.surface_roughness_m = r.NumberOr("aero.surface_roughness_m", a.aero.surface_roughness_m);
-  r.NonNegative("aero.surface_roughness_m", a.aero.surface_roughness_m);
 
   // C_d: a constant (aero.cd alone), a curve (aero.cd_mach inline or aero.cd_mach_file), or, when
   // the file gives neither, the geometry estimate (drag_estimate.hpp). aero.cd_scale multiplies a
@@ -924,8 +829,6 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   if (r.Has("aero.cd") && r.Has("aero.cd_scale")) {
     r.Fail("aero.cd_scale", "give aero.cd (the curve's first point) or aero.cd_scale, not both");
   }
-  a.aero.cd_scale = r.NumberOr("aero.cd_scale", 1.0);
-  r.Positive("aero.cd_scale", a.aero.cd_scale);
   std::string curve_key = "aero.cd_mach";
   if (auto f = r.OptString("aero.cd_mach_file")) {
     curve_key = "aero.cd_mach_file";
@@ -973,7 +876,6 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   if (a.aero.cn_alpha_per_rad) r.Positive("aero.cn_alpha_per_rad", *a.aero.cn_alpha_per_rad);
   a.aero.cp_m = r.OptNumber("aero.cp_m");
   if (a.aero.cp_m) within_body("aero.cp_m", *a.aero.cp_m);
-  a.aero.pitch_damping = r.NumberOr("aero.pitch_damping", a.aero.pitch_damping);
 
   // The motor: --motor, else [motor] file relative to this file's directory.
   std::filesystem::path motor_path;
@@ -1040,65 +942,13 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
                                  " m must lie aft of the rocket's centre of mass (" +
                                  Num(a.mass.cg_m) + " m), or the gimbal steers the wrong way");
   }
-  a.gimbal.max_angle_deg = r.Number("gimbal.max_angle_deg");
-  if (!(a.gimbal.max_angle_deg > 0.0 && a.gimbal.max_angle_deg <= 30.0)) {
-    r.Fail("gimbal.max_angle_deg", "must lie in (0, 30] deg, got " + Num(a.gimbal.max_angle_deg));
-  }
-  a.gimbal.rate_limit_dps = r.NumberOr("gimbal.rate_limit_dps", a.gimbal.rate_limit_dps);
-  r.Positive("gimbal.rate_limit_dps", a.gimbal.rate_limit_dps);
-  a.gimbal.time_constant_s = r.NumberOr("gimbal.time_constant_s", a.gimbal.time_constant_s);
-  r.NonNegative("gimbal.time_constant_s", a.gimbal.time_constant_s);
-  a.gimbal.deadband_deg = r.NumberOr("gimbal.deadband_deg", a.gimbal.deadband_deg);
-  r.NonNegative("gimbal.deadband_deg", a.gimbal.deadband_deg);
-  a.gimbal.resolution_deg = r.NumberOr("gimbal.resolution_deg", a.gimbal.resolution_deg);
-  r.NonNegative("gimbal.resolution_deg", a.gimbal.resolution_deg);
   if (a.gimbal.deadband_deg >= a.gimbal.max_angle_deg) {
     r.Fail("gimbal.deadband_deg", "deadband " + Num(a.gimbal.deadband_deg) +
                                       " deg is not below the angle limit " +
                                       Num(a.gimbal.max_angle_deg) + " deg");
   }
-  a.gimbal.update_hz = r.NumberOr("gimbal.update_hz", a.gimbal.update_hz);
-  r.Positive("gimbal.update_hz", a.gimbal.update_hz);
-
-  a.rail.length_m = r.Number("rail.length_m");
-  r.NonNegative("rail.length_m", a.rail.length_m);
-
-  a.recovery.drogue_cds_m2 = r.Number("recovery.drogue_cds_m2");
-  r.NonNegative("recovery.drogue_cds_m2", a.recovery.drogue_cds_m2);
-  a.recovery.main_cds_m2 = r.Number("recovery.main_cds_m2");
-  r.Positive("recovery.main_cds_m2", a.recovery.main_cds_m2);
-  a.recovery.main_altitude_m = r.Number("recovery.main_altitude_m");
-  r.NonNegative("recovery.main_altitude_m", a.recovery.main_altitude_m);
-  a.recovery.inflation_time_s =
-      r.NumberOr("recovery.inflation_time_s", a.recovery.inflation_time_s);
-  r.NonNegative("recovery.inflation_time_s", a.recovery.inflation_time_s);
-
-  a.site.elevation_m = r.NumberOr("site.elevation_m", a.site.elevation_m);
-  a.site.gravity_inverse_square =
-      r.OptBool("site.gravity_inverse_square").value_or(a.site.gravity_inverse_square);
-  // Dry land on Earth lies between the Dead Sea shore (-430 m) and Everest (8849 m).
-  if (a.site.elevation_m < -500.0 || a.site.elevation_m > 9000.0) {
-    r.Fail("site.elevation_m", "must lie in [-500, 9000] m, got " + Num(a.site.elevation_m));
-  }
-
-  a.tuning.kp = r.Bounds("tuning.kp", a.tuning.kp);
-  a.tuning.ki = r.Bounds("tuning.ki", a.tuning.ki);
-  a.tuning.kd = r.Bounds("tuning.kd", a.tuning.kd);
-  a.tuning.cutoff_hz = r.Bounds("tuning.cutoff_hz", a.tuning.cutoff_hz);
+  r.ReadRows(schema.tuning, a.tuning);
   r.BelowNyquist("tuning.cutoff_hz", a.tuning.cutoff_hz);
-  // Least stability margins the tuner must keep at every flight condition (0: not required).
-  const std::pair<const char*, double*> margin_keys[] = {
-      {"tuning.min_gain_margin_db", &a.margin_limits.gain_margin_db},
-      {"tuning.min_phase_margin_deg", &a.margin_limits.phase_margin_deg},
-      {"tuning.min_delay_margin_ticks", &a.margin_limits.delay_margin_ticks}};
-  for (const auto& [key, value] : margin_keys) {
-    *value = r.NumberOr(key, *value);
-    r.NonNegative(key, *value);
-  }
-  if (a.margin_limits.phase_margin_deg >= 180.0) {
-    r.Fail("tuning.min_phase_margin_deg",
-           "must be below 180 deg, got " + Num(a.margin_limits.phase_margin_deg));
-  }
 
   std::uint64_t h = HashWithSets(text, sets);
   h = Fnv1a64Update(h, std::string_view("\n--motor\n", 9));
@@ -1110,150 +960,29 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
   const std::string text = ReadFile(path, kMaxConfigBytes, "a scenario file");
   const std::string file = path.string();
   toml::table root = ParseFile(path, text);
-  Reader r(root, file, kScenarioKeys, "--scenario-set");
+  Reader r(root, file, ScenarioKeys(), "--scenario-set");
   for (const auto& s : sets) r.ApplySet(s);
   r.RejectUnknown();
 
+  // Every key with a member (schema rows); absent keys keep Scenario{}'s values (params.hpp:
+  // disturbances off, sensor imperfections off, the model figures' defaults).
   Scenario sc;
   sc.source = file;
   sc.name = r.OptString("name").value_or(path.stem().string());
-  sc.nominal = r.OptBool("nominal").value_or(false);
-
-  constexpr double kInf = 1e300;  // "no bound" for range checks
-  auto& w = sc.wind;
-  w.speed_mps = r.ReadSpread("wind.speed_mps");
-  r.SpreadWithin("wind.speed_mps", w.speed_mps, 0.0, 100.0, "a wind speed in m/s");
-  w.direction_deg = r.ReadSpread("wind.direction_deg");
-  w.reference_height_m = r.NumberOr("wind.reference_height_m", w.reference_height_m);
-  r.Positive("wind.reference_height_m", w.reference_height_m);
-  w.shear_exponent = r.NumberOr("wind.shear_exponent", w.shear_exponent);
-  if (w.shear_exponent < 0.0 || w.shear_exponent >= 1.0) {
-    r.Fail("wind.shear_exponent",
-           "power-law exponent must lie in [0, 1), got " + Num(w.shear_exponent));
-  }
-  w.turbulence = r.OptBool("wind.turbulence").value_or(false);
-  w.turbulence_scale = r.ReadSpread("wind.turbulence_scale");
-  r.SpreadWithin("wind.turbulence_scale", w.turbulence_scale, 0.0, kInf, "a non-negative factor");
-
-  auto& t = sc.thrust;
-  t.misalignment_deg = r.ReadSpread("thrust.misalignment_deg");
-  r.SpreadWithin("thrust.misalignment_deg", t.misalignment_deg, -10.0, 10.0, "degrees");
-  t.offset_m = r.ReadSpread("thrust.offset_m");
-  r.SpreadWithin("thrust.offset_m", t.offset_m, -0.05, 0.05, "a lateral offset in m");
-  t.scale = r.ReadSpread("thrust.scale");
-  r.SpreadWithin("thrust.scale", t.scale, -0.5, 0.5, "a relative change of the thrust");
-  t.ignition_delay_s = r.ReadSpread("thrust.ignition_delay_s");
-  r.SpreadWithin("thrust.ignition_delay_s", t.ignition_delay_s, 0.0, 10.0, "a delay in s");
-  if (t.ignition_delay_s.kind == Spread::Kind::kNormal) {
-    r.Fail("thrust.ignition_delay_s_sigma", "a delay cannot be negative: give [lo, hi]");
-  }
-
-  sc.gimbal.zero_offset_deg = r.ReadSpread("gimbal.zero_offset_deg");
-  r.SpreadWithin("gimbal.zero_offset_deg", sc.gimbal.zero_offset_deg, -10.0, 10.0, "degrees");
-  sc.imu.mounting_error_deg = r.ReadSpread("imu.mounting_error_deg");
-  r.SpreadWithin("imu.mounting_error_deg", sc.imu.mounting_error_deg, -10.0, 10.0, "degrees");
-
-  sc.rail.tilt_deg = r.ReadSpread("rail.tilt_deg");
-  r.SpreadWithin("rail.tilt_deg", sc.rail.tilt_deg, 0.0, 30.0, "degrees from vertical");
-  sc.rail.tilt_direction_deg = r.ReadSpread("rail.tilt_direction_deg");
-
-  auto& af = sc.airframe;
-  const std::string relative = "a relative spread; beyond it masses and areas turn negative";
-  af.mass = r.ReadSpread("airframe.mass");
-  r.SpreadWithin("airframe.mass", af.mass, -0.5, 0.5, relative);
-  af.inertia = r.ReadSpread("airframe.inertia");
-  r.SpreadWithin("airframe.inertia", af.inertia, -0.5, 0.5, relative);
-  af.cd = r.ReadSpread("airframe.cd");
-  r.SpreadWithin("airframe.cd", af.cd, -0.5, 0.5, relative);
-  af.cg_m = r.ReadSpread("airframe.cg_m");
-  r.SpreadWithin("airframe.cg_m", af.cg_m, -0.5, 0.5, "a centre-of-mass shift in m");
-
-  // Hardware uncertainty (params.hpp GimbalScenario, ImuScenario, FlightComputerScenario,
-  // VibrationScenario). Absent spreads draw nothing, absent figures are 0 (off).
-  t.burn_time = r.ReadSpread("thrust.burn_time");
-  r.SpreadWithin("thrust.burn_time", t.burn_time, -0.5, 0.5, "a relative change of the burn time");
-  t.shape_warp = r.ReadSpread("thrust.shape_warp");
-  r.SpreadWithin("thrust.shape_warp", t.shape_warp, -kMaxShapeWarp, kMaxShapeWarp,
-                 "a warp amplitude; beyond it the warped time runs backwards");
-  auto& g = sc.gimbal;
-  g.rate_limit = r.ReadSpread("gimbal.rate_limit");
-  r.SpreadWithin("gimbal.rate_limit", g.rate_limit, -0.9, 2.0,
-                 "a relative change of the airframe's rate_limit_dps");
-  g.time_constant = r.ReadSpread("gimbal.time_constant");
-  r.SpreadWithin("gimbal.time_constant", g.time_constant, -0.9, 10.0,
-                 "a relative change of the airframe's time_constant_s");
-  g.deadband_deg = r.ReadSpread("gimbal.deadband_deg");
-  r.SpreadWithin("gimbal.deadband_deg", g.deadband_deg, -5.0, 5.0,
-                 "degrees added to the airframe's deadband_deg");
-  g.backlash_deg = r.ReadSpread("gimbal.backlash_deg");
-  r.SpreadWithin("gimbal.backlash_deg", g.backlash_deg, 0.0, 5.0, "degrees of linkage play");
-  g.update_hz = r.ReadSpread("gimbal.update_hz");
-  r.SpreadWithin("gimbal.update_hz", g.update_hz, 1.0, 1000.0, "a servo frame rate in Hz");
-  if (g.update_hz.kind == Spread::Kind::kNormal) {
-    r.Fail("gimbal.update_hz_sigma",
-           "a frame rate is not a zero-mean offset: give a rate or [lo, hi]");
-  }
-  g.linkage_gain = r.ReadSpread("gimbal.linkage_gain");
-  r.SpreadWithin("gimbal.linkage_gain", g.linkage_gain, -0.5, 0.5,
-                 "a relative error of the linkage ratio");
-  g.pivot_m = r.ReadSpread("gimbal.pivot_m");
-  r.SpreadWithin("gimbal.pivot_m", g.pivot_m, -0.1, 0.1, "a pivot station error in m");
-  sc.imu.latency_jitter_s = r.NumberWithin("imu.latency_jitter_s", 0.0, 0.0,
-                                           0.5 * ImuModel::kMaxLatencyS, "a per-read jitter in s");
-  sc.imu.latency_s = r.ReadSpread("imu.latency_s");
-  // Latency and jitter each within half of what the IMU model keeps (ImuModel::kMaxLatencyS).
-  r.SpreadWithin("imu.latency_s", sc.imu.latency_s, 0.0, 0.5 * ImuModel::kMaxLatencyS,
-                 "a latency in s");
-  sc.flight_computer.loop_jitter_s = r.NumberWithin(
-      "flight_computer.loop_jitter_s", 0.0, 0.0, 0.005, "a loop start delay in s, within a tick");
-  auto& vb = sc.vibration;
-  vb.scale = r.ReadSpread("vibration.scale");
-  r.SpreadWithin("vibration.scale", vb.scale, 0.0, 100.0, "a non-negative factor");
-  vb.frequency_hz = r.ReadSpread("vibration.frequency_hz");
-  r.SpreadWithin("vibration.frequency_hz", vb.frequency_hz, 1.0, 5000.0, "a frequency in Hz");
-  if (vb.frequency_hz.kind == Spread::Kind::kNormal) {
-    r.Fail("vibration.frequency_hz_sigma", "a frequency is not a zero-mean offset: give [lo, hi]");
-  }
-  vb.accel_tone_mps2 = r.NumberWithin("vibration.accel_tone_mps2", 0.0, 0.0, 1000.0, "m/s^2");
-  vb.accel_broadband_mps2 =
-      r.NumberWithin("vibration.accel_broadband_mps2", 0.0, 0.0, 1000.0, "m/s^2");
-  vb.gyro_tone_dps = r.NumberWithin("vibration.gyro_tone_dps", 0.0, 0.0, 2000.0, "deg/s");
-  vb.gyro_broadband_dps = r.NumberWithin("vibration.gyro_broadband_dps", 0.0, 0.0, 2000.0, "deg/s");
-
-  auto& se = sc.sensors;
-  se.imu_noise = r.OptBool("sensors.imu_noise").value_or(false);
-  se.imu_bias = r.OptBool("sensors.imu_bias").value_or(false);
-  se.imu_quantisation = r.OptBool("sensors.imu_quantisation").value_or(false);
-  se.imu_latency = r.OptBool("sensors.imu_latency").value_or(false);
-  se.fusion_tilt_gain = r.NumberOr("sensors.fusion_tilt_gain", se.fusion_tilt_gain);
-  r.NonNegative("sensors.fusion_tilt_gain", se.fusion_tilt_gain);
-  se.baro_noise = r.OptBool("sensors.baro_noise").value_or(false);
-  se.baro_noise_m = r.NumberOr("sensors.baro_noise_m", se.baro_noise_m);
-  r.NonNegative("sensors.baro_noise_m", se.baro_noise_m);
-  se.baro_rate_hz = r.NumberOr("sensors.baro_rate_hz", se.baro_rate_hz);
-  // Barometers of this class read at up to about 200 Hz; beyond 1 kHz the reading's tick counter
-  // (time x rate) would leave the integers it is kept in.
-  if (!(se.baro_rate_hz > 0.0 && se.baro_rate_hz <= 1000.0)) {
-    r.Fail("sensors.baro_rate_hz", "must lie in (0, 1000] Hz, got " + Num(se.baro_rate_hz));
-  }
-  se.baro_port_cp = r.NumberOr("sensors.baro_port_cp", 0.0);
-  // A pressure coefficient cannot exceed 1 (stagnation); static ports sit well inside [-2, 1].
-  if (se.baro_port_cp < -2.0 || se.baro_port_cp > 1.0) {
-    r.Fail("sensors.baro_port_cp",
-           "a static-port pressure coefficient must lie in [-2, 1], got " + Num(se.baro_port_cp));
-  }
+  r.ReadRows(ScenarioKeySchema().top, sc);
 
   ReadFaults(r, sc.faults);
 
   if (r.Has("tuning")) {
     TuningBounds b;
-    for (const char* k : {"tuning.kp", "tuning.ki", "tuning.kd", "tuning.cutoff_hz"}) {
-      if (!r.Has(k)) r.Fail(k, "missing: a scenario's [tuning] table must give all four bounds");
+    const auto& rows = ScenarioKeySchema().tuning;
+    for (const auto& row : rows) {
+      if (!r.Has(row.key)) {
+        r.Fail(row.key, "missing: a scenario's [tuning] table must give all " +
+                            std::to_string(rows.size()) + " bounds");
+      }
     }
-    b.kp = r.Bounds("tuning.kp", b.kp);
-    b.ki = r.Bounds("tuning.ki", b.ki);
-    b.kd = r.Bounds("tuning.kd", b.kd);
-    b.cutoff_hz = r.Bounds("tuning.cutoff_hz", b.cutoff_hz);
+    r.ReadRows(rows, b);
     r.BelowNyquist("tuning.cutoff_hz", b.cutoff_hz);
     sc.tuning = b;
   }

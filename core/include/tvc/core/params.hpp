@@ -4,6 +4,13 @@
 // struct per TOML table, one member per key, with the key's name. The core never reads files: the
 // tuner's loaders fill these structs and validate them; the core builds its models from them.
 //
+// Defaults: a member's initialiser is what a file that omits its key gets (the tuner's key schema,
+// tuner/include/tvc/tuner/formats/config_schema.hpp, reads it from here and prints it in README's
+// key reference). A default-constructed Scenario is therefore calm: every disturbance off, every
+// sensor imperfection off. Members of keys a file must give (the airframe's geometry, masses,
+// gimbal limits, recovery) hold the default airframe's figures (data/airframes/default.toml) so a
+// program can build an Airframe without a file; a test checks that they match the file.
+//
 // Conventions (DESIGN.md section 3): SI units unless the name carries a suffix (_deg, _dps, _hz);
 // axial stations (*_m positions) are measured from the nose tip, positive aft.
 #pragma once
@@ -220,83 +227,83 @@ struct Spread {
 };
 
 struct WindScenario {
-  Spread speed_mps = Spread::Uniform(0.0, 5.0);
-  Spread direction_deg = Spread::Uniform(0.0, 360.0);  // blows from, clockwise from North
+  Spread speed_mps;
+  Spread direction_deg;  // blows from, clockwise from North
   double reference_height_m = 10.0;
   double shear_exponent = 0.14;
-  bool turbulence = true;
-  Spread turbulence_scale = Spread::Uniform(0.5, 1.5);
+  bool turbulence = false;
+  Spread turbulence_scale;  // none: 0, i.e. no turbulence even with `turbulence` on
 };
 
 struct ThrustScenario {
-  Spread misalignment_deg = Spread::Normal(0.3);
-  Spread offset_m = Spread::Normal(0.0005);
-  Spread scale = Spread::Normal(0.03);  // relative
-  Spread ignition_delay_s = Spread::Uniform(0.0, 0.3);
+  Spread misalignment_deg;
+  Spread offset_m;
+  Spread scale;  // relative
+  Spread ignition_delay_s;
   // Shape of the curve at constant impulse (vehicle_variation.hpp): a relative stretch of the
   // burn time, and the amplitude of a smooth time warp that moves impulse between the start and
   // the end of the burn.
-  Spread burn_time = Spread::Normal(0.03);  // relative
-  Spread shape_warp = Spread::Normal(0.1);  // warp amplitude a, |a| <= kMaxShapeWarp
+  Spread burn_time;   // relative
+  Spread shape_warp;  // warp amplitude a, |a| <= kMaxShapeWarp
 };
 
 // The servos and linkage of one flight against the airframe's [gimbal] figures (the nominal).
 struct GimbalScenario {
-  Spread zero_offset_deg = Spread::Normal(0.15);
-  Spread rate_limit = Spread::Uniform(-0.4, 0.2);     // relative change of rate_limit_dps
-  Spread time_constant = Spread::Uniform(-0.2, 0.6);  // relative change of time_constant_s
-  Spread deadband_deg = Spread::Uniform(0.1, 0.5);    // added to the airframe's deadband_deg
-  Spread backlash_deg = Spread::Uniform(0.0, 0.3);    // linkage play at the nozzle
-  Spread update_hz;                                   // none: the airframe's update_hz
-  Spread linkage_gain = Spread::Normal(0.03);         // relative, per axis
-  Spread pivot_m = Spread::Normal(0.005);             // error of the pivot station, m
+  Spread zero_offset_deg;
+  Spread rate_limit;     // relative change of rate_limit_dps
+  Spread time_constant;  // relative change of time_constant_s
+  Spread deadband_deg;   // added to the airframe's deadband_deg
+  Spread backlash_deg;   // linkage play at the nozzle
+  Spread update_hz;      // none: the airframe's update_hz
+  Spread linkage_gain;   // relative, per axis
+  Spread pivot_m;        // error of the pivot station, m
 };
 
 struct ImuScenario {
-  Spread mounting_error_deg = Spread::Normal(0.3);
+  Spread mounting_error_deg;
   // Age of the fused outputs when the flight computer reads them (sensors.imu_latency on):
   // drawn once per flight; each read adds a uniform [0, latency_jitter_s] on top.
-  Spread latency_s = Spread::Uniform(0.010, 0.020);
-  double latency_jitter_s = 0.010;
+  Spread latency_s;  // none: 10 ms
+  double latency_jitter_s = 0.0;
 };
 
 // The flight computer's loop: each control tick starts (reads the sensors, writes the servo
 // command) a uniform [0, loop_jitter_s] after its nominal time.
 struct FlightComputerScenario {
-  double loop_jitter_s = 0.001;
+  double loop_jitter_s = 0.0;
 };
 
 // Motor vibration at the IMU while the motor burns (sensors.hpp ImuVibration): a tone at
 // frequency_hz plus broadband noise, per axis, proportional to thrust; the figures hold at the
 // motor's average thrust and are multiplied by the flight's `scale` draw.
 struct VibrationScenario {
-  Spread scale = Spread::Uniform(0.5, 1.5);            // factor, floored at 0
-  Spread frequency_hz = Spread::Uniform(40.0, 120.0);  // of the tone
-  double accel_tone_mps2 = 3.0;                        // peak, before the chip's filter
-  double accel_broadband_mps2 = 1.5;                   // RMS per sample
-  double gyro_tone_dps = 2.0;                          // peak, before the chip's filter
-  double gyro_broadband_dps = 0.5;                     // RMS per sample
+  Spread scale;                       // factor, floored at 0; none: 0 (no vibration)
+  Spread frequency_hz;                // of the tone
+  double accel_tone_mps2 = 0.0;       // peak, before the chip's filter
+  double accel_broadband_mps2 = 0.0;  // RMS per sample
+  double gyro_tone_dps = 0.0;         // peak, before the chip's filter
+  double gyro_broadband_dps = 0.0;    // RMS per sample
 };
 
 struct RailScenario {
-  Spread tilt_deg = Spread::Uniform(0.0, 3.0);
-  Spread tilt_direction_deg = Spread::Uniform(0.0, 360.0);
+  Spread tilt_deg;
+  Spread tilt_direction_deg;
 };
 
 struct AirframeScenario {  // relative spreads unless a unit is given
-  Spread mass = Spread::Normal(0.02);
-  Spread inertia = Spread::Normal(0.05);
-  Spread cd = Spread::Normal(0.05);
-  Spread cg_m = Spread::Normal(0.01);
+  Spread mass;
+  Spread inertia;
+  Spread cd;
+  Spread cg_m;
 };
 
 struct SensorScenario {
-  bool imu_noise = true;
-  bool imu_bias = true;
-  bool imu_quantisation = true;
-  bool imu_latency = true;
+  bool imu_noise = false;
+  bool imu_bias = false;
+  bool imu_quantisation = false;
+  bool imu_latency = false;
   double fusion_tilt_gain = 1.0;
-  bool baro_noise = true;
+  bool baro_noise = false;
   double baro_noise_m = 0.25;
   double baro_rate_hz = 50.0;
   // Static-port pressure coefficient: the port reads p + baro_port_cp * q, an altitude error of

@@ -1,28 +1,21 @@
 // Airframe and scenario files (TOML) -> the shared parameter structs of tvc/core/params.hpp.
 //
-// Every key of a file maps 1:1 to the struct member of the same name (README "Airframe file" and
-// "Scenario file" list them). Loading is: parse (toml++), apply the `--set section.key=value`
-// overrides to the parsed table, reject unknown keys, read and type-check every key, then
-// validate the values (impossible geometry, masses, limits, bounds, NaN/inf). Every error is a
+// Every key of a file maps 1:1 to the struct member of the same name. The keys, their defaults,
+// units, valid values and meanings are one table, config_schema.hpp (README "Airframe file" and
+// "Scenario file" print it: `tvc-tune keys airframe|scenario`). Loading is: parse (toml++), apply
+// the `--set section.key=value` overrides to the parsed table, reject unknown keys, read and
+// type-check every key of the schema, then validate the values (the rows' limits, then impossible
+// geometry, masses, limits and bounds across keys; NaN/inf everywhere). Every error is a
 // std::runtime_error whose message names the file (with the line when the value came from it),
 // the dotted key and what is wrong, e.g.
 //   data/airframes/x.toml:12: aero.cd: must be > 0, got -0.2
 //   data/airframes/x.toml: --set fins.spam=1: unknown key fins.spam
 //
-// Airframe: required keys are the figures with no generic default (body, mass, nose length, fins
-// count and, with fins, their geometry, aero.cd, motor.file (unless a motor override is given),
-// motor.position_m, gimbal.pivot_m, gimbal.max_angle_deg, rail.length_m, the recovery areas and
-// main altitude). Optional keys default to the struct's defaults, except motor.cg_from_nozzle_m
-// (half the motor's length) and motor.casing_radius_m (half its diameter), which come from the
-// .eng header, and `name` (the file's stem). [motor] file is relative to the airframe file.
-//
-// Scenario: every key is optional. A disturbance key is a two-element array [lo, hi] (uniform
-// draw), a number (fixed value), or, written with the suffix `_sigma`, a zero-mean normal draw
-// with that standard deviation; a disturbance the file does not mention is off (Spread::Kind::
-// kNone), a sensor flag it does not mention is false, and the model figures (wind reference
-// height and shear, fusion gain, barometer noise and rate) default to the struct's values
-// (sensors.baro_port_cp, the static port's dynamic-pressure error, to 0: off). An
-// optional [tuning] table, when present, must give all four bounds.
+// A key a file omits gets the schema's default: the member's initialiser in params.hpp, or, for
+// keys read by hand, what the row's `fallback` says (required; from the motor file; the file's
+// stem for `name`). A scenario that omits a disturbance does not draw it (Spread::Kind::kNone),
+// one that omits a sensor flag has that imperfection off. An optional [tuning] table in a
+// scenario, when present, must give every bound.
 //
 // Provenance: content_hash is FNV-1a 64 (hex) over the file's bytes, each --set text and, for an
 // airframe, the motor file's bytes: it changes whenever the effective input changes.
