@@ -177,6 +177,19 @@ TEST(ConfigSchema, SetAcceptsEveryRowAndTheSigmaOfEverySpread) {
       << e;
 }
 
+TEST(ConfigSchema, AMistypedKeyIsRefusedWithTheNearestKnownOne) {
+  std::string e = ErrorOf([] { LoadAirframe(kDefaultAirframe, {"gimbal.max_angel_deg=5"}); });
+  EXPECT_NE(e.find("unknown key gimbal.max_angel_deg (did you mean gimbal.max_angle_deg?)"),
+            std::string::npos)
+      << e;
+  e = ErrorOf([] { LoadScenario(kDefaultScenario, {"wind.speed_mps_sigm=1"}); });
+  EXPECT_NE(e.find("(did you mean wind.speed_mps_sigma?)"), std::string::npos) << e;
+  // Nothing near: no suggestion.
+  e = ErrorOf([] { LoadAirframe(kDefaultAirframe, {"gimbal.colour=1"}); });
+  EXPECT_NE(e.find("unknown key gimbal.colour"), std::string::npos) << e;
+  EXPECT_EQ(e.find("did you mean"), std::string::npos) << e;
+}
+
 TEST(ConfigSchema, KeysMarkdownListsEveryKeyOnce) {
   const std::string md = KeysMarkdown("airframe");
   for (const auto& key : AirframeKeys()) {

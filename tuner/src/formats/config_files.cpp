@@ -84,6 +84,36 @@ bool Contains(const std::vector<std::string>& v, std::string_view k) {
   return std::find(v.begin(), v.end(), k) != v.end();
 }
 
+// Edit distance (insertions, deletions, substitutions) between two keys.
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean x?)" for the known key nearest a mistyped one, within two edits; else "".
+std::string Suggestion(const std::vector<std::string>& known, const std::string& key) {
+  const std::string* best = nullptr;
+  std::size_t best_distance = 3;
+  for (const auto& k : known) {
+    const std::size_t d = EditDistance(k, key);
+    if (d < best_distance) {
+      best = &k;
+      best_distance = d;
+    }
+  }
+  return best ? " (did you mean " + *best + "?)" : "";
+}
+
 std::string TypeName(const toml::node& n) {
   switch (n.type()) {
     case toml::node_type::table:
@@ -197,7 +227,8 @@ class Reader {
   void ApplySet(const std::string& set) {
     const auto [key, text] = SplitSetOption(set, option_);
     if (!Contains(known_, key)) {
-      throw std::runtime_error(file_ + ": " + option_ + " " + set + ": unknown key " + key);
+      throw std::runtime_error(file_ + ": " + option_ + " " + set + ": unknown key " + key +
+                               Suggestion(known_, key));
     }
     toml::table parsed;
     try {
@@ -240,7 +271,9 @@ class Reader {
       if (node.is_table() && sections.count(key)) {
         for (const auto& [k2, node2] : *node.as_table()) {
           const std::string dotted = key + "." + std::string(k2.str());
-          if (!Contains(known_, dotted)) Fail(dotted, "unknown key " + dotted);
+          if (!Contains(known_, dotted)) {
+            Fail(dotted, "unknown key " + dotted + Suggestion(known_, dotted));
+          }
         }
       } else if (node.is_array() && kArraySections.count(key) && sections.count(key)) {
         const auto& arr = *node.as_array();
@@ -254,14 +287,16 @@ class Reader {
           for (const auto& [k2, node2] : *t) {
             const std::string dotted = key + "." + std::string(k2.str());
             if (!Contains(known_, dotted)) {
-              Fail(entry + "." + std::string(k2.str()), "unknown key " + dotted);
+              Fail(entry + "." + std::string(k2.str()),
+                   "unknown key " + dotted + Suggestion(known_, dotted));
             }
           }
         }
       } else if (sections.count(key)) {
         Fail(key, "expected a table [" + key + "], got " + TypeName(node));
       } else if (!Contains(known_, key)) {
-        Fail(key, node.is_table() ? "unknown table [" + key + "]" : "unknown key " + key);
+        Fail(key, node.is_table() ? "unknown table [" + key + "]"
+                                  : "unknown key " + key + Suggestion(known_, key));
       }
     }
   }
