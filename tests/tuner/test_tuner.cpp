@@ -117,6 +117,8 @@ TEST(Tuner, BoundsOutOfOrderAreRejected) {
   TuningBounds b;
   b.kd = {5.0, 1.0};
   EXPECT_THROW(CheckBounds(b), std::runtime_error);
+  b.kd = {1.0, 2e4};  // beyond the header's range of Kd, (0, 1e4]
+  EXPECT_THROW(CheckBounds(b), std::runtime_error);
   EXPECT_THROW(CheckAlgorithm("simulated_annealing"), std::runtime_error);
 }
 

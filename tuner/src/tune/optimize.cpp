@@ -278,6 +278,15 @@ void CheckBounds(const TuningBounds& b) {
       throw std::runtime_error(std::string(f->tuning_key) +
                                ": bounds must be 0 < min < max, got [" + std::to_string(v[0]) +
                                ", " + std::to_string(v[1]) + "]");
+    // Within the figure's own range (its absolute ends; the cutoff's Nyquist end is the file
+    // reader's), so that no candidate the search may ask about is a header the reader refuses.
+    const fw::FigureBound& lo = f->figure.lo;
+    const fw::FigureBound& hi = f->figure.hi;
+    if ((lo.times == nullptr && (lo.open ? v[0] <= lo.value : v[0] < lo.value)) ||
+        (hi.times == nullptr && (hi.open ? v[1] >= hi.value : v[1] > hi.value)))
+      throw std::runtime_error(std::string(f->tuning_key) + ": bounds [" + std::to_string(v[0]) +
+                               ", " + std::to_string(v[1]) +
+                               "] reach outside the figure's range (" + f->figure.what + ")");
   }
 }
 
