@@ -110,14 +110,14 @@ int Run(int argc, char** argv) {
   TuneArgs tune;
   AddWorldOptions(app, tune.world, true);
   app.add_option("--objective", tune.objective, "Objective:\n" + ObjectiveHelp())
-      ->default_val("tilt_rms");
+      ->capture_default_str();
   app.add_option("--gains", tune.gains, "Starting gains header (default: the committed one)");
-  app.add_option("--flights", tune.flights, "Training flights per candidate")->default_val(48);
+  app.add_option("--flights", tune.flights, "Training flights per candidate")->capture_default_str();
   app.add_option("--validation-flights", tune.validation_flights, "Fresh validation flights")
-      ->default_val(200);
-  app.add_option("--max-evals", tune.max_evals, "Evaluation budget")->default_val(200);
+      ->capture_default_str();
+  app.add_option("--max-evals", tune.max_evals, "Evaluation budget")->capture_default_str();
   app.add_option("--algorithm", tune.algorithm, "Search:\n" + AlgorithmHelp())
-      ->default_val("cobyla");
+      ->capture_default_str();
   app.add_option("--threads", tune.threads, "OpenMP threads, >= 1 (default: all cores)")
       ->check(kThreadsCheck);
   app.add_option("--out", tune.out, "Header to write (default: firmware/generated/tvc_gains.h)");
@@ -142,7 +142,7 @@ int Run(int argc, char** argv) {
       ->check(CLI::IsMember({"apogee", "landing"}));
   sim_cmd->add_option("--flight", sim.flight_index,
                       "Flight index of the scenario draw (with --seed)");
-  sim_cmd->add_option("--out", sim.out_dir, "Output directory")->default_val("out/sim");
+  sim_cmd->add_option("--out", sim.out_dir, "Output directory")->capture_default_str();
   sim_cmd->add_option("--report", sim.report,
                       "JSON report (default: <out>/report.json; '-': standard output)");
   sim_cmd->add_flag("--quiet", sim.quiet, "No summary on stdout");
@@ -162,7 +162,7 @@ int Run(int argc, char** argv) {
   AddWorldOptions(*eval_cmd, eval.world, true);
   eval_cmd->add_option("--gains", eval.gains, "Gains header (default: the committed one)");
   eval_cmd->add_option("--control", eval_control, "on | off")->check(CLI::IsMember({"on", "off"}));
-  eval_cmd->add_option("--flights", eval.flights, "Number of flights")->default_val(200);
+  eval_cmd->add_option("--flights", eval.flights, "Number of flights")->capture_default_str();
   eval_cmd->add_option("--threads", eval.threads, "OpenMP threads, >= 1 (default: all cores)")
       ->check(kThreadsCheck);
   eval_cmd
@@ -192,7 +192,7 @@ int Run(int argc, char** argv) {
   robust_cmd->add_option("--gains", robust.gains, "Gains header A (default: the committed one)");
   robust_cmd->add_option("--against", robust.against,
                          "Gains header B (default: firmware/reference/tvc_gains.h)");
-  robust_cmd->add_option("--flights", robust.flights, "Flights per row")->default_val(200);
+  robust_cmd->add_option("--flights", robust.flights, "Flights per row")->capture_default_str();
   robust_cmd->add_option("--threads", robust.threads, "OpenMP threads (default: all cores)");
   robust_cmd->add_option("--report", robust.report, "JSON report file");
   robust_cmd->add_option("--csv", robust.csv, "The table as CSV (for scripts/plot_robustness.py)");

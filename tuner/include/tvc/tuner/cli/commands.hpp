@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "tvc/tuner/tune/optimize.hpp"
+
 namespace tvc::tuner {
 
 // Options every command that flies the simulator shares.
@@ -66,10 +68,11 @@ struct TuneArgs {
   WorldArgs world;
   std::optional<std::string> gains;  // starting gains; default: the committed header
   std::string objective = "tilt_rms";
-  int flights = 48;
-  int validation_flights = 200;
-  int max_evals = 200;
-  std::string algorithm = "cobyla";
+  // The tuner's own defaults (TuneOptions, tune/optimize.hpp), shown by --help as they are.
+  int flights = TuneOptions{}.flights;
+  int validation_flights = TuneOptions{}.validation_flights;
+  int max_evals = TuneOptions{}.max_evals;
+  std::string algorithm = TuneOptions{}.algorithm;
   int threads = 0;
   std::optional<std::string> out;  // header to write; default: the committed header's path
   std::optional<std::string> report;
