@@ -1,4 +1,4 @@
-"""Shared pieces of the plotting scripts (plot_flight.py, plot_montecarlo.py, plot_tuning.py).
+"""Shared pieces of the plotting scripts (scripts/plot_*.py).
 
 Reading: the tvc-tune CSV files are plain comma-separated tables with one header row; the flight
 log adds a version line ("# tvc-flight-log 1") before it. Every numeric column is parsed as float;
@@ -148,6 +148,19 @@ def check_output_path(path):
         raise InputError(f"{path}: output directory {directory} does not exist")
     if not path.lower().endswith(".png"):
         raise InputError(f"{path}: output must be a .png file")
+
+
+def read_table_to_plot(path, output, columns, rows_name):
+    """The common start of a one-table plot: the output path (OUTPUT, or PATH with .png) checked,
+    the CSV read with COLUMNS required and at least one row ("PATH: no ROWS_NAME (header
+    only)" otherwise). Returns (table, output)."""
+    output = output or os.path.splitext(path)[0] + ".png"
+    check_output_path(output)
+    table = read_csv(path)
+    table.require(columns)
+    if len(table) == 0:
+        raise InputError(f"{path}: no {rows_name} (header only)")
+    return table, output
 
 
 def save_figure(fig, path, dpi=110):

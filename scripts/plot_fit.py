@@ -12,7 +12,7 @@ import argparse
 import os
 import sys
 
-from plot_common import InputError, check_output_path, fmt, import_pyplot, read_csv, run, save_figure
+from plot_common import InputError, fmt, import_pyplot, read_table_to_plot, run, save_figure
 
 COLUMNS = ["time_s", "channel", "logged", "model", "residual", "sigma"]
 CHANNELS = [
@@ -47,12 +47,7 @@ def main():
     args = parse_args()
     import numpy as np
 
-    output = args.output or os.path.splitext(args.csv)[0] + ".png"
-    check_output_path(output)
-    table = read_csv(args.csv)
-    table.require(COLUMNS)
-    if len(table) == 0:
-        raise InputError(f"{args.csv}: no samples (header only)")
+    table, output = read_table_to_plot(args.csv, args.output, COLUMNS, "samples")
     channel = np.array(table.strings("channel"))
     known = {c for c, _, _ in CHANNELS}
     unknown = sorted(set(channel) - known)

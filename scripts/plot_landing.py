@@ -15,7 +15,7 @@ import math
 import os
 import sys
 
-from plot_common import InputError, check_output_path, import_pyplot, read_csv, read_json, run, save_figure
+from plot_common import InputError, import_pyplot, read_table_to_plot, read_json, run, save_figure
 
 COLUMNS = ["flight", "failed", "landing_x_m", "landing_y_m"]
 ELLIPSE_COLORS = ["tab:red", "tab:orange", "goldenrod"]
@@ -76,12 +76,7 @@ def main():
     args = parse_args()
     import numpy as np
 
-    output = args.output or os.path.splitext(args.csv)[0] + ".png"
-    check_output_path(output)
-    table = read_csv(args.csv)
-    table.require(COLUMNS)
-    if len(table) == 0:
-        raise InputError(f"{args.csv}: no flights (header only)")
+    table, output = read_table_to_plot(args.csv, args.output, COLUMNS, "flights")
     x, y = table.floats("landing_x_m"), table.floats("landing_y_m")
     failed = table.floats("failed") != 0.0
     landed = np.isfinite(x) & np.isfinite(y)

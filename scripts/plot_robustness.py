@@ -10,7 +10,7 @@ row where A is more than 3 % worse than B (or fails more often) is marked in red
 import argparse
 import os
 
-from plot_common import InputError, check_output_path, import_pyplot, read_csv, run, save_figure
+from plot_common import InputError, import_pyplot, read_table_to_plot, run, save_figure
 
 COLUMNS = ["group", "change", "a_mean_deg", "a_p95_deg", "a_failures", "b_mean_deg", "b_p95_deg",
            "b_failures", "difference_percent"]
@@ -30,12 +30,7 @@ def main():
     labels = args.labels.split(",")
     if len(labels) != 2:
         raise InputError(f"--labels: expected two names separated by a comma, got {args.labels!r}")
-    output = args.output or os.path.splitext(args.csv)[0] + ".png"
-    check_output_path(output)
-    table = read_csv(args.csv)
-    table.require(COLUMNS)
-    if len(table) == 0:
-        raise InputError(f"{args.csv}: no rows")
+    table, output = read_table_to_plot(args.csv, args.output, COLUMNS, "rows")
 
     import numpy as np
 

@@ -11,7 +11,7 @@ import argparse
 import os
 import sys
 
-from plot_common import InputError, check_output_path, fmt, import_pyplot, read_csv, run, save_figure
+from plot_common import InputError, fmt, import_pyplot, read_table_to_plot, run, save_figure
 
 GAINS = [
     ("kp_per_s2", "Kp [1/s²]"),
@@ -35,12 +35,8 @@ def main():
     import numpy as np
     from matplotlib.colors import LogNorm, Normalize
 
-    output = args.output or os.path.splitext(args.trace)[0] + ".png"
-    check_output_path(output)
-    table = read_csv(args.trace)
-    table.require(["evaluation", "score", "best"] + [c for c, _ in GAINS])
-    if len(table) == 0:
-        raise InputError(f"{args.trace}: no evaluations (header only)")
+    columns = ["evaluation", "score", "best"] + [c for c, _ in GAINS]
+    table, output = read_table_to_plot(args.trace, args.output, columns, "evaluations")
     n = table.floats("evaluation")
     score = table.floats("score")
     best = table.floats("best")
