@@ -19,18 +19,6 @@ constexpr double kMile = 1609.344;  // m
 constexpr double kKmh = 1.0 / 3.6;  // m/s
 constexpr double kImuClipG = 4.0;   // BNO055 accelerometer range in fusion modes (DESIGN.md 6)
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string Upper(std::string_view s) {
-  std::string out(s);
-  for (auto& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
-
 struct Line {
   std::size_t number;  // 1-based
   std::string_view text;

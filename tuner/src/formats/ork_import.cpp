@@ -21,12 +21,6 @@
 namespace tvc::tuner {
 namespace {
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 std::string F(double v) { return FormatDouble(v); }
 
 // Mass, centre of mass (station) and moments of inertia about the own centre of mass.

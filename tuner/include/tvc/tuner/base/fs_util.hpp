@@ -112,6 +112,10 @@ std::string HexHash(std::uint64_t hash);  // 16 lower-case hex digits
 // `s` without leading and trailing blanks (space, tab, CR, LF).
 std::string_view Trim(std::string_view s);
 
+// `s` in lower / upper case (ASCII letters only; other bytes as they are).
+std::string Lower(std::string_view s);
+std::string Upper(std::string_view s);
+
 // The shortest decimal text that reads back as exactly `value` (std::to_chars), e.g. "0.45",
 // "1e-05", "16". Non-finite values give "nan", "inf", "-inf".
 std::string FormatDouble(double value);
