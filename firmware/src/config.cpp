@@ -79,11 +79,6 @@ Config DefaultConfig() {
   c.count_member = static_cast<uint32_t>(std::size(g::time_name));
   TVC_FW_HEADER_CURVES(TVC_FW_READ_CURVE)
 #undef TVC_FW_READ_CURVE
-  // Not in the header: the integral alone may ask for the angular acceleration full gimbal gives
-  // at the motor's sustain thrust (about 40 N * 0.4 m * sin 5 deg / 0.39 kg m^2 = 3.6 rad/s^2),
-  // doubled: enough to cancel a few degrees of thrust misalignment, not enough to hold a
-  // wound-up saturation.
-  c.integral_limit_radps2 = 8.0f;
   c.thrust_floor_n = 20.0f;  // a little under the burnout threshold
   c.moment_arm_floor_m = 0.05f;
   // The BNO055 accelerometer's 4 g, less and plus 0.1 m/s^2: 8x its 0.012 m/s^2 rms noise,

@@ -410,6 +410,27 @@ TEST(ConfigTable, ConfigToHeaderTextToConfigIsTheIdentity) {
   }
 }
 
+// An optional figure (the integral limit) is written only off its fallback; a header without it
+// flies the fallback, one with it its value, and the round trip holds either way.
+TEST(ConfigTable, AnOptionalFigureIsWrittenOnlyOffItsFallback) {
+  const Airframe a = LoadAirframe(kDefaultAirframe);
+  Gains g = GainsFromHeader(ReadGainsHeader(kReference));
+  ASSERT_EQ(g.integral_limit_radps2, 8.0);
+  const GainsHeader at_fallback = MakeGainsHeader(a, g, {});
+  EXPECT_FALSE(at_fallback.HasNumber("kIntegralLimit_radps2"));
+  EXPECT_EQ(ConfigFromHeader(at_fallback).integral_limit_radps2, 8.0f);
+  EXPECT_EQ(fw::DefaultConfig().integral_limit_radps2, 8.0f);  // the same fallback, compiled
+  g.integral_limit_radps2 = 5.5;
+  const std::string text = FormatGainsHeader(MakeGainsHeader(a, g, {}));
+  EXPECT_NE(text.find("inline constexpr double kCutoff_hz = 15.0;\n"
+                      "inline constexpr double kIntegralLimit_radps2 = 5.5;\n"),
+            std::string::npos);
+  const fw::Config flashed = ConfigFromHeader(ParseGainsHeader(text, "t.h"));
+  EXPECT_EQ(flashed.integral_limit_radps2, 5.5f);
+  ExpectSameConfig(WithGains(ConfigForAirframe(a, GainsFromHeader(at_fallback)), g, "test"),
+                   flashed);
+}
+
 // Every committed header reads to the same Config as the writer's text of it.
 TEST(ConfigTable, CommittedHeadersReadBackThroughTheirOwnText) {
   const std::filesystem::path root(TVC_SOURCE_DIR);
@@ -426,8 +447,10 @@ TEST(ConfigTable, CommittedHeadersReadBackThroughTheirOwnText) {
 // Every figure of the table is written, and a value just outside its range is refused with the
 // file, line and key, the range and what the figure is.
 TEST(ConfigTable, EveryFigureIsWrittenAndCheckedAgainstItsRange) {
-  const std::string text = FormatGainsHeader(MakeGainsHeader(
-      LoadAirframe(kDefaultAirframe), GainsFromHeader(ReadGainsHeader(kReference)), {}));
+  Gains g = GainsFromHeader(ReadGainsHeader(kReference));
+  g.integral_limit_radps2 = 6.0;  // off its fallback: written, so checked too
+  const std::string text =
+      FormatGainsHeader(MakeGainsHeader(LoadAirframe(kDefaultAirframe), g, {}));
   const GainsHeader good = ParseGainsHeader(text, "t.h");
   std::vector<const HeaderFigure*> all;
   for (std::size_t i = 0; i < kTunedFigureCount; ++i) all.push_back(&kTunedFigures[i].figure);

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,6 +28,16 @@ SilOptions ToApogee() {
 }
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no std::runtime_error thrown";
+  return "";
+}
 
 TEST(MonteCarlo, OneAndTwoThreadsGiveTheSameFlightsBitForBit) {
   const Airframe a = DefaultAirframe();
@@ -149,6 +160,43 @@ TEST(Tuner, SameSeedSameHeaderOnOneOrTwoThreads) {
     text[threads - 1] = FormatGainsHeader(MakeGainsHeader(a, r.best, p));
   }
   EXPECT_EQ(text[0], text[1]);
+}
+
+// The integral limit is searched only when [tuning] integral_limit gives bounds; otherwise every
+// candidate flies the firmware's fallback, and the search is the four gains'.
+TEST(Tuner, TheIntegralLimitIsATuningVariableOnlyWhenBounded) {
+  const Airframe a = DefaultAirframe();
+  const Scenario s = DefaultScenario();
+  const Gains start = GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+  EXPECT_EQ(start.integral_limit_radps2, 8.0);  // the reference header leaves it out
+  EXPECT_FALSE(a.tuning.integral_limit.has_value());
+  EXPECT_EQ(SearchedFigures(a.tuning).size(), 4u);
+  TuneOptions o = Small(1);
+  o.bounds = a.tuning;
+  for (const TraceEntry& t : Tune(a, s, start, o, nullptr, nullptr).trace)
+    EXPECT_EQ(t.gains.integral_limit_radps2, 8.0);
+
+  const Airframe tuned =
+      LoadAirframe(TVC_DATA_DIR "/airframes/default.toml", {"tuning.integral_limit=[2.0, 20.0]"});
+  ASSERT_TRUE(tuned.tuning.integral_limit.has_value());
+  EXPECT_EQ(SearchedFigures(tuned.tuning).size(), 5u);
+  o.bounds = tuned.tuning;
+  const TuneResult r = Tune(tuned, s, start, o, nullptr, nullptr);
+  bool moved = false;
+  for (const TraceEntry& t : r.trace) {
+    EXPECT_GE(t.gains.integral_limit_radps2, 2.0 * (1.0 - 1e-12));
+    EXPECT_LE(t.gains.integral_limit_radps2, 20.0 * (1.0 + 1e-12));
+    moved = moved || t.gains.integral_limit_radps2 != 8.0;
+  }
+  EXPECT_TRUE(moved);
+  // Bounds outside the figure's own range, or out of order, are refused naming the key.
+  TuningBounds b;
+  b.integral_limit = std::array<double, 2>{1.0, 2e4};
+  EXPECT_NE(ErrorOf([&] { CheckBounds(b); }).find("tuning.integral_limit: bounds"),
+            std::string::npos);
+  EXPECT_THROW(
+      LoadAirframe(TVC_DATA_DIR "/airframes/default.toml", {"tuning.integral_limit=[5.0, 3.0]"}),
+      std::runtime_error);
 }
 
 TEST(Tuner, AStopRequestEndsTheSearchWithTheBestSoFarAndNoValidation) {

@@ -984,6 +984,8 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   }
   r.ReadRows(schema.tuning, a.tuning);
   r.BelowNyquist("tuning.cutoff_hz", a.tuning.cutoff_hz);
+  if (r.Has("tuning.integral_limit"))
+    a.tuning.integral_limit = r.Bounds("tuning.integral_limit", {});
 
   std::uint64_t h = HashWithSets(text, sets);
   h = Fnv1a64Update(h, std::string_view("\n--motor\n", 9));
@@ -1011,14 +1013,17 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
   if (r.Has("tuning")) {
     TuningBounds b;
     const auto& rows = ScenarioKeySchema().tuning;
+    const auto required = static_cast<std::size_t>(
+        std::count_if(rows.begin(), rows.end(), [](const auto& row) { return row.Generic(); }));
     for (const auto& row : rows) {
-      if (!r.Has(row.key)) {
+      if (row.Generic() && !r.Has(row.key)) {
         r.Fail(row.key, "missing: a scenario's [tuning] table must give all " +
-                            std::to_string(rows.size()) + " bounds");
+                            std::to_string(required) + " bounds of the gains and the cutoff");
       }
     }
     r.ReadRows(rows, b);
     r.BelowNyquist("tuning.cutoff_hz", b.cutoff_hz);
+    if (r.Has("tuning.integral_limit")) b.integral_limit = r.Bounds("tuning.integral_limit", {});
     sc.tuning = b;
   }
 

@@ -82,6 +82,11 @@ std::vector<KeyRow<TuningBounds>> TuningRows(const std::string& doc, const std::
                 "filter cutoff, below the loop's Nyquist frequency; " + doc),
   };
   for (auto& r : rows) r.fallback = fallback;
+  // Optional: a fifth decision variable only when bounded (fw/config_table.hpp).
+  rows.push_back(B::Hand("tuning.integral_limit", KeyType::kBounds, "rad/s^2",
+                         "not searched: the flight software flies 8 rad/s^2", NoLimits(),
+                         "integral limit (the most angular acceleration the integral may ask "
+                         "for): given, it is tuned too, within these bounds"));
   return rows;
 }
 

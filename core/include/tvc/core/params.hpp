@@ -183,6 +183,7 @@ struct TuningBounds {
   std::array<double, 2> ki{0.1, 2000.0};
   std::array<double, 2> kd{0.5, 80.0};
   std::array<double, 2> cutoff_hz{2.0, 45.0};
+  std::optional<std::array<double, 2>> integral_limit;  // rad/s^2; not searched unless given
 };
 
 // The least stability margins the tuner accepts at every flight condition (the [tuning] table's

@@ -46,7 +46,14 @@ inline constexpr double kHeaderDeg = 3.14159265358979323846 / 180.0;
   X(ki_per_s3, kKi_per_s3, "Ki", "/s^3", 1.0, Closed(0.0), Closed(1e6), "1/s^3", false, 0.0, ki) \
   X(kd_per_s, kKd_per_s, "Kd", "/s", 1.0, Closed(0.0), Closed(1e4), "1/s", false, 0.0, kd)       \
   X(cutoff_hz, kCutoff_hz, "cutoff", "Hz", 1.0, Open(0.0), OpenTimes(0.5, "kControlRate_hz"),    \
-    "Hz, below the Nyquist frequency, half the control rate", false, 0.0, cutoff_hz)
+    "Hz, below the Nyquist frequency, half the control rate", false, 0.0, cutoff_hz)             \
+  /* The integral alone may ask for the angular acceleration full gimbal gives at the motor's    \
+     sustain thrust (about 40 N * 0.4 m * sin 5 deg / 0.39 kg m^2 = 3.6 rad/s^2), doubled:       \
+     enough to cancel a few degrees of thrust misalignment, not enough to hold a wound-up        \
+     saturation. Tuned only when [tuning] integral_limit gives bounds. */                        \
+  X(integral_limit_radps2, kIntegralLimit_radps2, "integral limit", "rad/s^2", 1.0, Open(0.0),   \
+    Closed(1e4), "rad/s^2, the most angular acceleration the integral may ask for", true, 8.0,   \
+    integral_limit)
 
 // The loop: written after the tuned figures (the biquad designed for both follows it).
 #define TVC_FW_LOOP_FIGURES(X)                                                         \
