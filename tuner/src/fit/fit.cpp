@@ -1046,6 +1046,8 @@ Solved SolveStages(PreparedFit& prepared, const FitOptions& options) {
     align.data.t.resize(k_end + 1);
     if (!align.data.axis_W.empty()) align.data.axis_W.resize(k_end + 1);
     align.free = {{kIgnition, true}, {kStartSpeed, d.in_flight}};
+    // Least squares first, then the Huber loss, as in stage two (below).
+    iterations += Solve(align, options.max_iterations, false).iterations;
     iterations += Solve(align, options.max_iterations).iterations;
     pb.x0[kIgnition] = pb.x[kIgnition] = align.x[kIgnition];
     pb.x[kStartSpeed] = align.x[kStartSpeed];
