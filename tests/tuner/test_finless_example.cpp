@@ -12,11 +12,11 @@
 #include "tvc/core/dryden.hpp"
 #include "tvc/core/rng.hpp"
 #include "tvc/core/wind.hpp"
+#include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
-#include "tvc/tuner/campaign/margins.hpp"
-#include "tvc/tuner/campaign/montecarlo.hpp"
 
 namespace tvc::tuner {
 namespace {

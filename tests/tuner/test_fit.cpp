@@ -8,8 +8,8 @@
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/fit/fit.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/flight_log.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"

@@ -16,11 +16,11 @@
 #include "io_test_util.hpp"
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
-#include "tvc/tuner/cli/world.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "io_test_util.hpp"
-#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/json_writer.hpp"
 
 namespace tvc::tuner {

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "io_test_util.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
+#include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
-#include "tvc/tuner/campaign/montecarlo.hpp"
-#include "tvc/tuner/cli/world.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "tvc/tuner/formats/config_files.hpp"
-#include "tvc/tuner/formats/gains.hpp"
-#include "tvc/tuner/formats/gains_header.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/campaign/objective.hpp"
+#include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
 
 namespace tvc::tuner {
 namespace {

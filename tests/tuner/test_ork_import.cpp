@@ -14,10 +14,10 @@
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/drag_estimate.hpp"
 #include "tvc/core/vehicle.hpp"
+#include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/ork_import.hpp"
-#include "tvc/tuner/cli/world.hpp"
 
 namespace tvc::tuner {
 namespace {

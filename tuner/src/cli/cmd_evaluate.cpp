@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/campaign/objective.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 

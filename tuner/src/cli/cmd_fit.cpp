@@ -8,11 +8,11 @@
 #include <optional>
 #include <stdexcept>
 
+#include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/commands.hpp"
+#include "tvc/tuner/fit/fit.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
-#include "tvc/tuner/fit/fit.hpp"
-#include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/json_writer.hpp"
 #include "tvc/tuner/formats/toml_edit.hpp"
 

@@ -2,8 +2,8 @@
 // conditions to a scenario file); see ork_import.hpp.
 #include <fmt/format.h>
 
-#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/formats/ork_import.hpp"
 
 namespace tvc::tuner {

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 

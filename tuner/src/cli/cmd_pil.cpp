@@ -15,10 +15,10 @@
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
-#include "tvc/tuner/cli/commands.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/campaign/pil.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -18,8 +18,8 @@
 #include "tvc/core/sil.hpp"
 #include "tvc/fw/hal.hpp"
 #include "tvc/tuner/cli/commands.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 namespace {

@@ -8,11 +8,11 @@
 #include <chrono>
 #include <functional>
 
-#include "tvc/tuner/cli/commands.hpp"
-#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
-#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/csv_writer.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 

@@ -5,10 +5,10 @@
 #include <filesystem>
 
 #include "tvc/core/disturbances.hpp"
-#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
-#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 

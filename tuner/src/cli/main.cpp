@@ -112,7 +112,8 @@ int Run(int argc, char** argv) {
   app.add_option("--objective", tune.objective, "Objective:\n" + ObjectiveHelp())
       ->capture_default_str();
   app.add_option("--gains", tune.gains, "Starting gains header (default: the committed one)");
-  app.add_option("--flights", tune.flights, "Training flights per candidate")->capture_default_str();
+  app.add_option("--flights", tune.flights, "Training flights per candidate")
+      ->capture_default_str();
   app.add_option("--validation-flights", tune.validation_flights, "Fresh validation flights")
       ->capture_default_str();
   app.add_option("--max-evals", tune.max_evals, "Evaluation budget")->capture_default_str();

@@ -734,10 +734,10 @@ struct Sample {
 // report's notes so far.
 struct PreparedFit {
   Problem pb;
-  std::vector<Sample> samples;                                // by time
-  std::array<std::vector<double>, kChannelCount> values;      // per channel, per log row
-  std::array<double, kChannelCount> noise{};                  // high-frequency noise levels
-  bool have_accel = false;                                    // axial acceleration samples used
+  std::vector<Sample> samples;                            // by time
+  std::array<std::vector<double>, kChannelCount> values;  // per channel, per log row
+  std::array<double, kChannelCount> noise{};              // high-frequency noise levels
+  bool have_accel = false;                                // axial acceleration samples used
   double t_ign_guess = 0.0;
   FitResult res;
 
@@ -1106,10 +1106,9 @@ void Report(PreparedFit& prepared, const Solved& solved, const Vehicle& vehicle,
       "without pad rows); pad altitude: the pad samples' standard error (the altitude noise "
       "without pad rows); static-port C_p (--fit-baro-port) 0 +-{:g}; start speed (a log "
       "starting in flight): the slope of its first samples, +-({:g} % + {:g} m/s)",
-      100.0 * options.prior_cd_rel, 100.0 * options.prior_ve_rel,
-      100.0 * options.prior_scale_rel, options.prior_ignition_s,
-      1000.0 * kAccelOffsetPriorNoPad / kG0, options.prior_baro_port_cp, 100.0 * kStartSpeedRel,
-      kStartSpeedAbs);
+      100.0 * options.prior_cd_rel, 100.0 * options.prior_ve_rel, 100.0 * options.prior_scale_rel,
+      options.prior_ignition_s, 1000.0 * kAccelOffsetPriorNoPad / kG0, options.prior_baro_port_cp,
+      100.0 * kStartSpeedRel, kStartSpeedAbs);
   res.iterations = solved.iterations;
   res.converged = outcome.converged;
   res.termination = outcome.message;

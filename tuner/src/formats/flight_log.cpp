@@ -201,15 +201,15 @@ constexpr bool IsOwnLogColumn(std::string_view name) {
   return false;
 }
 // The own log's columns this reader uses, each checked at compile time against the firmware's.
-constexpr std::string_view kColTime = "time_s", kColState = "state",
-                           kColBaro = "baro_altitude_m", kColAxialAccel = "accel_z_mps2",
+constexpr std::string_view kColTime = "time_s", kColState = "state", kColBaro = "baro_altitude_m",
+                           kColAxialAccel = "accel_z_mps2",
                            kColVerticalSpeed = "vertical_speed_mps";
 constexpr std::array<std::string_view, 4> kColQuaternion = {"q_w", "q_x", "q_y", "q_z"};
-static_assert(IsOwnLogColumn(kColTime) && IsOwnLogColumn(kColState) &&
-              IsOwnLogColumn(kColBaro) && IsOwnLogColumn(kColAxialAccel) &&
-              IsOwnLogColumn(kColVerticalSpeed) && IsOwnLogColumn(kColQuaternion[0]) &&
-              IsOwnLogColumn(kColQuaternion[1]) && IsOwnLogColumn(kColQuaternion[2]) &&
-              IsOwnLogColumn(kColQuaternion[3]) && !IsOwnLogColumn("time"));
+static_assert(IsOwnLogColumn(kColTime) && IsOwnLogColumn(kColState) && IsOwnLogColumn(kColBaro) &&
+              IsOwnLogColumn(kColAxialAccel) && IsOwnLogColumn(kColVerticalSpeed) &&
+              IsOwnLogColumn(kColQuaternion[0]) && IsOwnLogColumn(kColQuaternion[1]) &&
+              IsOwnLogColumn(kColQuaternion[2]) && IsOwnLogColumn(kColQuaternion[3]) &&
+              !IsOwnLogColumn("time"));
 // The IMU values of the own log lag the world by one 10 ms fusion period (DESIGN.md section 6).
 constexpr double kOwnLogImuLatency = 0.01;
 
@@ -220,8 +220,7 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
   if (version != OwnLogVersion()) {
     throw std::runtime_error(source + ":" + std::to_string(lines[first].number) +
                              ": unsupported tvc-flight-log version '" + std::string(version) +
-                             "' (this reader knows version " + std::string(OwnLogVersion()) +
-                             ")");
+                             "' (this reader knows version " + std::string(OwnLogVersion()) + ")");
   }
   if (first + 1 >= lines.size() || Trim(lines[first + 1].text).empty()) {
     throw std::runtime_error(source + ":" + std::to_string(lines[first].number + 1) +
@@ -607,7 +606,8 @@ LoggedFlight ParseFlightLog(std::string_view text, std::string_view source_view,
   if (LooksLikeAltos(head)) return ParseAltos(lines, first, source);
   throw std::runtime_error(source + ":" + std::to_string(lines[first].number) +
                            ": unknown log format (expected '" + std::string(kOwnLogMagic) + " " +
-                           std::string(OwnLogVersion()) + "', an AltOS CSV "
+                           std::string(OwnLogVersion()) +
+                           "', an AltOS CSV "
                            "export whose first line is '#version,serial,...', or a column "
                            "mapping for a generic CSV)");
 }

@@ -1,6 +1,7 @@
 // The processor-in-the-loop wire format between the host simulator and the flight software
-// running on an emulated Cortex-M7 (firmware/pil, tuner/src/campaign/pil.cpp): fixed-size little-endian
-// frames, floats as their IEEE-754 bits, so both ends read exactly the values the other wrote.
+// running on an emulated Cortex-M7 (firmware/pil, tuner/src/campaign/pil.cpp): fixed-size
+// little-endian frames, floats as their IEEE-754 bits, so both ends read exactly the values the
+// other wrote.
 //   host -> target  kPilInputBytes:  'I', Inputs (time, IMU sample, barometer sample)
 //   target -> host  kPilOutputBytes: 'O', Outputs, the SysTick cycles the Update took
 //   target -> host  at start: 'H', the MVFR0 register (which FPU the core has), the SysTick

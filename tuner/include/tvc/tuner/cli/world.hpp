@@ -10,12 +10,12 @@
 #include "tvc/core/params.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/fw/config.hpp"
+#include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
 #include "tvc/tuner/formats/json_writer.hpp"
-#include "tvc/tuner/campaign/margins.hpp"
-#include "tvc/tuner/campaign/montecarlo.hpp"
 
 namespace tvc::tuner {
 
