@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "tvc/core/math.hpp"
 
 namespace tvc {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kTwoPi = 2.0 * kPi;
 
 // Sub-stream tags of the disturbance draw, one per quantity. Part of the reproducibility
 // contract: never renumber, only add.
@@ -130,7 +130,7 @@ Disturbances SampleDisturbances(const Scenario& s, uint64_t seed, uint64_t fligh
       draw.Draw(s.thrust.ignition_delay_s, Tag::kIgnitionDelay, "thrust.ignition_delay_s"), 0.0);
   v.misalignment_rad = std::abs(draw.Draw(s.thrust.misalignment_deg, Tag::kMisalignment,
                                           "thrust.misalignment_deg")) *
-                       kDeg;
+                       kDegToRad;
   v.misalignment_azimuth_rad = draw.Azimuth(Tag::kMisalignmentAzimuth);
   v.thrust_offset_m = std::abs(draw.Draw(s.thrust.offset_m, Tag::kOffset, "thrust.offset_m"));
   v.thrust_offset_azimuth_rad = draw.Azimuth(Tag::kOffsetAzimuth);
@@ -138,21 +138,23 @@ Disturbances SampleDisturbances(const Scenario& s, uint64_t seed, uint64_t fligh
   v.inertia_scale = Scale(draw.Draw(s.airframe.inertia, Tag::kInertia, "airframe.inertia"));
   v.cd_scale = Scale(draw.Draw(s.airframe.cd, Tag::kCd, "airframe.cd"));
   v.cg_shift_m = draw.Draw(s.airframe.cg_m, Tag::kCg, "airframe.cg_m");
-  v.rail_tilt_rad = std::abs(draw.Draw(s.rail.tilt_deg, Tag::kRailTilt, "rail.tilt_deg")) * kDeg;
+  v.rail_tilt_rad =
+      std::abs(draw.Draw(s.rail.tilt_deg, Tag::kRailTilt, "rail.tilt_deg")) * kDegToRad;
   v.rail_tilt_azimuth_rad = WrapAngle(
-      draw.Draw(s.rail.tilt_direction_deg, Tag::kRailDirection, "rail.tilt_direction_deg") * kDeg);
+      draw.Draw(s.rail.tilt_direction_deg, Tag::kRailDirection, "rail.tilt_direction_deg") *
+      kDegToRad);
 
   d.gimbal_zero_offset_rad = {
-      draw.Draw(s.gimbal.zero_offset_deg, Tag::kGimbalZeroX, "gimbal.zero_offset_deg") * kDeg,
-      draw.Draw(s.gimbal.zero_offset_deg, Tag::kGimbalZeroY, "gimbal.zero_offset_deg") * kDeg};
+      draw.Draw(s.gimbal.zero_offset_deg, Tag::kGimbalZeroX, "gimbal.zero_offset_deg") * kDegToRad,
+      draw.Draw(s.gimbal.zero_offset_deg, Tag::kGimbalZeroY, "gimbal.zero_offset_deg") * kDegToRad};
   d.imu_mounting_rotvec_rad = Eigen::Vector3d(
-      draw.Draw(s.imu.mounting_error_deg, Tag::kImuMountX, "imu.mounting_error_deg") * kDeg,
-      draw.Draw(s.imu.mounting_error_deg, Tag::kImuMountY, "imu.mounting_error_deg") * kDeg,
-      draw.Draw(s.imu.mounting_error_deg, Tag::kImuMountZ, "imu.mounting_error_deg") * kDeg);
+      draw.Draw(s.imu.mounting_error_deg, Tag::kImuMountX, "imu.mounting_error_deg") * kDegToRad,
+      draw.Draw(s.imu.mounting_error_deg, Tag::kImuMountY, "imu.mounting_error_deg") * kDegToRad,
+      draw.Draw(s.imu.mounting_error_deg, Tag::kImuMountZ, "imu.mounting_error_deg") * kDegToRad);
 
   d.wind.speed_mps = std::max(draw.Draw(s.wind.speed_mps, Tag::kWindSpeed, "wind.speed_mps"), 0.0);
-  d.wind.from_direction_rad =
-      WrapAngle(draw.Draw(s.wind.direction_deg, Tag::kWindDirection, "wind.direction_deg") * kDeg);
+  d.wind.from_direction_rad = WrapAngle(
+      draw.Draw(s.wind.direction_deg, Tag::kWindDirection, "wind.direction_deg") * kDegToRad);
   d.wind.turbulence = s.wind.turbulence;
   d.wind.turbulence_scale = std::max(
       draw.Draw(s.wind.turbulence_scale, Tag::kTurbulenceScale, "wind.turbulence_scale"), 0.0);
@@ -214,19 +216,20 @@ std::string DescribeDisturbances(const Disturbances& d) {
       "(phase %.2f), linkage gain x %.3f y %.3f, pivot shift %+.1f mm\n"
       "imu timing: latency %.1f ms + [0, %.1f] ms per read; loop jitter [0, %.2f] ms\n"
       "vibration: scale %.3f, tone %.1f Hz\n",
-      v.thrust_scale, v.ignition_delay_s, v.misalignment_rad / kDeg,
-      v.misalignment_azimuth_rad / kDeg, v.thrust_offset_m * 1e3,
-      v.thrust_offset_azimuth_rad / kDeg, v.mass_scale, v.inertia_scale, v.cd_scale,
-      v.cg_shift_m * 1e3, v.rail_tilt_rad / kDeg, v.rail_tilt_azimuth_rad / kDeg,
-      d.gimbal_zero_offset_rad[0] / kDeg, d.gimbal_zero_offset_rad[1] / kDeg,
-      d.imu_mounting_rotvec_rad.x() / kDeg, d.imu_mounting_rotvec_rad.y() / kDeg,
-      d.imu_mounting_rotvec_rad.z() / kDeg, d.wind.speed_mps, d.wind.reference_height_m,
-      d.wind.from_direction_rad / kDeg, d.wind.shear_exponent, d.wind.turbulence ? "on" : "off",
-      d.wind.turbulence_scale, v.burn_time_scale, v.shape_warp, d.gimbal.rate_limit_scale,
-      d.gimbal.time_constant_scale, d.gimbal.extra_deadband_deg, d.gimbal.backlash_deg, frame,
-      d.gimbal.update_phase, d.gimbal.linkage_gain[0], d.gimbal.linkage_gain[1],
-      v.pivot_shift_m * 1e3, d.imu_timing.latency_s * 1e3, d.imu_timing.latency_jitter_s * 1e3,
-      d.loop_jitter_s * 1e3, d.vibration.scale, d.vibration.frequency_hz);
+      v.thrust_scale, v.ignition_delay_s, v.misalignment_rad / kDegToRad,
+      v.misalignment_azimuth_rad / kDegToRad, v.thrust_offset_m * 1e3,
+      v.thrust_offset_azimuth_rad / kDegToRad, v.mass_scale, v.inertia_scale, v.cd_scale,
+      v.cg_shift_m * 1e3, v.rail_tilt_rad / kDegToRad, v.rail_tilt_azimuth_rad / kDegToRad,
+      d.gimbal_zero_offset_rad[0] / kDegToRad, d.gimbal_zero_offset_rad[1] / kDegToRad,
+      d.imu_mounting_rotvec_rad.x() / kDegToRad, d.imu_mounting_rotvec_rad.y() / kDegToRad,
+      d.imu_mounting_rotvec_rad.z() / kDegToRad, d.wind.speed_mps, d.wind.reference_height_m,
+      d.wind.from_direction_rad / kDegToRad, d.wind.shear_exponent,
+      d.wind.turbulence ? "on" : "off", d.wind.turbulence_scale, v.burn_time_scale, v.shape_warp,
+      d.gimbal.rate_limit_scale, d.gimbal.time_constant_scale, d.gimbal.extra_deadband_deg,
+      d.gimbal.backlash_deg, frame, d.gimbal.update_phase, d.gimbal.linkage_gain[0],
+      d.gimbal.linkage_gain[1], v.pivot_shift_m * 1e3, d.imu_timing.latency_s * 1e3,
+      d.imu_timing.latency_jitter_s * 1e3, d.loop_jitter_s * 1e3, d.vibration.scale,
+      d.vibration.frequency_hz);
   return buf;
 }
 

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tvc/core/math.hpp"
+
 namespace tvc {
 namespace {
 
-constexpr double kFt = 0.3048;  // m per ft
 constexpr double kLowTopFt = 1000.0;
 constexpr double kHighBottomFt = 2000.0;
 constexpr double kHighScaleFt = 1750.0;
@@ -41,13 +42,13 @@ Covariance SeriesCovariance(double h) {
 }  // namespace
 
 DrydenParams DrydenScales(double h_m, double w20_mps) {
-  const double h_raw_ft = h_m / kFt;
+  const double h_raw_ft = h_m / kFoot;
   const double h_ft = h_raw_ft > kMinHeightFt ? h_raw_ft : kMinHeightFt;  // NaN -> floor
   const double sigma_w = 0.1 * std::max(w20_mps, 0.0);
   DrydenParams p;
   if (h_ft >= kHighBottomFt) {
     p.sigma_u = p.sigma_v = p.sigma_w = sigma_w;
-    p.L_u = p.L_v = p.L_w = kHighScaleFt * kFt;
+    p.L_u = p.L_v = p.L_w = kHighScaleFt * kFoot;
     return p;
   }
   const double hl_ft = std::min(h_ft, kLowTopFt);
@@ -58,12 +59,12 @@ DrydenParams DrydenScales(double h_m, double w20_mps) {
   const double sigma_uv = sigma_w / (base_02 * base_02);
   p.sigma_u = p.sigma_v = sigma_uv;
   p.sigma_w = sigma_w;
-  p.L_u = p.L_v = L_uv_ft * kFt;
-  p.L_w = hl_ft * kFt;
+  p.L_u = p.L_v = L_uv_ft * kFoot;
+  p.L_w = hl_ft * kFoot;
   if (h_ft > kLowTopFt) {
     // At 1000 ft the low-altitude model gives L = 1000 ft and isotropic sigma; blend to 1750 ft.
     const double f = (h_ft - kLowTopFt) / (kHighBottomFt - kLowTopFt);
-    const double L = (1000.0 + f * (kHighScaleFt - 1000.0)) * kFt;
+    const double L = (1000.0 + f * (kHighScaleFt - 1000.0)) * kFoot;
     p.L_u = p.L_v = p.L_w = L;
   }
   return p;

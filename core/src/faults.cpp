@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "tvc/core/math.hpp"
+
 namespace tvc {
 namespace {
 
@@ -16,8 +18,6 @@ constexpr const char* kNames[kFaultKindCount] = {
 
 // Sub-stream tags inside a kind's stream. Never renumber.
 enum class Tag : uint64_t { kOccurs = 1, kOnset, kDuration, kAxis, kSigns, kTicks, kResetPoint };
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void CheckRange(const std::array<double, 2>& r, const char* kind, const char* what) {
   if (!std::isfinite(r[0]) || !std::isfinite(r[1]) || r[1] < r[0]) {
@@ -52,7 +52,7 @@ void CopyParameters(const FaultScenario& s, FaultDraw& d) {
   d.baro_spike_m = s.baro_spike_m;
   d.baro_spike_fraction = s.baro_spike_fraction;
   d.i2c_fail_fraction = s.i2c_fail_fraction;
-  d.servo_slow_radps = s.servo_slow_dps * kDeg;
+  d.servo_slow_radps = s.servo_slow_dps * kDegToRad;
   d.loop_overrun_fraction = s.loop_overrun_fraction;
   d.accel_range_mps2 = s.accel_range_mps2;
   d.gyro_range_radps = s.gyro_range_radps;

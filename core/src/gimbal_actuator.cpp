@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "tvc/core/math.hpp"
 
 namespace tvc {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 // Tolerance for "at the limit", and for event times that land a rounding error before their
 // nominal value (k / update_hz computed two ways).
 constexpr double kAngleEps = 1e-12;
@@ -62,12 +62,12 @@ GimbalActuator::GimbalActuator(const GimbalParams& p, std::array<double, 2> zero
   for (double g : v.linkage_gain) {
     Require(std::isfinite(g) && g > 0.0, "linkage_gain", g, "must be > 0");
   }
-  max_angle_ = p.max_angle_deg * kDeg;
-  rate_limit_ = p.rate_limit_dps * v.rate_limit_scale * kDeg;
+  max_angle_ = p.max_angle_deg * kDegToRad;
+  rate_limit_ = p.rate_limit_dps * v.rate_limit_scale * kDegToRad;
   time_constant_ = p.time_constant_s * v.time_constant_scale;
-  half_play_ = 0.5 * std::max(p.deadband_deg + v.extra_deadband_deg, 0.0) * kDeg;
-  half_backlash_ = 0.5 * v.backlash_deg * kDeg;
-  resolution_ = p.resolution_deg * kDeg;
+  half_play_ = 0.5 * std::max(p.deadband_deg + v.extra_deadband_deg, 0.0) * kDegToRad;
+  half_backlash_ = 0.5 * v.backlash_deg * kDegToRad;
+  resolution_ = p.resolution_deg * kDegToRad;
   update_hz_ = v.update_hz > 0.0 ? v.update_hz : p.update_hz;
   phase_ = v.update_phase;
   for (int i = 0; i < 2; ++i) {

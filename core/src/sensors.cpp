@@ -2,20 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "tvc/core/math.hpp"
 
 namespace tvc {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr uint64_t kBiasTag = 1;
 constexpr uint64_t kNoiseTag = 2;
 constexpr uint64_t kJitterTag = 3;
 constexpr uint64_t kVibrationTag = 4;
 constexpr double kTickEps = 1e-9;
-constexpr double kG0 = ImuSpec::kG0;
 
 // Exact rotation for a constant rate over the step: exp(0.5 * theta) as a unit quaternion. Below
 // kSmallAngle the half-angle sine and cosine are their Taylor polynomials to x^4 (remainder
@@ -66,7 +65,7 @@ double ImuSpec::accel_noise_rms() const {
 }
 
 double ImuSpec::gyro_noise_rms() const {
-  return gyro_noise_density_dps * kDeg * std::sqrt(gyro_bandwidth_hz);
+  return gyro_noise_density_dps * kDegToRad * std::sqrt(gyro_bandwidth_hz);
 }
 
 ImuModel::ImuModel(const SensorScenario& settings, const Eigen::Vector3d& mounting_rotvec_rad,
@@ -109,7 +108,7 @@ ImuModel::ImuModel(const SensorScenario& settings, const Eigen::Vector3d& mounti
   Eigen::Vector3d ba;
   Eigen::Vector3d bg;
   for (int i = 0; i < 3; ++i) ba[i] = bias_rng.Normal() * spec.accel_bias_sigma_mg * 1e-3 * kG0;
-  for (int i = 0; i < 3; ++i) bg[i] = bias_rng.Normal() * spec.gyro_bias_sigma_dps * kDeg;
+  for (int i = 0; i < 3; ++i) bg[i] = bias_rng.Normal() * spec.gyro_bias_sigma_dps * kDegToRad;
   if (settings.imu_bias) {
     accel_bias_ = ba;
     gyro_bias_ = bg;
@@ -117,7 +116,7 @@ ImuModel::ImuModel(const SensorScenario& settings, const Eigen::Vector3d& mounti
   accel_sigma_ = settings.imu_noise ? spec.accel_noise_rms() : 0.0;
   gyro_sigma_ = settings.imu_noise ? spec.gyro_noise_rms() : 0.0;
   accel_limit_ = spec.accel_range_g * kG0;
-  gyro_limit_ = spec.gyro_range_dps * kDeg;
+  gyro_limit_ = spec.gyro_range_dps * kDegToRad;
   fusion_gain_ = settings.fusion_tilt_gain * spec.fusion_rate_per_s;
   latency_ = settings.imu_latency ? timing.latency_s : 0.0;
   jitter_ = settings.imu_latency ? timing.latency_jitter_s : 0.0;
@@ -125,7 +124,7 @@ ImuModel::ImuModel(const SensorScenario& settings, const Eigen::Vector3d& mounti
     throw std::runtime_error("imu: resolutions must be > 0");
   }
   inv_lsb_accel_ = 1.0 / spec.accel_lsb_mps2;
-  inv_lsb_gyro_ = 1.0 / (spec.gyro_lsb_dps * kDeg);
+  inv_lsb_gyro_ = 1.0 / (spec.gyro_lsb_dps * kDegToRad);
   inv_lsb_q_ = 1.0 / spec.quaternion_lsb;
 
   // Vibration: the tone through the chip's low-pass (first order at its bandwidth), per unit of
@@ -136,13 +135,13 @@ ImuModel::ImuModel(const SensorScenario& settings, const Eigen::Vector3d& mounti
   const double gg =
       1.0 / std::sqrt(1.0 + (f / spec.gyro_bandwidth_hz) * (f / spec.gyro_bandwidth_hz));
   vib_accel_tone_ = v.accel_tone_mps2 * ga;
-  vib_gyro_tone_ = v.gyro_tone_dps * kDeg * gg;
+  vib_gyro_tone_ = v.gyro_tone_dps * kDegToRad * gg;
   vib_accel_broad_ = v.accel_broadband_mps2;
-  vib_gyro_broad_ = v.gyro_broadband_dps * kDeg;
-  vib_omega_ = 2.0 * std::numbers::pi * f;
+  vib_gyro_broad_ = v.gyro_broadband_dps * kDegToRad;
+  vib_omega_ = 2.0 * kPi * f;
   Rng phase_rng = vib_rng_.Fork(1);
   for (int i = 0; i < 6; ++i) {
-    const double phi = phase_rng.Uniform(0.0, 2.0 * std::numbers::pi);
+    const double phi = phase_rng.Uniform(0.0, 2.0 * kPi);
     vib_cos_[i] = std::cos(phi);
     vib_sin_[i] = std::sin(phi);
   }
@@ -238,7 +237,7 @@ ImuReading ImuModel::Sample(const ImuTruth& truth, double t_read) {
   Eigen::Quaterniond q = q_fused_;
   if (settings_.imu_quantisation) {
     const double la = spec_.accel_lsb_mps2;
-    const double lg = spec_.gyro_lsb_dps * kDeg;
+    const double lg = spec_.gyro_lsb_dps * kDegToRad;
     const double lq = spec_.quaternion_lsb;
     accel = Quantise(accel, la, inv_lsb_accel_);
     lin = Quantise(lin, la, inv_lsb_accel_);

@@ -20,8 +20,6 @@ namespace tvc {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / kPi;
-
 // The flight computer's log, kept in memory (the tuner writes it to flight.csv), or dropped
 // (keep = false: a flight with an SD failure to inject but no log to record). While `failing`,
 // writes are lost and the sink reports the failure, as a failing SD card does.

@@ -9,6 +9,7 @@
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/flight_computer.hpp"
 #include "tvc/fw/hal.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace {
 
@@ -43,13 +44,14 @@ extern "C" int TvcMain() {
   for (uint32_t k = 0; k < 20000u; ++k) {
     const float t = static_cast<float>(k) * dt;
     const float thrust_accel = (t > 2.0f && t < 9.5f) ? 30.0f : 0.0f;
-    const float a = t > 2.0f ? thrust_accel - 9.80665f - 0.002f * v * (v > 0.0f ? v : -v) : 0.0f;
+    const float a =
+        t > 2.0f ? thrust_accel - tvc::units::kG0F - 0.002f * v * (v > 0.0f ? v : -v) : 0.0f;
     v += a * dt;
     h += v * dt;
     if (h < 0.0f) h = v = 0.0f;
     tvc::fw::Inputs in{};
     in.time_us = k * 10000u;
-    in.imu.accel_mps2[2] = a + 9.80665f;
+    in.imu.accel_mps2[2] = a + tvc::units::kG0F;
     in.imu.lin_accel_mps2[2] = a;
     in.imu.gyro_radps[0] = 0.001f;
     in.imu.quat_wxyz[0] = 1.0f;

@@ -1,5 +1,7 @@
 #include "tvc/fw/bno055.hpp"
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc::fw {
 namespace {
 
@@ -8,8 +10,8 @@ constexpr size_t kAccel = 0x08 - 0x08;
 constexpr size_t kGyro = 0x14 - 0x08;
 constexpr size_t kQuat = 0x20 - 0x08;  // w, x, y, z
 constexpr size_t kLinAccel = 0x28 - 0x08;
-constexpr float kAccelLsb = 1.0f / 100.0f;                         // m/s^2
-constexpr float kGyroLsb = 1.0f / 16.0f * 0.0174532925199432958f;  // rad/s
+constexpr float kAccelLsb = 1.0f / 100.0f;                    // m/s^2
+constexpr float kGyroLsb = 1.0f / 16.0f * units::kDegToRadF;  // rad/s
 constexpr float kQuatLsb = 1.0f / 16384.0f;
 
 int16_t Le16(const uint8_t* p) {

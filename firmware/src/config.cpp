@@ -5,6 +5,7 @@
 
 #include "tvc/fw/config_table.hpp"
 #include "tvc/fw/log_format.hpp"
+#include "tvc/fw/units.hpp"
 #include "tvc_gains.h"
 
 namespace tvc::fw {
@@ -41,8 +42,6 @@ constexpr double Figure(header_fallback::Fallback<kOptional> f) {
   static_assert(kOptional, "tvc_gains.h lacks a figure the flight software needs");
   return f.value;
 }
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kFoot_m = 0.3048;
 
 }  // namespace
 
@@ -84,8 +83,8 @@ Config DefaultConfig() {
   // The BNO055 accelerometer's 4 g, less and plus 0.1 m/s^2: 8x its 0.012 m/s^2 rms noise,
   // 10 LSB. A reading clipped at the range sits within one LSB of it (noise and bias are added
   // before the clip), and an unclipped reading this close differs from the truth by under 0.3 %.
-  c.accel_clip_mps2 = F(4.0 * 9.80665 - 0.1);
-  c.accel_clip_max_mps2 = F(4.0 * 9.80665 + 0.1);
+  c.accel_clip_mps2 = F(4.0 * units::kG0 - 0.1);
+  c.accel_clip_max_mps2 = F(4.0 * units::kG0 + 0.1);
 
   c.altitude_cutoff_hz = 2.0f;  // group delay about 0.1 s; 0.25 m baro noise -> under 0.1 m
   c.baro_timeout_s = 0.5f;
@@ -94,7 +93,7 @@ Config DefaultConfig() {
 
   c.launch_accel_mps2 = 2.0f;  // the seed's threshold ...
   c.launch_hold_s = 0.1f;      // ... held, so handling the rocket on the rail does not launch it
-  c.burnout_thrust_n = F(5.0 * 4.4482216152605);  // 5 lbf
+  c.burnout_thrust_n = F(5.0 * units::kPoundForce);  // 5 lbf
   c.burnout_hold_s = 0.05f;
   c.max_burn_s = 12.0f;  // the I59WN-P burns 8.6 s
   // Burnout by low thrust only after 80 % of the nominal burn (a sustain dip or an estimator
@@ -124,14 +123,14 @@ Config DefaultConfig() {
   c.baro_reject_count = 10;  // 0.2 s at 50 Hz
   c.baro_stuck_count = 10;
   c.imu_freeze_count = 5;  // six axes identical five times running: never with the BNO055's noise
-  c.gyro_range_radps = F(2000.0 * kPi / 180.0 * 0.99);
+  c.gyro_range_radps = F(2000.0 * units::kPi / 180.0 * 0.99);
   c.imu_loss_s = 0.1f;
   // 5 m: 20x the barometer's noise before the 2 Hz filter; the default rocket climbs it in 0.9 s,
   // a rocket of thrust-to-weight 1.5 in 1.4 s, so 3 s never undoes a real launch.
   c.launch_confirm_agl_m = 5.0f;
   c.launch_confirm_s = 3.0f;
   c.main_delay_s = 2.0f;  // as AltOS does when apogee is below the main altitude
-  c.ground_altitude_m = F(2.0 * kFoot_m);
+  c.ground_altitude_m = F(2.0 * units::kFoot);
   c.ground_hold_s = 0.5f;
   c.still_accel_mps2 = 0.5f;
   c.still_rate_radps = 0.1f;

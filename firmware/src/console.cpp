@@ -3,12 +3,10 @@
 #include <cmath>
 
 #include "tvc/fw/log_format.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
-
-constexpr float kPi = 3.14159265358979f;
-constexpr float kDeg = kPi / 180.0f;
 
 bool Same(const char* a, const char* b) {
   while (*a != '\0' && *a == *b) {
@@ -163,12 +161,12 @@ void Console::Execute(const char* text, uint32_t now_us) {
       Say("usage: ", cmd, " x|y DEG");
       return;
     }
-    const float rad = deg * kDeg;
+    const float rad = deg * units::kDegToRadF;
     const float max = trim ? 0.25f * limit : limit;
     if (!(std::fabs(rad) <= max * 1.0001f)) {
       char m[24];
       TextBuffer b(m, sizeof(m) - 1);
-      b.AppendFixed(max / kDeg, 2);
+      b.AppendFixed(max / units::kDegToRadF, 2);
       m[b.size()] = '\0';
       Say("refused: beyond +-", m, " deg");
       return;
@@ -225,11 +223,11 @@ void Console::Status() {
   b.Append("servo update ");
   b.AppendFixed(fc_.config().servo_update_hz, 0);
   b.Append(" Hz; trim x ");
-  b.AppendFixed(servo_.trim_rad[0] / kDeg, 2);
+  b.AppendFixed(servo_.trim_rad[0] / units::kDegToRadF, 2);
   b.Append(" deg");
   b.Append(servo_.reversed[0] ? " reversed" : "");
   b.Append(", trim y ");
-  b.AppendFixed(servo_.trim_rad[1] / kDeg, 2);
+  b.AppendFixed(servo_.trim_rad[1] / units::kDegToRadF, 2);
   b.Append(" deg");
   b.Append(servo_.reversed[1] ? " reversed" : "");
   b.Append("; altitude AGL ");
@@ -255,7 +253,7 @@ void Console::Sensors() {
   };
   if (imu.valid) {
     vec("accel_mps2", imu.accel_mps2, 3, 1.0f, 2);
-    vec(" gyro_dps", imu.gyro_radps, 3, 1.0f / kDeg, 2);
+    vec(" gyro_dps", imu.gyro_radps, 3, 1.0f / units::kDegToRadF, 2);
     vec(" quat_wxyz", imu.quat_wxyz, 4, 1.0f, 4);
   } else {
     b.Append("IMU: no valid reading");
@@ -315,7 +313,7 @@ bool Console::BenchGimbal(uint32_t now_us, float* x_rad, float* y_rad) {
     bench_x_ = bench_y_ = 0.0f;
     if (t < 2u * kSweepAxis_us) {
       const float phase = static_cast<float>(t % kSweepAxis_us) / static_cast<float>(kSweepAxis_us);
-      (t < kSweepAxis_us ? bench_x_ : bench_y_) = max * std::sin(2.0f * kPi * phase);
+      (t < kSweepAxis_us ? bench_x_ : bench_y_) = max * std::sin(2.0f * units::kPiF * phase);
     } else {
       bench_ = Bench::kHold;  // done: centred
     }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc::fw {
 namespace {
 
@@ -16,8 +18,7 @@ Vec3 TiltError(const Quat& q_WB) {
   const float s = std::sqrt(u.x * u.x + u.y * u.y);
   const float angle = std::atan2(s, u.z);
   if (s < 1e-7f) {
-    constexpr float kPi = 3.14159265358979f;
-    return u.z >= 0.0f ? Vec3{} : Vec3{kPi, 0.0f, 0.0f};  // upside down: any axis will do
+    return u.z >= 0.0f ? Vec3{} : Vec3{units::kPiF, 0.0f, 0.0f};  // upside down: any axis will do
   }
   const float scale = angle / s;
   return {scale * u.y, -scale * u.x, 0.0f};

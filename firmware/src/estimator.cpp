@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc::fw {
 namespace {
 
@@ -90,7 +92,7 @@ float Estimator::AirDensity(float altitude_asl_m) {
   // ISA: T = T0 - L h, rho = rho0 (T / T0)^(g / (R L) - 1).
   constexpr float kRho0 = 1.225f;
   constexpr float kLapseOverT0 = 0.0065f / 288.15f;
-  constexpr float kExponent = 9.80665f / (287.05287f * 0.0065f) - 1.0f;
+  constexpr float kExponent = units::kG0F / (287.05287f * 0.0065f) - 1.0f;
   float h = std::isfinite(altitude_asl_m) ? altitude_asl_m : 0.0f;
   h = h < -500.0f ? -500.0f : (h > 11000.0f ? 11000.0f : h);
   return kRho0 * std::pow(1.0f - kLapseOverT0 * h, kExponent);

@@ -12,6 +12,7 @@
 
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/flight_computer.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace {
 
@@ -28,7 +29,7 @@ class DropSink : public LogSink {
 
 std::vector<Inputs> ScriptedFlight() {
   constexpr int kTicks = 1200;
-  constexpr double kG = 9.80665, kMass = 2.387, kPad = 2.0;
+  constexpr double kG = tvc::units::kG0, kMass = 2.387, kPad = 2.0;
   std::vector<Inputs> out;
   double h = 0.0, v = 0.0;
   for (int k = 0; k < kTicks; ++k) {

@@ -3,17 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "core_test_util.hpp"
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
 
 namespace tvc {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 TEST(SampleDisturbances, NominalTurnsEveryDisturbanceOffButKeepsTheSensors) {
   Scenario s = test::ClubFieldScenario();
@@ -96,12 +94,12 @@ TEST(SampleDisturbances, DrawsFollowTheScenarioDistributions) {
     sum_az += d.vehicle.misalignment_azimuth_rad;
     sum_gx += d.gimbal_zero_offset_rad[0];
     sum_gx_sq += d.gimbal_zero_offset_rad[0] * d.gimbal_zero_offset_rad[0];
-    EXPECT_NEAR(d.vehicle.misalignment_rad, 3.0 * kDeg, 1e-15);
+    EXPECT_NEAR(d.vehicle.misalignment_rad, 3.0 * kDegToRad, 1e-15);
     EXPECT_GE(d.vehicle.misalignment_azimuth_rad, 0.0);
-    EXPECT_LT(d.vehicle.misalignment_azimuth_rad, 2.0 * std::numbers::pi);
+    EXPECT_LT(d.vehicle.misalignment_azimuth_rad, 2.0 * kPi);
     EXPECT_GE(d.vehicle.ignition_delay_s, 0.0);
     EXPECT_LE(d.vehicle.ignition_delay_s, 0.3);
-    EXPECT_LE(d.vehicle.rail_tilt_rad, 3.0 * kDeg);
+    EXPECT_LE(d.vehicle.rail_tilt_rad, 3.0 * kDegToRad);
     EXPECT_GE(d.wind.speed_mps, 0.0);
     EXPECT_LE(d.wind.speed_mps, 5.0);
     EXPECT_GE(d.wind.turbulence_scale, 0.5);
@@ -112,8 +110,8 @@ TEST(SampleDisturbances, DrawsFollowTheScenarioDistributions) {
   EXPECT_NEAR(sum_scale / m, 0.0, 5.0 * sig / std::sqrt(m));
   EXPECT_NEAR(std::sqrt(sum_scale_sq / m) / sig, 1.0, 5.0 / std::sqrt(2.0 * m));
   // Uniform azimuth on [0, 2 pi): mean pi, standard deviation 2 pi / sqrt(12).
-  EXPECT_NEAR(sum_az / m, std::numbers::pi, 5.0 * 2.0 * std::numbers::pi / std::sqrt(12.0 * m));
-  const double sig_g = 0.15 * kDeg;
+  EXPECT_NEAR(sum_az / m, kPi, 5.0 * 2.0 * kPi / std::sqrt(12.0 * m));
+  const double sig_g = 0.15 * kDegToRad;
   EXPECT_NEAR(sum_gx / m, 0.0, 5.0 * sig_g / std::sqrt(m));
   EXPECT_NEAR(std::sqrt(sum_gx_sq / m) / sig_g, 1.0, 5.0 / std::sqrt(2.0 * m));
 }

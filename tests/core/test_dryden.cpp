@@ -20,19 +20,18 @@
 #include <vector>
 
 #include "tvc/core/dryden.hpp"
+#include "tvc/core/math.hpp"
 
 namespace tvc {
 namespace {
 
-constexpr double kFt = 0.3048;
-
 TEST(DrydenScales, LowAltitudeFormulas) {
   const double h_ft = 164.0;
   const double w20 = 8.0;
-  const DrydenParams p = DrydenScales(h_ft * kFt, w20);
+  const DrydenParams p = DrydenScales(h_ft * kFoot, w20);
   const double base = 0.177 + 0.000823 * h_ft;
-  EXPECT_NEAR(p.L_w, h_ft * kFt, 1e-9);
-  EXPECT_NEAR(p.L_u, h_ft / std::pow(base, 1.2) * kFt, 1e-9);
+  EXPECT_NEAR(p.L_w, h_ft * kFoot, 1e-9);
+  EXPECT_NEAR(p.L_u, h_ft / std::pow(base, 1.2) * kFoot, 1e-9);
   EXPECT_DOUBLE_EQ(p.L_v, p.L_u);
   EXPECT_NEAR(p.sigma_w, 0.1 * w20, 1e-12);
   EXPECT_NEAR(p.sigma_u, 0.1 * w20 / std::pow(base, 0.4), 1e-12);
@@ -43,24 +42,24 @@ TEST(DrydenScales, ContinuousAcrossTheAltitudeBands) {
   // At 1000 ft the low-altitude model is isotropic with L = 1000 ft (0.177 + 0.823 = 1), and the
   // blend reaches the medium/high-altitude 1750 ft at 2000 ft.
   const double w20 = 6.0;
-  const DrydenParams at1000 = DrydenScales(1000.0 * kFt, w20);
-  EXPECT_NEAR(at1000.L_u, 1000.0 * kFt, 1e-6);
-  EXPECT_NEAR(at1000.L_w, 1000.0 * kFt, 1e-6);
+  const DrydenParams at1000 = DrydenScales(1000.0 * kFoot, w20);
+  EXPECT_NEAR(at1000.L_u, 1000.0 * kFoot, 1e-6);
+  EXPECT_NEAR(at1000.L_w, 1000.0 * kFoot, 1e-6);
   EXPECT_NEAR(at1000.sigma_u, at1000.sigma_w, 1e-12);
-  const DrydenParams below = DrydenScales(999.999 * kFt, w20);
-  const DrydenParams above = DrydenScales(1000.001 * kFt, w20);
+  const DrydenParams below = DrydenScales(999.999 * kFoot, w20);
+  const DrydenParams above = DrydenScales(1000.001 * kFoot, w20);
   EXPECT_NEAR(below.L_u, above.L_u, 1e-3);
-  EXPECT_NEAR(DrydenScales(1500.0 * kFt, w20).L_v, 1375.0 * kFt, 1e-6);
-  EXPECT_NEAR(DrydenScales(1999.999 * kFt, w20).L_w, 1750.0 * kFt, 1e-3);
-  const DrydenParams high = DrydenScales(5000.0 * kFt, w20);
-  EXPECT_NEAR(high.L_u, 1750.0 * kFt, 1e-9);
-  EXPECT_NEAR(high.L_w, 1750.0 * kFt, 1e-9);
+  EXPECT_NEAR(DrydenScales(1500.0 * kFoot, w20).L_v, 1375.0 * kFoot, 1e-6);
+  EXPECT_NEAR(DrydenScales(1999.999 * kFoot, w20).L_w, 1750.0 * kFoot, 1e-3);
+  const DrydenParams high = DrydenScales(5000.0 * kFoot, w20);
+  EXPECT_NEAR(high.L_u, 1750.0 * kFoot, 1e-9);
+  EXPECT_NEAR(high.L_w, 1750.0 * kFoot, 1e-9);
   EXPECT_NEAR(high.sigma_v, 0.1 * w20, 1e-12);
 }
 
 TEST(DrydenScales, HeldNearTheGroundAndSafeOnNaN) {
   const DrydenParams ground = DrydenScales(0.0, 5.0);
-  const DrydenParams ten_ft = DrydenScales(10.0 * kFt, 5.0);
+  const DrydenParams ten_ft = DrydenScales(10.0 * kFoot, 5.0);
   EXPECT_DOUBLE_EQ(ground.L_w, ten_ft.L_w);
   EXPECT_GT(ground.L_w, 0.0);
   const DrydenParams nan = DrydenScales(std::nan(""), 5.0);

@@ -3,18 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <vector>
 
 #include "core_test_util.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/core/sensors.hpp"
 
 namespace tvc {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kG0 = ImuSpec::kG0;
 constexpr double kDt = 0.01;  // 100 Hz
 
 SensorScenario Perfect() {
@@ -61,7 +59,7 @@ TEST(ImuModel, AtRestFusionStaysOnTruthAndLinearAccelerationIsNearZero) {
   s.imu_bias = false;
   const ImuSpec spec;
   ImuModel imu(s, Eigen::Vector3d::Zero(), Rng(1, 0));
-  const Eigen::Quaterniond q = AboutX(10.0 * kDeg);
+  const Eigen::Quaterniond q = AboutX(10.0 * kDegToRad);
   double worst = 0.0;
   double sum_sq = 0.0;
   int n = 0;
@@ -72,7 +70,7 @@ TEST(ImuModel, AtRestFusionStaysOnTruthAndLinearAccelerationIsNearZero) {
     sum_sq += r.lin_accel_B.squaredNorm();
     n += 3;
   }
-  EXPECT_LT(worst, 0.1 * kDeg);
+  EXPECT_LT(worst, 0.1 * kDegToRad);
   EXPECT_LT(std::sqrt(sum_sq / n), 2.0 * spec.accel_noise_rms());
 }
 
@@ -89,7 +87,7 @@ TEST(ImuModel, AtRestWithBiasTheTiltErrorFollowsTheBiases) {
   const Eigen::Vector3d bg = imu.gyro_bias();
   ASSERT_GT(ba.norm(), 0.0);
   const double bound = std::hypot(ba.x(), ba.y()) / kG0 +
-                       std::hypot(bg.x(), bg.y()) / spec.fusion_rate_per_s + 0.1 * kDeg;
+                       std::hypot(bg.x(), bg.y()) / spec.fusion_rate_per_s + 0.1 * kDegToRad;
   for (int i = 0; i < 3000; ++i) {
     const ImuReading r = imu.Sample(AtRest(i * kDt, Eigen::Quaterniond::Identity()));
     EXPECT_LT(Tilt(r.q_fused_WB), bound) << "sample " << i;
@@ -107,7 +105,7 @@ TEST(ImuModel, UnderAxialThrustTheFusionDriftsTowardVertical) {
     s.fusion_tilt_gain = gain;
     ImuModel imu(s, Eigen::Vector3d::Zero(), Rng(3, 0));
     const double k = gain * ImuSpec{}.fusion_rate_per_s;
-    const double theta0 = 10.0 * kDeg;
+    const double theta0 = 10.0 * kDegToRad;
     ImuTruth x;
     x.q_WB = AboutX(theta0);
     x.specific_force_B = Eigen::Vector3d(0.0, 0.0, 3.0 * kG0);
@@ -130,7 +128,7 @@ TEST(ImuModel, ZeroGainIsAPureGyroIntegral) {
   SensorScenario s = Perfect();
   s.fusion_tilt_gain = 0.0;
   ImuModel imu(s, Eigen::Vector3d::Zero(), Rng(4, 0));
-  const double rate = 20.0 * kDeg;
+  const double rate = 20.0 * kDegToRad;
   ImuReading r;
   for (int i = 0; i <= 100; ++i) {
     ImuTruth x = AtRest(i * kDt, AboutX(rate * i * kDt));
@@ -189,7 +187,7 @@ TEST(ImuModel, OutputsAreQuantised) {
     for (int j = 0; j < 3; ++j) {
       EXPECT_TRUE(on_grid(r.accel_B[j], spec.accel_lsb_mps2));
       EXPECT_TRUE(on_grid(r.lin_accel_B[j], spec.accel_lsb_mps2));
-      EXPECT_TRUE(on_grid(r.gyro_B[j], spec.gyro_lsb_dps * kDeg));
+      EXPECT_TRUE(on_grid(r.gyro_B[j], spec.gyro_lsb_dps * kDegToRad));
     }
     for (double c : {r.q_fused_WB.w(), r.q_fused_WB.x(), r.q_fused_WB.y(), r.q_fused_WB.z()}) {
       EXPECT_TRUE(on_grid(c, spec.quaternion_lsb));
@@ -200,13 +198,13 @@ TEST(ImuModel, OutputsAreQuantised) {
   quiet.imu_quantisation = true;
   ImuModel q(quiet, Eigen::Vector3d::Zero(), Rng(7, 0));
   ImuTruth x;
-  x.specific_force_B = Eigen::Vector3d(0.123, -0.127, 9.80665);
-  x.w_B = Eigen::Vector3d(0.1 * kDeg, 0.0, 0.0);
+  x.specific_force_B = Eigen::Vector3d(0.123, -0.127, kG0);
+  x.w_B = Eigen::Vector3d(0.1 * kDegToRad, 0.0, 0.0);
   const ImuReading r = q.Sample(x);
   EXPECT_NEAR(r.accel_B.x(), 0.12, 1e-12);
   EXPECT_NEAR(r.accel_B.y(), -0.13, 1e-12);
   EXPECT_NEAR(r.accel_B.z(), 9.81, 1e-12);
-  EXPECT_NEAR(r.gyro_B.x(), 0.125 * kDeg, 1e-15);  // 0.1 deg/s -> 2/16 deg/s
+  EXPECT_NEAR(r.gyro_B.x(), 0.125 * kDegToRad, 1e-15);  // 0.1 deg/s -> 2/16 deg/s
 }
 
 // A reading at t sees the truth at t - latency, linearly interpolated between the samples handed
@@ -318,7 +316,7 @@ double PeakFrequency(const std::vector<double>& x) {
     double re = 0.0;
     double im = 0.0;
     for (size_t i = 0; i < n; ++i) {
-      const double a = 2.0 * std::numbers::pi * static_cast<double>(k * i) / static_cast<double>(n);
+      const double a = 2.0 * kPi * static_cast<double>(k * i) / static_cast<double>(n);
       re += x[i] * std::cos(a);
       im -= x[i] * std::sin(a);
     }
@@ -342,8 +340,8 @@ TEST(ImuModel, VibrationToneRmsAndSpectralPeakFollowTheSettings) {
   // the RMS is A g / sqrt(2) with the chip filter's gain g = 1 / sqrt(1 + (f / bandwidth)^2).
   const auto gain = [](double f, double bw) { return 1.0 / std::sqrt(1.0 + (f / bw) * (f / bw)); };
   VibrationRun run = Vibrate(v, 100.0, 1000);
-  EXPECT_NEAR(Rms(run.gyro_x), 3.0 * kDeg * gain(20.0, spec.gyro_bandwidth_hz) / std::sqrt(2.0),
-              1e-9);
+  EXPECT_NEAR(Rms(run.gyro_x),
+              3.0 * kDegToRad * gain(20.0, spec.gyro_bandwidth_hz) / std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(Rms(run.accel_x), 2.0 * gain(20.0, spec.accel_bandwidth_hz) / std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(PeakFrequency(run.gyro_x), 20.0, 1e-9);
   EXPECT_NEAR(PeakFrequency(run.accel_x), 20.0, 1e-9);
@@ -355,8 +353,8 @@ TEST(ImuModel, VibrationToneRmsAndSpectralPeakFollowTheSettings) {
   v.frequency_hz = 130.0;
   run = Vibrate(v, 100.0, 1000);
   EXPECT_NEAR(PeakFrequency(run.gyro_x), 30.0, 1e-9);
-  EXPECT_NEAR(Rms(run.gyro_x), 3.0 * kDeg * gain(130.0, spec.gyro_bandwidth_hz) / std::sqrt(2.0),
-              1e-9);
+  EXPECT_NEAR(Rms(run.gyro_x),
+              3.0 * kDegToRad * gain(130.0, spec.gyro_bandwidth_hz) / std::sqrt(2.0), 1e-9);
 }
 
 TEST(ImuModel, VibrationBroadbandRmsFollowsTheSetting) {
@@ -370,7 +368,7 @@ TEST(ImuModel, VibrationBroadbandRmsFollowsTheSetting) {
   const int n = 4000;
   const VibrationRun run = Vibrate(v, 40.0, n);  // scale 2 at half the reference: factor 1
   const double rel = 5.0 / std::sqrt(2.0 * n);
-  EXPECT_NEAR(Rms(run.gyro_x), 0.5 * kDeg, rel * 0.5 * kDeg);
+  EXPECT_NEAR(Rms(run.gyro_x), 0.5 * kDegToRad, rel * 0.5 * kDegToRad);
   EXPECT_NEAR(Rms(run.accel_x), 1.5, rel * 1.5);
 }
 
@@ -378,13 +376,13 @@ TEST(ImuModel, MountingErrorRotatesTheReadings) {
   // A 1 deg mounting rotation about body y: the sensor sees body vectors through R_BS^T, and the
   // fused attitude starts at q_WB * q_BS.
   SensorScenario s = Perfect();
-  const Eigen::Vector3d r_mount(0.0, 1.0 * kDeg, 0.0);
+  const Eigen::Vector3d r_mount(0.0, 1.0 * kDegToRad, 0.0);
   ImuModel imu(s, r_mount, Rng(9, 0));
   const ImuTruth x = AtRest(0.0, Eigen::Quaterniond::Identity());
   const ImuReading r = imu.Sample(x);
-  EXPECT_NEAR(r.accel_B.x(), -kG0 * std::sin(1.0 * kDeg), 1e-12);
-  EXPECT_NEAR(r.accel_B.z(), kG0 * std::cos(1.0 * kDeg), 1e-12);
-  EXPECT_NEAR(Tilt(r.q_fused_WB), 1.0 * kDeg, 1e-12);
+  EXPECT_NEAR(r.accel_B.x(), -kG0 * std::sin(1.0 * kDegToRad), 1e-12);
+  EXPECT_NEAR(r.accel_B.z(), kG0 * std::cos(1.0 * kDegToRad), 1e-12);
+  EXPECT_NEAR(Tilt(r.q_fused_WB), 1.0 * kDegToRad, 1e-12);
 }
 
 TEST(ImuModel, BiasSwitchLeavesTheNoiseUnchanged) {

@@ -16,8 +16,6 @@
 namespace tvc {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
-
 Scenario Nominal() {
   Scenario s = test::ClubFieldScenario();
   s.nominal = true;
@@ -74,7 +72,7 @@ TEST(Sil, ControllerRecoversFromFiveDegreesOfTiltAtAnyRoll) {
     SilOptions o;
     o.stop = StopAt::kApogee;
     o.record_truth = true;
-    o.free_start = SilOptions::FreeStart{30.0, 5.0 * kDeg, 0.3, roll_deg * kDeg, 0.5};
+    o.free_start = SilOptions::FreeStart{30.0, 5.0 * kDegToRad, 0.3, roll_deg * kDegToRad, 0.5};
     const FlightRecord r = FlySil(a, fw::DefaultConfig(), SampleDisturbances(Nominal(), 3, 1), o);
     ASSERT_TRUE(r.metrics.finite) << roll_deg;
     // Within 3 s (the closed loop's settling time at wn = 5 rad/s is about 1 s), and it stays
@@ -90,7 +88,7 @@ TEST(Sil, ControllerRecoversFromFiveDegreesOfTiltAtAnyRoll) {
 TEST(Sil, MisalignmentTiltsThePassiveRocketAndTheControllerHoldsIt) {
   const Airframe a = test::DefaultAirframe();
   Disturbances d = SampleDisturbances(Nominal(), 5, 0);
-  d.vehicle.misalignment_rad = 3.0 * kDeg;
+  d.vehicle.misalignment_rad = 3.0 * kDegToRad;
   d.vehicle.misalignment_azimuth_rad = 0.7;
   SilOptions o;
   o.stop = StopAt::kApogee;

@@ -12,6 +12,7 @@
 
 #include "core_test_util.hpp"
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/fw/config.hpp"
 
@@ -84,7 +85,7 @@ TEST(SilEstimator, NominalFlightThrustMassBurnoutAndSpeedAgainstTheTruth) {
     if (row.state == "ASCENT") {
       sum2 += (row.thrust_n - x.thrust_n) * (row.thrust_n - x.thrust_n);
       ++n;
-      if (x.thrust_n / x.mass_kg > 4.0 * 9.80665) ++clipped_ticks;
+      if (x.thrust_n / x.mass_kg > 4.0 * kG0) ++clipped_ticks;
       max_speed_error = std::fmax(max_speed_error, std::fabs(row.vel_z_mps - x.v_W[2]));
     } else if (row.state == "CRUISE" && burnout == nullptr) {
       burnout = &row;

@@ -3,21 +3,20 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
+#include "tvc/core/math.hpp"
 #include "tvc/core/wind.hpp"
 
 namespace tvc {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kExact = 1e-12;  // closed forms evaluated in double precision
 
 WindDraw Steady(double speed, double from_deg) {
   WindDraw d;
   d.speed_mps = speed;
-  d.from_direction_rad = from_deg * kDeg;
+  d.from_direction_rad = from_deg * kDegToRad;
   return d;
 }
 
@@ -69,7 +68,7 @@ TEST(WindField, TurbulenceRotatedAlongCrossAndUp) {
   d.turbulence = true;
   d.turbulence_scale = 1.3;
   WindField w(d, Rng(3, 0));
-  const Eigen::Vector3d along(-std::sin(30.0 * kDeg), -std::cos(30.0 * kDeg), 0.0);
+  const Eigen::Vector3d along(-std::sin(30.0 * kDegToRad), -std::cos(30.0 * kDegToRad), 0.0);
   const Eigen::Vector3d cross = Eigen::Vector3d::UnitZ().cross(along);
   double sum_sq = 0.0;
   for (int i = 0; i < 500; ++i) {

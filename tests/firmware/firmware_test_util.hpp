@@ -13,6 +13,7 @@
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/flight_computer.hpp"
 #include "tvc/fw/hal.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw::test {
 
@@ -45,10 +46,10 @@ class TestRng {
   uint64_t s_;
 };
 
-inline ImuSample StillImu(double f_z = 9.80665) {
+inline ImuSample StillImu(double f_z = units::kG0) {
   ImuSample s{};
   s.accel_mps2[2] = static_cast<float>(f_z);
-  s.lin_accel_mps2[2] = static_cast<float>(f_z - 9.80665);
+  s.lin_accel_mps2[2] = static_cast<float>(f_z - units::kG0);
   s.quat_wxyz[0] = 1.0f;
   s.valid = true;
   return s;
@@ -81,7 +82,7 @@ struct VerticalFlight {
   double cd = 0.45, area_m2 = 0.00456036731187748;
   double drogue_cds_m2 = 0.3, main_cds_m2 = 1.5;
   double rho = 1.225;
-  double g = 9.80665;
+  double g = units::kG0;
   double pad_asl_m = 100.0;
   double ignition_s = 2.0;  // on the pad before ignition
   double boost_n = 150.0, boost_end_s = 1.5, sustain_n = 40.0, burn_end_s = 7.5, tail_s = 0.3;

@@ -8,11 +8,10 @@
 #include "tvc/fw/bno055.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/flight_computer.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void Put(uint8_t* raw, size_t offset, int16_t v) {
   raw[offset] = static_cast<uint8_t>(static_cast<uint16_t>(v) & 0xFFu);
@@ -24,7 +23,8 @@ void Encode(const ImuSample& s, uint8_t* raw) {
   for (size_t i = 0; i < kBno055DataBytes; ++i) raw[i] = 0;
   for (int i = 0; i < 3; ++i) {
     Put(raw, 0x00 + 2 * i, static_cast<int16_t>(std::lround(s.accel_mps2[i] * 100.0)));
-    Put(raw, 0x0C + 2 * i, static_cast<int16_t>(std::lround(s.gyro_radps[i] / kDeg * 16.0)));
+    Put(raw, 0x0C + 2 * i,
+        static_cast<int16_t>(std::lround(s.gyro_radps[i] / units::kDegToRad * 16.0)));
     Put(raw, 0x20 + 2 * i, static_cast<int16_t>(std::lround(s.lin_accel_mps2[i] * 100.0)));
   }
   for (int i = 0; i < 4; ++i)
@@ -44,8 +44,8 @@ TEST(Bno055, DecodesTheDatasheetScaling) {
   ASSERT_TRUE(s.valid);
   EXPECT_FLOAT_EQ(s.accel_mps2[0], 9.81f);
   EXPECT_FLOAT_EQ(s.accel_mps2[2], -2.0f);
-  EXPECT_NEAR(s.gyro_radps[0], 10.0 * kDeg, 1e-6);
-  EXPECT_NEAR(s.gyro_radps[2], -1.0 * kDeg, 1e-7);
+  EXPECT_NEAR(s.gyro_radps[0], 10.0 * units::kDegToRad, 1e-6);
+  EXPECT_NEAR(s.gyro_radps[2], -1.0 * units::kDegToRad, 1e-7);
   EXPECT_FLOAT_EQ(s.quat_wxyz[0], 1.0f);
   EXPECT_FLOAT_EQ(s.quat_wxyz[3], -0.5f);
   EXPECT_FLOAT_EQ(s.lin_accel_mps2[1], 0.5f);

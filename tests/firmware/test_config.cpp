@@ -8,6 +8,7 @@
 
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/filter.hpp"
+#include "tvc/fw/units.hpp"
 #include "tvc_gains.h"
 
 namespace tvc::fw {
@@ -27,7 +28,7 @@ TEST(DefaultConfig, SetsTheFlightLogicBeyondTheHeader) {
   EXPECT_NEAR(c.burnout_thrust_n, 22.24, 0.01);    // 5 lbf
   EXPECT_NEAR(c.ground_altitude_m, 0.6096, 1e-6);  // 2 ft
   // The gimbal limit crosses from the header's degrees to radians.
-  EXPECT_NEAR(c.max_gimbal_rad, g::kMaxGimbal_deg * 3.14159265358979323846 / 180.0, 1e-7);
+  EXPECT_NEAR(c.max_gimbal_rad, g::kMaxGimbal_deg * units::kPi / 180.0, 1e-7);
 }
 
 TEST(DefaultConfig, RuntimeBiquadMatchesTheHeader) {

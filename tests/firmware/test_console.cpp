@@ -7,11 +7,10 @@
 
 #include "firmware_test_util.hpp"
 #include "tvc/fw/console.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
-
-constexpr float kDeg = 3.14159265f / 180.0f;
 
 class FakeHardware final : public ConsoleHardware {
  public:
@@ -116,7 +115,7 @@ TEST(Console, InFlightEverythingButStatusIsRefused) {
   ASSERT_TRUE(b.console.BenchGimbal(b.now, &x, &y));
   // A launch: 3 g of linear acceleration held past launch_hold_s.
   // (with a real sensor's noise: a sample repeated exactly is a frozen IMU)
-  ImuSample boost = test::StillImu(4.0 * 9.80665);
+  ImuSample boost = test::StillImu(4.0 * units::kG0);
   for (int k = 0; k < 30; ++k) {
     boost.gyro_radps[0] = (k % 2 == 0 ? 1e-3f : -1e-3f) * static_cast<float>(k % 3 + 1);
     b.Tick(boost);
@@ -138,17 +137,17 @@ TEST(Console, ServoCommandsTrimReverseAndSweep) {
   float x = 1, y = 0;
   ASSERT_TRUE(b.console.BenchGimbal(b.now, &x, &y));
   EXPECT_FLOAT_EQ(x, 0.0f);
-  EXPECT_NEAR(y, 2.5f * kDeg, 1e-6f);
+  EXPECT_NEAR(y, 2.5f * units::kDegToRadF, 1e-6f);
   b.Run("trim x 0.5");
   b.Run("reverse y");
-  EXPECT_NEAR(ServoAngle(b.servo, 0, 0.0f, limit), 0.5f * kDeg, 1e-6f);
-  EXPECT_NEAR(ServoAngle(b.servo, 1, y, limit), -2.5f * kDeg, 1e-6f);
+  EXPECT_NEAR(ServoAngle(b.servo, 0, 0.0f, limit), 0.5f * units::kDegToRadF, 1e-6f);
+  EXPECT_NEAR(ServoAngle(b.servo, 1, y, limit), -2.5f * units::kDegToRadF, 1e-6f);
   EXPECT_FLOAT_EQ(ServoAngle(b.servo, 0, limit, limit), limit);  // the trim stops at the limit
   EXPECT_TRUE(Has(b.Run("trim x 2"), "refused: beyond"));        // a quarter of the limit at most
   b.Run("save");
   EXPECT_EQ(b.hw.saves, 1);
   EXPECT_TRUE(b.hw.saved.reversed[1]);
-  EXPECT_NEAR(b.hw.saved.trim_rad[0], 0.5f * kDeg, 1e-6f);
+  EXPECT_NEAR(b.hw.saved.trim_rad[0], 0.5f * units::kDegToRadF, 1e-6f);
 
   b.Run("sweep");
   const uint32_t t0 = b.now;

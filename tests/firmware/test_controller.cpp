@@ -8,12 +8,10 @@
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/controller.hpp"
 #include "tvc/fw/math.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
-
-constexpr float kPi = 3.14159265f;
-constexpr float kDeg = kPi / 180.0f;
 
 Config TestConfig() {
   Config c = DefaultConfig();
@@ -43,7 +41,8 @@ TEST(TiltError, IsTheRotationFromVerticalToBodyZ) {
   const Vec3 e2 = TiltError({-q.w, -q.x, -q.y, -q.z});
   EXPECT_NEAR(e2.x, e.x, 1e-6f);
   EXPECT_EQ(TiltError(Quat{}).x, 0.0f);
-  EXPECT_NEAR(std::fabs(TiltError(AxisAngle({0, 1, 0}, kPi)).x), kPi, 1e-3f);  // upside down
+  EXPECT_NEAR(std::fabs(TiltError(AxisAngle({0, 1, 0}, units::kPiF)).x), units::kPiF,
+              1e-3f);  // upside down
 }
 
 TEST(TiltError, RollAboutTheRocketAxisDoesNotChangeTheTilt) {
@@ -127,8 +126,8 @@ TEST(AttitudeController, ClosedLoopDoubleIntegratorSettlesForEveryRoll) {
   for (float roll : {0.0f, 1.0f, 2.5f, -2.0f}) {
     for (float dir : {0.0f, 1.2f, 3.0f}) {
       AttitudeController ctrl(c);
-      Quat q =
-          AxisAngle({std::cos(dir), std::sin(dir), 0}, 5.0f * kDeg) * AxisAngle({0, 0, 1}, roll);
+      Quat q = AxisAngle({std::cos(dir), std::sin(dir), 0}, 5.0f * units::kDegToRadF) *
+               AxisAngle({0, 0, 1}, roll);
       Vec3 w{0, 0, 0.5f};  // and a roll rate, which must not disturb pitch/yaw
       GimbalCommand cmd;
       for (int k = 0; k < 3000; ++k) {
@@ -140,7 +139,7 @@ TEST(AttitudeController, ClosedLoopDoubleIntegratorSettlesForEveryRoll) {
         w = w + 0.001f * Vec3{dh.x / inertia, dh.y / inertia, dh.z / kAxial};
         q = Normalized(q * FromRotationVector(0.001f * w));
       }
-      EXPECT_LT(Norm(TiltError(q)), 0.1f * kDeg) << roll << " " << dir;
+      EXPECT_LT(Norm(TiltError(q)), 0.1f * units::kDegToRadF) << roll << " " << dir;
     }
   }
 }

@@ -7,6 +7,7 @@
 #include "tvc/fw/estimator.hpp"
 #include "tvc/fw/math.hpp"
 #include "tvc/fw/state_machine.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
@@ -43,7 +44,7 @@ TEST(Estimator, ConstantSpecificForceAtRestGivesThrustAndMassInClosedForm) {
   EXPECT_NEAR(e.mass_kg(), m0 - burnt_mass, 1e-5);
   EXPECT_NEAR(e.thrust_n(), e.mass_kg() * f / (1.0 - f * dt / c.exhaust_velocity_mps), 1e-3);
   // Velocity: (f - g) t straight up.
-  EXPECT_NEAR(e.v_W().z, (f - 9.80665) * 1.0, 1e-3);
+  EXPECT_NEAR(e.v_W().z, (f - units::kG0) * 1.0, 1e-3);
   EXPECT_NEAR(e.v_W().x, 0.0, 1e-6);
 }
 
@@ -57,7 +58,7 @@ TEST(Estimator, DragIsAddedToThrustAndUsesTheBodyVelocity) {
   const float f = 30.0f, dt = 0.01f, h = 1500.0f;
   const float m_before = e.mass_kg();
   e.Update(q, {0, 0, f}, h, dt);
-  const Vec3 a_W{0.0f, -f * std::sin(angle), f * std::cos(angle) - 9.80665f};
+  const Vec3 a_W{0.0f, -f * std::sin(angle), f * std::cos(angle) - units::kG0F};
   EXPECT_NEAR(e.a_W().y, a_W.y, 1e-4f);
   EXPECT_NEAR(e.a_W().z, a_W.z, 1e-4f);
   const Vec3 v_W = dt * a_W;
@@ -139,9 +140,9 @@ TEST(Estimator, ClippedReadingTakesTheNominalThrustInClosedForm) {
   const float F = 150.0f;  // about 6.4 g on the loaded rocket: the 4 g accelerometer clips
   const Config c = ConstantThrustConfig(F);
   Estimator e(c);
-  const float clipped = 4.0f * 9.80665f;
+  const float clipped = 4.0f * units::kG0F;
   const float dt = 0.01f;
-  const double m0 = 1.9 + 0.215 + 0.272, ve = c.exhaust_velocity_mps, g = 9.80665;
+  const double m0 = 1.9 + 0.215 + 0.272, ve = c.exhaust_velocity_mps, g = units::kG0;
   for (int k = 0; k < 100; ++k) {
     e.Update(Quat{}, {0.0f, 0.0f, clipped}, 0.0f, dt, true, static_cast<float>(k) * dt);
     ASSERT_TRUE(e.clipped());
@@ -209,7 +210,7 @@ TEST(Estimator, UnclippedUnpoweredOrUntimedReadingsAreUsedAsTheyAre) {
   e.Update(Quat{}, {0, 0, 30.0f}, 0.0f, 0.01f, false, 20.0f);
   EXPECT_EQ(e.thrust_n(), 0.0f);
   EXPECT_EQ(e.propellant_kg(), c.propellant_mass_kg);
-  EXPECT_NEAR(e.v_W().z, (30.0f - 9.80665f) * 0.01f, 1e-6f);
+  EXPECT_NEAR(e.v_W().z, (30.0f - units::kG0F) * 0.01f, 1e-6f);
 }
 
 TEST(Estimator, SpeedStaysBoundedOnGarbage) {
@@ -232,7 +233,7 @@ TEST(Estimator, NominalCurveLookupAndLaunchDelay) {
   EXPECT_EQ(NominalThrust(c, 9.0f, hint), 0.0f);
   EXPECT_NEAR(NominalBurnTime(c), 8.604f, 1e-6f);
   // Lift-off plus the detector's 2 m/s^2: m0 (g + 2) on the first segment past it.
-  const double threshold = (1.9 + 0.215 + 0.272) * (9.80665 + 2.0);
+  const double threshold = (1.9 + 0.215 + 0.272) * (units::kG0 + 2.0);
   EXPECT_NEAR(LaunchDetectDelay(c), 0.009 + (threshold - 0.357) / (138.571 - 0.357) * 0.037, 1e-6);
   Config none = c;
   none.thrust_curve_count = 0;

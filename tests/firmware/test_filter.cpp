@@ -6,11 +6,10 @@
 #include <cmath>
 
 #include "tvc/fw/filter.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Steady-state gain at frequency f: run 2000 samples (the poles' radius is under 0.9 for the
 // designs below, so the transient has decayed below 0.9^1000 by the second half), then fit
@@ -19,7 +18,7 @@ double MeasuredGain(LowPass2& filter, double fs, double f) {
   filter.Reset(0.0f);
   double s = 0.0, c = 0.0, norm = 0.0;
   for (int n = 0; n < 2000; ++n) {
-    const double phase = 2.0 * kPi * f * n / fs;
+    const double phase = 2.0 * units::kPi * f * n / fs;
     const float y = filter.Update(static_cast<float>(std::sin(phase)));
     if (n >= 1000) {
       s += y * std::sin(phase);

@@ -9,6 +9,7 @@
 #include "tvc/fw/estimator.hpp"
 #include "tvc/fw/flight_computer.hpp"
 #include "tvc/fw/state_machine.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace tvc::fw {
 namespace {
@@ -277,7 +278,7 @@ TEST(StateMachine, StillnessLandsEvenWhenTheBarometerDrifted) {
   StateMachineInputs in;
   in.imu_valid = true;
   in.altitude_valid = true;
-  in.accel_mps2 = 9.80665f;
+  in.accel_mps2 = units::kG0F;
   uint32_t t = 0;
   auto tick = [&](int n) {
     for (int i = 0; i < n; ++i, t += 10000) {
@@ -469,8 +470,8 @@ TEST(StateMachine, AKnockOnThePadIsNotALaunch) {
   in.imu_valid = true;
   in.altitude_valid = true;
   in.altitude_agl_m = 0.3f;
-  in.accel_mps2 = 9.80665f;
-  in.thrust_n = 2.4f * 9.80665f;  // what the estimator makes of the rocket's weight on the pad
+  in.accel_mps2 = units::kG0F;
+  in.thrust_n = 2.4f * units::kG0F;  // what the estimator makes of the rocket's weight on the pad
   uint32_t t = 0;
   float back_at = -1.0f;
   bool launched = false, pyro = false;

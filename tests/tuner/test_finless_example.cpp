@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <vector>
 
 #include "tvc/core/dryden.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/core/rng.hpp"
 #include "tvc/core/wind.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
@@ -20,8 +20,6 @@
 
 namespace tvc::tuner {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Airframe FinlessAirframe() { return LoadAirframe(TVC_DATA_DIR "/airframes/finless_F39T.toml"); }
 Scenario DefaultScenario() { return LoadScenario(TVC_DATA_DIR "/scenarios/default.toml"); }
@@ -83,9 +81,10 @@ Authority AuthorityAt(const FlightCondition& c, double altitude_m, const Airfram
   const double k = -c.aero_stiffness_per_s2 * (d + shift) / d;  // |K_a'|
   const double arm = c.moment_arm_m - shift;
   const double b = c.control_per_s2 * arm / c.moment_arm_m;  // B'
-  r.trim_rad = (Largest(s.thrust.misalignment_deg) + Largest(s.gimbal.zero_offset_deg)) * kDeg +
-               Largest(s.thrust.offset_m) / arm;
-  const double max_sin = std::sin(a.gimbal.max_angle_deg * kDeg);
+  r.trim_rad =
+      (Largest(s.thrust.misalignment_deg) + Largest(s.gimbal.zero_offset_deg)) * kDegToRad +
+      Largest(s.thrust.offset_m) / arm;
+  const double max_sin = std::sin(a.gimbal.max_angle_deg * kDegToRad);
   r.factor = b * max_sin / (k * std::sin(r.alpha_w_rad));
   r.required = 1.0 / (1.0 - std::sin(r.trim_rad) / max_sin);
   r.hold_rad = std::asin(k * std::sin(r.alpha_w_rad) / b);  // nozzle angle that holds the wind
@@ -123,8 +122,8 @@ TEST(FinlessExample, GimbalHoldsTheWorstWindsAngleOfAttackAtMaxQAndBurnout) {
         "%-9s t %.2f s V %.1f m/s h %.1f m: K_a %.2f /s^2, B %.1f /s^2, wind %.2f m/s, "
         "alpha_w %.1f deg, trim %.2f deg, hold %.2f deg; factor %.2f (needs %.2f)\n",
         c.name.c_str(), c.t_s, c.speed_mps, r.altitude_m, c.aero_stiffness_per_s2, c.control_per_s2,
-        r.wind_mps, r.alpha_w_rad / kDeg, r.trim_rad / kDeg, r.hold_rad / kDeg, r.factor,
-        r.required);
+        r.wind_mps, r.alpha_w_rad / kDegToRad, r.trim_rad / kDegToRad, r.hold_rad / kDegToRad,
+        r.factor, r.required);
     EXPECT_LT(c.aero_stiffness_per_s2, 0.0) << "finless: the CP is ahead of the CG";
     EXPECT_GT(r.factor, r.required);
     // The drift premise: the normal force carries the rocket with the wind only slowly.

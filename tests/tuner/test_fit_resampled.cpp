@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/fit/fit.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
@@ -124,10 +125,9 @@ TEST(FitResampled, ChannelsWithTheirOwnTimeColumns) {
     // Rows where the accelerometer sits at its clip limit (4 g: the boost) are left blank.
     const double a = (*log.axial_accel_mps2)[i];
     text += fmt::format("{:.3f},", 1000.0 * log.time_s[i]);
-    text += std::abs(a) < 0.98 * *log.axial_accel_facts.clip_limit
-                ? fmt::format("{:.9g},", a / 9.80665)
-                : std::string(",");
-    text += i % 5 == 0 ? fmt::format("{:.4f},{:.9g}", log.time_s[i], log.altitude_agl_m[i] / 0.3048)
+    text += std::abs(a) < 0.98 * *log.axial_accel_facts.clip_limit ? fmt::format("{:.9g},", a / kG0)
+                                                                   : std::string(",");
+    text += i % 5 == 0 ? fmt::format("{:.4f},{:.9g}", log.time_s[i], log.altitude_agl_m[i] / kFoot)
                        : std::string(",");
     text += "\n";
   }

@@ -15,6 +15,8 @@ using testing::ReadText;
 using testing::Replace;
 
 const std::filesystem::path kFixtures = std::filesystem::path(TVC_SOURCE_DIR) / "tests/tuner/data";
+// The definition of the unit g, written out rather than taken from tvc/fw/units.hpp: these tests
+// check the readers' conversions against it.
 constexpr double kG0 = 9.80665;
 // Values pass through decimal text and one scale factor: a few ulps of the value.
 constexpr double kConversionTol = 1e-12;

@@ -14,6 +14,8 @@ namespace {
 
 using testing::ErrorOf;
 
+// The definitions of the units g and ft, written out rather than taken from tvc/fw/units.hpp:
+// these tests check the column-unit conversions against them.
 constexpr double kG0 = 9.80665;
 constexpr double kFoot = 0.3048;
 constexpr double kTol = 1e-12;

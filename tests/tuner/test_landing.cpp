@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "io_test_util.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
@@ -74,7 +74,7 @@ TEST(Landing, NoLandingGivesNoFiguresAndANullReport) {
 TEST(Landing, NormalSampleRecoversItsEllipseAndContainment) {
   // 4000 draws: major sigma 30 m toward azimuth 120 deg, minor 10 m, mean (50, -20).
   const int n = 4000;
-  const double az = 120.0 * std::numbers::pi / 180.0;
+  const double az = 120.0 * kPi / 180.0;
   const double ux = std::sin(az), uy = std::cos(az);  // unit vector of the major axis (E, N)
   std::mt19937_64 rng(12345);
   std::normal_distribution<double> normal(0.0, 1.0);

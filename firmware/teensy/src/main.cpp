@@ -22,6 +22,7 @@
 #include "tvc/fw/hal.hpp"
 #include "tvc/fw/log_ring.hpp"
 #include "tvc/fw/persist.hpp"
+#include "tvc/fw/units.hpp"
 
 namespace {
 
@@ -41,7 +42,6 @@ constexpr float kLinkageRatio = 4.0f;
 constexpr float kServoCentre_us = 1500.0f;
 constexpr float kServoUsPerDeg = 500.0f / 60.0f;
 constexpr int kPwmBits = 15;
-constexpr float kRadToDeg = 57.2957795f;
 constexpr float kSeaLevel_pa = 101325.0f;  // pressure altitude, as the firmware expects
 constexpr uint32_t kTick_us = 10000;       // 100 Hz
 // Continuity: the sense divider reads the pyro battery through an intact igniter (10-bit ADC).
@@ -206,7 +206,7 @@ void ServoBegin(float update_hz) {
 }
 
 void WriteServo(int pin, float servo_rad) {
-  float us = kServoCentre_us + servo_rad * kRadToDeg * kLinkageRatio * kServoUsPerDeg;
+  float us = kServoCentre_us + servo_rad * tvc::units::kRadToDegF * kLinkageRatio * kServoUsPerDeg;
   if (us < 900.0f) us = 900.0f;
   if (us > 2100.0f) us = 2100.0f;
   const float duty = us / servo_period_us * static_cast<float>(1 << kPwmBits);

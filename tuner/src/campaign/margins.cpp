@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -23,7 +22,7 @@ namespace {
 
 using Complex = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kTwoPi = 2.0 * kPi;
 
 // Everything the loop needs at one condition, in the control tick's discrete time.
 struct LoopModel {
@@ -323,7 +322,7 @@ Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
   r.phase_margin_deg = kInf;
   r.delay_margin_s = kInf;
 
-  const double w_hi = std::numbers::pi / m.T;  // Nyquist
+  const double w_hi = kPi / m.T;  // Nyquist
   const double w_lo = kTwoPi * 0.01;
   constexpr int kPoints = 600;
   std::vector<double> w(kPoints);
@@ -351,11 +350,11 @@ Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
     if ((m0 <= 0.0) != (m1 <= 0.0)) {
       const double wc = Refine(log_mag, w[i], w[i + 1]);
       const Complex l = Loop(m, wc);
-      double pm = std::arg(l) + std::numbers::pi;       // in (0, 2 pi]
+      double pm = std::arg(l) + kPi;                    // in (0, 2 pi]
       pm = std::remainder(pm, kTwoPi);                  // (-pi, pi]
       const double lag = pm >= 0.0 ? pm : pm + kTwoPi;  // the delay's phase that reaches -1
       const double tau = lag / wc;
-      r.phase_margin_deg = std::min(r.phase_margin_deg, pm * 180.0 / std::numbers::pi);
+      r.phase_margin_deg = std::min(r.phase_margin_deg, pm * 180.0 / kPi);
       if (tau < r.delay_margin_s) {
         r.delay_margin_s = tau;
         r.crossover_hz = wc / kTwoPi;

@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
 
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/base/distributed.hpp"
 
 namespace tvc::tuner {
@@ -137,7 +137,7 @@ LandingDispersion Landings(const std::vector<FlightMetrics>& flights) {
   d.minor_sigma_m = std::sqrt(l2);
   // Angle of the major axis from East (counter-clockwise), then as an azimuth from North.
   const double from_east = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
-  double azimuth = 90.0 - from_east * 180.0 / std::numbers::pi;
+  double azimuth = 90.0 - from_east * 180.0 / kPi;
   azimuth = std::fmod(azimuth, 180.0);
   if (azimuth < 0.0) azimuth += 180.0;
   d.azimuth_deg = azimuth;

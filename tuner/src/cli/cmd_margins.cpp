@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
 #include "tvc/tuner/cli/commands.hpp"
@@ -15,8 +15,6 @@
 namespace tvc::tuner {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 Json ConditionJson(const FlightCondition& c) {
   Json j = Json::object();
@@ -102,8 +100,7 @@ int RunMargins(const MarginsArgs& args) {
     double unwrap = 0.0, last = 0.0;
     for (int i = 0; i < kPoints; ++i) {
       const double fi = 0.05 * std::pow(nyquist_hz / 0.05, static_cast<double>(i) / (kPoints - 1));
-      const std::complex<double> l =
-          OpenLoop(config, c, report.timing, 2.0 * std::numbers::pi * fi);
+      const std::complex<double> l = OpenLoop(config, c, report.timing, 2.0 * kPi * fi);
       double ph = std::arg(l) * kRadToDeg;
       if (i > 0) {
         while (ph + unwrap - last > 180.0) unwrap -= 360.0;

@@ -14,6 +14,7 @@
 #include <numeric>
 
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/campaign/pil.hpp"
 #include "tvc/tuner/cli/commands.hpp"
@@ -91,8 +92,7 @@ int RunSimPil(const SimArgs& args) {
   fmt::print(
       "  largest gimbal-command difference {:.3g} rad ({:.3g} deg) at t = {:.2f} s "
       "(tolerance {:.0e} rad)\n",
-      max_diff, max_diff * 180.0 / 3.14159265358979323846, n > 0 ? sil.truth[worst].t_s : 0.0,
-      kCommandTolerance_rad);
+      max_diff, max_diff * 180.0 / kPi, n > 0 ? sil.truth[worst].t_s : 0.0, kCommandTolerance_rad);
   fmt::print(
       "  instructions per control tick (Update + log formatting and ring, -icount): max {:.0f}, "
       "mean {:.0f}; {:.2f} % and {:.2f} % of the 600 MHz x 10 ms budget (one instruction "

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <stdexcept>
 
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
@@ -19,7 +19,7 @@ namespace tvc::tuner {
 
 double BearingDeg(double x_east_m, double y_north_m) {
   if (x_east_m == 0.0 && y_north_m == 0.0) return 0.0;
-  const double deg = std::atan2(x_east_m, y_north_m) * 180.0 / std::numbers::pi;
+  const double deg = std::atan2(x_east_m, y_north_m) * 180.0 / kPi;
   return deg < 0.0 ? deg + 360.0 : deg;
 }
 

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -779,7 +778,7 @@ PreparedFit Prepare(const Vehicle& vehicle, const Airframe& airframe, const Logg
     if (!(options.rail_tilt_deg < 90.0))
       throw std::runtime_error("fit: rail tilt " + std::to_string(options.rail_tilt_deg) +
                                " deg from vertical: must be below 90");
-    const double tilt = options.rail_tilt_deg * std::numbers::pi / 180.0;
+    const double tilt = options.rail_tilt_deg * kPi / 180.0;
     d.rail_axis_W = Eigen::Vector3d(std::sin(tilt), 0.0, std::cos(tilt));
   }
   d.rail_length = vehicle.rail_length;
@@ -874,11 +873,11 @@ PreparedFit Prepare(const Vehicle& vehicle, const Airframe& airframe, const Logg
       u.normalize();
       d.held_axis_W = Eigen::Vector3d(-u.x(), -u.y(), u.z()).normalized();
       d.held_until_t = *log.burnout_time_s;
-      res.notes.push_back("axis held by the controller until its burnout at " +
-                          std::to_string(d.held_until_t) + " s, " +
-                          std::to_string(std::acos(std::clamp(d.held_axis_W.z(), -1.0, 1.0)) *
-                                         180.0 / std::numbers::pi) +
-                          " deg from vertical (the pad fusion's error, mirrored)");
+      res.notes.push_back(
+          "axis held by the controller until its burnout at " + std::to_string(d.held_until_t) +
+          " s, " +
+          std::to_string(std::acos(std::clamp(d.held_axis_W.z(), -1.0, 1.0)) * 180.0 / kPi) +
+          " deg from vertical (the pad fusion's error, mirrored)");
     }
   }
   const bool have_attitude = options.use_attitude && log.q_WB.has_value();

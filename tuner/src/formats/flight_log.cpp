@@ -14,7 +14,6 @@ namespace tvc::tuner {
 
 namespace {
 
-constexpr double kFoot = 0.3048;    // m
 constexpr double kMile = 1609.344;  // m
 constexpr double kKmh = 1.0 / 3.6;  // m/s
 constexpr double kImuClipG = 4.0;   // BNO055 accelerometer range in fusion modes (DESIGN.md 6)

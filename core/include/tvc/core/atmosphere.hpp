@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc {
 
 template <class T>
@@ -26,7 +28,7 @@ struct AtmosphereState {
 namespace isa {
 inline constexpr double kR = 287.05287;            // specific gas constant of dry air, J/(kg K)
 inline constexpr double kGamma = 1.4;              // ratio of specific heats
-inline constexpr double kG0 = 9.80665;             // m/s^2
+using units::kG0;                                  // m/s^2
 inline constexpr double kEarthRadius = 6356766.0;  // m, the 1976 standard's r0
 
 // Gravity's magnitude at geometric altitude h above sea level: g0, or with inverse_square the

@@ -5,6 +5,8 @@
 #include <array>
 #include <string>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc {
 
 enum class FaultKind : int {
@@ -51,8 +53,8 @@ struct FaultScenario {
   double i2c_fail_fraction = 0.5;
   double servo_slow_dps = 10.0;
   double loop_overrun_fraction = 0.5;
-  double accel_range_mps2 = 4.0 * 9.80665;  // the modelled BNO055's
-  double gyro_range_radps = 2000.0 * 3.14159265358979323846 / 180.0;
+  double accel_range_mps2 = 4.0 * units::kG0;  // the modelled BNO055's
+  double gyro_range_radps = 2000.0 * units::kPi / 180.0;
   bool any() const;
 };
 

@@ -8,13 +8,20 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc {
 
 template <class T>
 using Vec3 = Eigen::Matrix<T, 3, 1>;
 
-inline constexpr double kG0 = 9.80665;  // standard gravity, m/s^2
-inline constexpr double kPi = 3.14159265358979323846;
+// pi, g0, the degree and the foot: the one copy in firmware/include/tvc/fw/units.hpp.
+using units::kDegToRad;
+using units::kFoot;
+using units::kG0;
+using units::kPi;
+using units::kPoundForce;
+using units::kRadToDeg;
 
 // Rotation matrices about body x and body y (the gimbal's two axes).
 inline Eigen::Matrix3d Rx(double a) {

@@ -51,7 +51,6 @@ namespace tvc {
 
 // Data-sheet figures of the modelled IMU (Bosch BNO055: BMA280 accelerometer, BMG160 gyro).
 struct ImuSpec {
-  static constexpr double kG0 = 9.80665;  // m/s^2, standard gravity (DESIGN.md g0)
   double accel_noise_density_ug = 150.0;  // ug / sqrt(Hz)
   double accel_bandwidth_hz = 62.5;
   double gyro_noise_density_dps = 0.014;  // deg/s / sqrt(Hz)

@@ -10,6 +10,8 @@
 
 #include <cstdint>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc::fw {
 
 // Capacity of the nominal thrust curve in the Config (the header carries at most this many).
@@ -57,7 +59,7 @@ struct Config {
   float reference_area_m2 = 0.0f;
   float exhaust_velocity_mps = 0.0f;
   float site_elevation_m = 0.0f;  // air density before the barometer reports
-  float gravity_mps2 = 9.80665f;
+  float gravity_mps2 = units::kG0F;
   // The motor's nominal thrust curve, time from ignition, piecewise linear, starting at (0, 0)
   // and ending at the nominal burn time; thrust_curve_count = 0: no curve known.
   float thrust_curve_time_s[kMaxThrustCurvePoints] = {};

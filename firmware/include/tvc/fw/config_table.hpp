@@ -22,6 +22,8 @@
 // Portable: plain constexpr data, no host code (the firmware build includes it).
 #pragma once
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc::fw {
 
 // One end of a figure's valid range: `value`, or `value` times the figure named `times`.
@@ -34,8 +36,6 @@ constexpr FigureBound Closed(double v) { return {v, false, nullptr}; }
 constexpr FigureBound Open(double v) { return {v, true, nullptr}; }
 constexpr FigureBound ClosedTimes(double v, const char* figure) { return {v, false, figure}; }
 constexpr FigureBound OpenTimes(double v, const char* figure) { return {v, true, figure}; }
-
-inline constexpr double kHeaderDeg = 3.14159265358979323846 / 180.0;
 
 }  // namespace tvc::fw
 
@@ -89,7 +89,7 @@ inline constexpr double kHeaderDeg = 3.14159265358979323846 / 180.0;
     false, 0.0, none)                                                                              \
   X(exhaust_velocity_mps, kExhaustVelocity_mps, "v_e", "m/s", 1.0, Open(0.0), Closed(1e4), "m/s",  \
     false, 0.0, none)                                                                              \
-  X(max_gimbal_rad, kMaxGimbal_deg, "gimbal limit", "deg", ::tvc::fw::kHeaderDeg, Open(0.0),       \
+  X(max_gimbal_rad, kMaxGimbal_deg, "gimbal limit", "deg", ::tvc::units::kDegToRad, Open(0.0),     \
     Closed(30.0), "deg, as an airframe's", false, 0.0, none)                                       \
   X(servo_update_hz, kServoUpdate_hz, "servo rate", "Hz", 1.0, Open(0.0), Closed(1000.0),          \
     "Hz, the servo PWM frame rate (gimbal.update_hz)", false, 0.0, none)                           \

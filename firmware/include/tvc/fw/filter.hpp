@@ -13,6 +13,8 @@
 
 #include <cmath>
 
+#include "tvc/fw/units.hpp"
+
 namespace tvc::fw {
 
 template <typename T>
@@ -33,7 +35,7 @@ Biquad<T> DesignButterworth(T sample_hz, T cutoff_hz) {
   const bool valid = std::isfinite(sample_hz) && std::isfinite(cutoff_hz) && sample_hz > T(0) &&
                      cutoff_hz > T(0) && cutoff_hz < T(0.5) * sample_hz;
   if (!valid) return {};
-  const T pi = T(3.14159265358979323846);
+  const T pi = T(units::kPi);
   const T sqrt2 = T(1.41421356237309504880);
   const T k = std::tan(pi * cutoff_hz / sample_hz);
   const T k2 = k * k;
