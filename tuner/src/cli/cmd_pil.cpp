@@ -19,7 +19,6 @@
 #include "tvc/tuner/campaign/pil.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 namespace {
@@ -34,10 +33,7 @@ constexpr double kBudgetInstructions = 600e6 * 0.01;  // 600 MHz for one 10 ms t
 
 int RunSimPil(const SimArgs& args) {
   const World world = LoadWorld(args.world);
-  std::string header_path;
-  const GainsHeader header = LoadGainsHeader(args.gains, &header_path);
-  fw::Config config = ConfigFromHeader(header);
-  config.control_enabled = args.control;
+  const fw::Config config = LoadFlownConfig(args.gains, args.control);
   SilOptions options = MakeSilOptions(args.world, ParseStop(args.stop));
   options.record_truth = true;
   const Disturbances draw = SampleDisturbances(world.scenario, args.world.seed, args.flight_index);

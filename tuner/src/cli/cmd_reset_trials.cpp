@@ -19,7 +19,6 @@
 #include "tvc/fw/hal.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
-#include "tvc/tuner/formats/gains.hpp"
 
 namespace tvc::tuner {
 namespace {
@@ -47,10 +46,7 @@ int StateAtReset(const FlightMetrics& m) {
 
 int RunResetTrials(const SimArgs& args) {
   const World world = LoadWorld(args.world);
-  std::string header_path;
-  const GainsHeader header = LoadGainsHeader(args.gains, &header_path);
-  fw::Config config = ConfigFromHeader(header);
-  config.control_enabled = args.control;
+  const fw::Config config = LoadFlownConfig(args.gains, args.control);
   SilOptions options = MakeSilOptions(args.world, StopAt::kLanding);
   std::mt19937_64 rng(args.world.seed ^ 0x5245534554ull);  // "RESET"
 

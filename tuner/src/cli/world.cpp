@@ -170,6 +170,12 @@ FlownHeader LoadFlownHeader(const std::optional<std::string>& gains, const World
   return f;
 }
 
+fw::Config LoadFlownConfig(const std::optional<std::string>& gains, bool control) {
+  fw::Config config = ConfigFromHeader(LoadGainsHeader(gains, nullptr));
+  config.control_enabled = control;
+  return config;
+}
+
 Json FlightReport(std::string_view command, const World& world, const FlownHeader& flown) {
   Json report = Json::object();
   report["command"] = command;
@@ -207,6 +213,20 @@ SilOptions MakeSilOptions(const WorldArgs& args, StopAt stop) {
   return o;
 }
 
+namespace {
+
+// A point on the ground: East and North of the pad, and its distance and bearing from the pad.
+Json GroundPointJson(double x_east_m, double y_north_m) {
+  Json p = Json::object();
+  p["x_m"] = x_east_m;
+  p["y_m"] = y_north_m;
+  p["distance_m"] = std::hypot(x_east_m, y_north_m);
+  p["bearing_deg"] = BearingDeg(x_east_m, y_north_m);
+  return p;
+}
+
+}  // namespace
+
 void AddMetricsJson(Json& j, const FlightMetrics& m) {
   j["apogee_m"] = m.apogee_m;
   j["t_apogee_s"] = m.t_apogee_s;
@@ -226,16 +246,7 @@ void AddMetricsJson(Json& j, const FlightMetrics& m) {
   j["gimbal_rate_rms_dps"] = m.gimbal_rate_rms_dps;
   j["drift_at_apogee_m"] = m.drift_at_apogee_m;
   j["landing_speed_mps"] = m.landed ? Json(m.landing_speed_mps) : Json();
-  if (m.landed) {
-    Json landing = Json::object();
-    landing["x_m"] = m.landing_x_m;
-    landing["y_m"] = m.landing_y_m;
-    landing["distance_m"] = std::hypot(m.landing_x_m, m.landing_y_m);
-    landing["bearing_deg"] = BearingDeg(m.landing_x_m, m.landing_y_m);
-    j["landing"] = std::move(landing);
-  } else {
-    j["landing"] = nullptr;
-  }
+  j["landing"] = m.landed ? GroundPointJson(m.landing_x_m, m.landing_y_m) : Json();
   j["flight_time_s"] = m.flight_time_s;
   j["finite"] = m.finite;
   j["loss_of_control"] = m.loss_of_control;
@@ -267,12 +278,7 @@ Json LandingJson(const LandingDispersion& d) {
   if (d.count == 0) return nullptr;
   Json j = Json::object();
   j["landed"] = d.count;
-  Json mean = Json::object();
-  mean["x_m"] = d.mean_x_m;
-  mean["y_m"] = d.mean_y_m;
-  mean["distance_m"] = std::hypot(d.mean_x_m, d.mean_y_m);
-  mean["bearing_deg"] = BearingDeg(d.mean_x_m, d.mean_y_m);
-  j["mean"] = std::move(mean);
+  j["mean"] = GroundPointJson(d.mean_x_m, d.mean_y_m);
   j["sigma_x_m"] = d.sigma_x_m;
   j["sigma_y_m"] = d.sigma_y_m;
   j["correlation"] = d.correlation;

@@ -53,6 +53,9 @@ struct FlownHeader {
 };
 FlownHeader LoadFlownHeader(const std::optional<std::string>& gains, const World& world,
                             bool control);
+// The configuration alone, for the commands whose output has no place for the warnings
+// (sim --pil, sim --reset-trials): the header named by --gains, the control loop on or off.
+fw::Config LoadFlownConfig(const std::optional<std::string>& gains, bool control);
 // The fields every flying command's JSON report starts with: command, airframe, scenario,
 // gains_header, gains, header_warnings, control.
 Json FlightReport(std::string_view command, const World& world, const FlownHeader& flown);
