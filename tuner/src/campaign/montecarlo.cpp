@@ -160,7 +160,7 @@ LandingDispersion Landings(const std::vector<FlightMetrics>& flights) {
 Evaluation Evaluate(const std::vector<FlightMetrics>& flights) {
   Evaluation e;
   e.flights = static_cast<int>(flights.size());
-  std::vector<double> rms, max, sat, rate, drift, apogee;
+  std::array<std::vector<double>, kSummarisedFigures.size()> values;
   for (const FlightMetrics& m : flights) {
     if (m.failed()) ++e.failures;
     if (m.loss_of_control) ++e.loss_of_control;
@@ -170,19 +170,11 @@ Evaluation Evaluate(const std::vector<FlightMetrics>& flights) {
       ++e.non_finite;
       continue;
     }
-    rms.push_back(m.tilt_rms_deg);
-    max.push_back(m.tilt_max_deg);
-    sat.push_back(m.gimbal_saturated_time_s);
-    rate.push_back(m.gimbal_rate_rms_dps);
-    drift.push_back(m.drift_at_apogee_m);
-    apogee.push_back(m.apogee_m);
+    for (size_t i = 0; i < kSummarisedFigures.size(); ++i)
+      values[i].push_back(m.*kSummarisedFigures[i].flight);
   }
-  e.tilt_rms_deg = Summarise(std::move(rms));
-  e.tilt_max_deg = Summarise(std::move(max));
-  e.gimbal_saturated_time_s = Summarise(std::move(sat));
-  e.gimbal_rate_rms_dps = Summarise(std::move(rate));
-  e.drift_at_apogee_m = Summarise(std::move(drift));
-  e.apogee_m = Summarise(std::move(apogee));
+  for (size_t i = 0; i < kSummarisedFigures.size(); ++i)
+    e.*kSummarisedFigures[i].stat = Summarise(std::move(values[i]));
   e.landing = Landings(flights);
   return e;
 }

@@ -100,12 +100,7 @@ int RunEvaluate(const EvaluateArgs& args) {
       e.flights, world.airframe.name, world.scenario.nominal ? "nominal" : world.scenario.name,
       flown.path, config.kp_per_s2, config.ki_per_s3, config.kd_per_s, config.cutoff_hz);
   fmt::print("  {:<24} {:>9} {:>9} {:>9} {:>9}\n", "", "mean", "median", "p95", "max");
-  PrintStat("tilt RMS (powered)", e.tilt_rms_deg, "deg");
-  PrintStat("tilt max (powered)", e.tilt_max_deg, "deg");
-  PrintStat("gimbal saturated", e.gimbal_saturated_time_s, "s");
-  PrintStat("gimbal rate RMS", e.gimbal_rate_rms_dps, "deg/s");
-  PrintStat("drift at apogee", e.drift_at_apogee_m, "m");
-  PrintStat("apogee", e.apogee_m, "m");
+  for (const SummarisedFigure& f : kSummarisedFigures) PrintStat(f.label, e.*f.stat, f.unit);
   const LandingDispersion& l = e.landing;
   if (l.count > 0) {
     PrintStat("landing distance (pad)", l.distance_m, "m");

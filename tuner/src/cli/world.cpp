@@ -306,12 +306,7 @@ Json EvaluationJson(const Evaluation& e) {
   j["non_finite"] = e.non_finite;
   j["no_liftoff"] = e.no_liftoff;
   j["pyro_faults"] = e.pyro_faults;
-  j["tilt_rms_deg"] = StatJson(e.tilt_rms_deg);
-  j["tilt_max_deg"] = StatJson(e.tilt_max_deg);
-  j["gimbal_saturated_time_s"] = StatJson(e.gimbal_saturated_time_s);
-  j["gimbal_rate_rms_dps"] = StatJson(e.gimbal_rate_rms_dps);
-  j["drift_at_apogee_m"] = StatJson(e.drift_at_apogee_m);
-  j["apogee_m"] = StatJson(e.apogee_m);
+  for (const SummarisedFigure& f : kSummarisedFigures) j[f.key] = StatJson(e.*f.stat);
   j["landing"] = LandingJson(e.landing);
   return j;
 }
@@ -401,20 +396,24 @@ std::string TruthCsv(const std::vector<TruthRow>& rows) {
 }
 
 std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights) {
-  CsvWriter csv({"flight", "tilt_rms_deg", "tilt_max_deg", "gimbal_saturated_time_s",
-                 "gimbal_rate_rms_dps", "drift_at_apogee_m", "apogee_m", "failed", "landing_x_m",
-                 "landing_y_m", "landing_distance_m", "landing_speed_mps", "faults", "drogue",
-                 "main"});
+  std::vector<std::string> columns{"flight"};
+  for (const SummarisedFigure& f : kSummarisedFigures) columns.emplace_back(f.key);
+  for (const char* c : {"failed", "landing_x_m", "landing_y_m", "landing_distance_m",
+                        "landing_speed_mps", "faults", "drogue", "main"})
+    columns.emplace_back(c);
+  CsvWriter csv(std::move(columns));
   const double nan = std::nan("");
+  std::vector<double> row;
   for (size_t k = 0; k < flights.size(); ++k) {
     const FlightMetrics& m = flights[k];
-    csv.AddRow({static_cast<double>(set.indices[k]), m.tilt_rms_deg, m.tilt_max_deg,
-                m.gimbal_saturated_time_s, m.gimbal_rate_rms_dps, m.drift_at_apogee_m, m.apogee_m,
-                m.failed() ? 1.0 : 0.0, m.landed ? m.landing_x_m : nan,
-                m.landed ? m.landing_y_m : nan,
-                m.landed ? std::hypot(m.landing_x_m, m.landing_y_m) : nan,
-                m.landed ? m.landing_speed_mps : nan, static_cast<double>(m.faults),
-                static_cast<double>(m.drogue), static_cast<double>(m.main)});
+    row.assign({static_cast<double>(set.indices[k])});
+    for (const SummarisedFigure& f : kSummarisedFigures) row.push_back(m.*f.flight);
+    row.insert(row.end(), {m.failed() ? 1.0 : 0.0, m.landed ? m.landing_x_m : nan,
+                           m.landed ? m.landing_y_m : nan,
+                           m.landed ? std::hypot(m.landing_x_m, m.landing_y_m) : nan,
+                           m.landed ? m.landing_speed_mps : nan, static_cast<double>(m.faults),
+                           static_cast<double>(m.drogue), static_cast<double>(m.main)});
+    csv.AddRow(row);
   }
   return csv.str();
 }

@@ -83,6 +83,30 @@ struct Evaluation {
 // Statistics over the flights that stayed finite; failures counted over all.
 Evaluation Evaluate(const std::vector<FlightMetrics>& flights);
 
+// The per-flight figures an evaluation summarises, one entry each, in the order every output
+// lists them: Evaluate, the report's "evaluation" object, the flights CSV's columns after
+// "flight", and evaluate's table.
+struct SummarisedFigure {
+  const char* key;    // the report's key and the CSV's column
+  const char* label;  // evaluate's table
+  const char* unit;
+  double FlightMetrics::*flight;
+  Stat Evaluation::*stat;
+};
+inline constexpr std::array<SummarisedFigure, 6> kSummarisedFigures{{
+    {"tilt_rms_deg", "tilt RMS (powered)", "deg", &FlightMetrics::tilt_rms_deg,
+     &Evaluation::tilt_rms_deg},
+    {"tilt_max_deg", "tilt max (powered)", "deg", &FlightMetrics::tilt_max_deg,
+     &Evaluation::tilt_max_deg},
+    {"gimbal_saturated_time_s", "gimbal saturated", "s", &FlightMetrics::gimbal_saturated_time_s,
+     &Evaluation::gimbal_saturated_time_s},
+    {"gimbal_rate_rms_dps", "gimbal rate RMS", "deg/s", &FlightMetrics::gimbal_rate_rms_dps,
+     &Evaluation::gimbal_rate_rms_dps},
+    {"drift_at_apogee_m", "drift at apogee", "m", &FlightMetrics::drift_at_apogee_m,
+     &Evaluation::drift_at_apogee_m},
+    {"apogee_m", "apogee", "m", &FlightMetrics::apogee_m, &Evaluation::apogee_m},
+}};
+
 // Outcomes of a group of fault-injected flights (FlightMetrics::drogue, main, faults).
 struct FaultOutcomes {
   int flights = 0;
