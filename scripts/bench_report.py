@@ -2,15 +2,16 @@
 """Runs the benchmark suite and writes its figures as JSON and a Markdown table.
 
     /usr/bin/python3 scripts/bench_report.py [--bench build/tests/tvc_bench] [--tool build/tuner/tvc-tune]
-        [--repetitions 5] [--filter REGEX] [--mpi] [--profile] [--tune] [--against OLD.json]
+        [--repetitions 5] [--filter REGEX] [--mpi [--flights 2000]] [--profile] [--tune] [--against OLD.json]
         [-o out/bench]
 
 Writes OUT.json (the figures, machine readable; pass it as --against next time) and OUT.md (the
 table; with --against, a column of the ratio new/old per figure). Each benchmark is run
 --repetitions times and reported by the median of the repetitions (Google Benchmark's aggregates),
 CPU and wall time. With --mpi it also measures Monte Carlo throughput (flights per second of
-`tvc-tune evaluate --flights 400`) in one process with 1 and 2 threads and under mpirun with 1 and
-2 processes of 1 thread, and checks that the four runs report the same statistics. With --profile
+`tvc-tune evaluate --flights N`) in one process with 1 and 2 threads and under mpirun with 1 and
+2 processes of 1 thread, --repetitions alternating rounds of the four (medians and ranges), and
+checks that every run reports the same statistics. With --profile
 it counts the instructions of one SIL flight to apogee (BM_SilFlightToApogee under callgrind,
 valgrind needed) and splits them by part of the loop (physics, sensors, flight software, wind,
 actuator, bookkeeping: inclusive costs of the functions that implement each). With --tune it times
@@ -45,8 +46,12 @@ def run_benchmarks(bench, repetitions, regex):
     return figures, data.get("context", {})
 
 
-def evaluate_throughput(tool, flights=400):
-    """flights/s of evaluate in one process (1, 2 threads) and under mpirun (1, 2 processes)."""
+def evaluate_throughput(tool, flights, repetitions):
+    """flights/s of evaluate in one process (1, 2 threads) and under mpirun (1, 2 processes).
+
+    The four runs alternate, `repetitions` rounds of them, so that a slow spell of a shared machine
+    falls on all of them alike; each run is reported by its median and its range over the rounds.
+    """
     runs = {"1 process x 1 thread": ([], 1), "1 process x 2 threads": ([], 2)}
     mpiexec = subprocess.run(["sh", "-c", "command -v mpiexec"], capture_output=True, text=True).stdout.strip()
     if mpiexec:
@@ -54,19 +59,33 @@ def evaluate_throughput(tool, flights=400):
         runs["mpirun -np 1 x 1 thread"] = (base + ["-np", "1"], 1)
         runs["mpirun -np 2 x 1 thread"] = (base + ["-np", "2"], 1)
     env = dict(os.environ, OMPI_MCA_btl_vader_single_copy_mechanism="none")
-    results, stats = {}, {}
+    seconds, stats = {label: [] for label in runs}, {}
     with tempfile.TemporaryDirectory() as d:
-        for label, (prefix, threads) in runs.items():
-            report = os.path.join(d, "r.json")
-            subprocess.run(prefix + [tool, "evaluate", "--flights", str(flights), "--stop", "apogee",
-                                     "--threads", str(threads), "--report", report],
-                           check=True, stdout=subprocess.DEVNULL, env=env)
-            r = json.load(open(report))
-            results[label] = {"real_time": r["seconds"], "flights_per_s": r["flights_per_s"],
-                              "unit": "s"}
-            stats[label] = json.dumps(r["evaluation"], sort_keys=True)
-    if len(set(stats.values())) != 1:
+        for _ in range(repetitions):
+            for label, (prefix, threads) in runs.items():
+                report = os.path.join(d, "r.json")
+                subprocess.run(prefix + [tool, "evaluate", "--flights", str(flights), "--stop", "apogee",
+                                         "--threads", str(threads), "--report", report],
+                               check=True, stdout=subprocess.DEVNULL, env=env)
+                r = json.load(open(report))
+                seconds[label].append(r["seconds"])
+                stats.setdefault(label, set()).add(json.dumps(r["evaluation"], sort_keys=True))
+    if len(set().union(*stats.values())) != 1:
         sys.exit("bench_report: the evaluation statistics differ between the runs")
+    def median(v):
+        v = sorted(v)
+        return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
+
+    # Speed-ups from the runs of the same round (a slow spell of the machine hits both), their
+    # median over the rounds.
+    base = seconds["1 process x 1 thread"]
+    results = {}
+    for label, s in seconds.items():
+        over = seconds["mpirun -np 1 x 1 thread"] if label.startswith("mpirun") else base
+        results[label] = {"real_time": median(s), "min_s": min(s), "max_s": max(s),
+                          "flights_per_s": flights / median(s), "flights": flights, "unit": "s",
+                          "speedup": median([b / x for b, x in zip(base, s)]),
+                          "speedup_within": median([b / x for b, x in zip(over, s)])}
     return results
 
 
@@ -131,6 +150,7 @@ def main():
     ap.add_argument("--repetitions", type=int, default=5)
     ap.add_argument("--filter", default="")
     ap.add_argument("--mpi", action="store_true", help="also Monte Carlo throughput, 1/2 threads and processes")
+    ap.add_argument("--flights", type=int, default=2000, help="flights per throughput run (--mpi)")
     ap.add_argument("--profile", action="store_true", help="also the SIL flight's instructions by part (valgrind)")
     ap.add_argument("--tune", action="store_true", help="also the default tuning run's wall time")
     ap.add_argument("--against", help="a previous OUT.json to compare with")
@@ -138,7 +158,7 @@ def main():
     a = ap.parse_args()
 
     figures, context = run_benchmarks(a.bench, a.repetitions, a.filter)
-    throughput = evaluate_throughput(a.tool) if a.mpi else {}
+    throughput = evaluate_throughput(a.tool, a.flights, a.repetitions) if a.mpi else {}
     profile = profile_sil(a.bench) if a.profile else {}
     tuning = time_tuning(a.tool) if a.tune else {}
     report = {"machine": {"host": platform.node(), "cpus": context.get("num_cpus"),
@@ -157,11 +177,16 @@ def main():
             row += f" {f['cpu_time'] / prev['cpu_time']:.3f} |" if prev else " new |"
         lines.append(row)
     if throughput:
-        base = throughput["1 process x 1 thread"]["flights_per_s"]
-        lines += ["", "Monte Carlo throughput (`tvc-tune evaluate --flights 400 --stop apogee`; identical statistics):", "",
-                  "| run | flights/s | speed-up |", "|---|---|---|"]
+        lines += ["", f"Monte Carlo throughput (`tvc-tune evaluate --flights {a.flights} --stop apogee`, median of"
+                  f" {a.repetitions} alternating rounds; identical statistics; "
+                  "speed-ups are medians of the ratios within a round, against 1 process x 1 thread and, for"
+                  " mpirun, against mpirun -np 1):", "",
+                  "| run | flights/s | seconds (median, range) | speed-up | speed-up (mpirun -np 1) |",
+                  "|---|---|---|---|---|"]
         for label, t in throughput.items():
-            lines.append(f"| {label} | {t['flights_per_s']:.0f} | {t['flights_per_s'] / base:.2f}x |")
+            within = f"{t['speedup_within']:.2f}x" if label.startswith("mpirun") else ""
+            lines.append(f"| {label} | {t['flights_per_s']:.0f} | {t['real_time']:.2f} ({t['min_s']:.2f}-{t['max_s']:.2f})"
+                         f" | {t['speedup']:.2f}x | {within} |")
     if profile:
         n = profile["instructions_per_flight"]
         lines += ["", f"One SIL flight to apogee (`BM_SilFlightToApogee`, callgrind): {n / 1e6:.2f} M instructions", "",
