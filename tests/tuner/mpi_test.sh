@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # MPI end to end: the same evaluation and the same small tuning run in one process and under
-# `mpirun -np 2` (one and two OpenMP threads per process) give the same statistics and the same
-# header, bit for bit. Usage: mpi_test.sh TVC_TUNE_BINARY MPIEXEC
+# `mpirun -np 2` (one and two OpenMP threads per process; the evaluation also with 3 processes)
+# give the same statistics and the same header, bit for bit. Usage: mpi_test.sh TVC_TUNE_BINARY MPIEXEC
 set -uo pipefail
 tool=$1
 mpiexec=$2
@@ -31,6 +31,17 @@ PY
   # Process 0 alone prints: one summary, not two.
   [[ $(grep -c "flights of" "$work/mpi$t.txt") -eq 1 ]] || fail "not exactly one summary printed"
 done
+# Three processes on two cores: the on-demand dealing with more than one process asking.
+"$mpiexec" -np 3 --oversubscribe $([[ $(id -u) -eq 0 ]] && echo --allow-run-as-root) "$tool" \
+  "${eval_args[@]}" --threads 1 --report "$work/mpi3.json" >/dev/null 2>"$work/mpi3.err" ||
+  fail "evaluate under mpirun -np 3: $(tail -3 "$work/mpi3.err")"
+/usr/bin/python3 - "$work/one.json" "$work/mpi3.json" <<'PY' || fail "statistics differ with 3 processes"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for r in (a, b):
+    r.pop("seconds"); r.pop("flights_per_s")
+assert a == b, (a, b)
+PY
 
 tune_args=(--flights 5 --validation-flights 3 --max-evals 8 --seed 3 --force)
 # (--force writes the winner; the exit status is 3 when it validates worse than the start.)

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <numeric>
 
@@ -96,6 +97,88 @@ std::vector<unsigned char> AllGatherBytes(const std::vector<unsigned char>& loca
 #endif
   all = local;
   return all;
+}
+
+namespace {
+#ifdef TVC_HAVE_MPI
+constexpr int kTagAsk = 7101;    // a process asks process 0 for its next chunk
+constexpr int kTagGrant = 7102;  // process 0's answer: {first, end}, empty when all is dealt
+#endif
+}  // namespace
+
+struct WorkDealer::Pending {
+#ifdef TVC_HAVE_MPI
+  MPI_Request request = MPI_REQUEST_NULL;
+#endif
+};
+
+WorkDealer::WorkDealer(int n, int min_chunk)
+    : n_(n), min_chunk_(std::max(1, min_chunk)), pending_(std::make_unique<Pending>()) {}
+
+WorkDealer::~WorkDealer() = default;
+
+std::pair<int, int> WorkDealer::Take() {
+  const int left = n_ - next_;
+  const int chunk = std::min(left, std::max(min_chunk_, left / (4 * g_size)));
+  const std::pair<int, int> c{next_, next_ + chunk};
+  next_ += chunk;
+  return c;
+}
+
+std::pair<int, int> WorkDealer::Next() {
+#ifdef TVC_HAVE_MPI
+  if (g_mpi && g_size > 1 && g_rank != 0) {
+    MPI_Request* req = &pending_->request;
+    auto ask = [&] {
+      int nothing = 0;
+      MPI_Send(&nothing, 1, MPI_INT, 0, kTagAsk, MPI_COMM_WORLD);
+      MPI_Irecv(grant_, 2, MPI_INT, 0, kTagGrant, MPI_COMM_WORLD, req);
+      asked_ = true;
+    };
+    if (finished_) return {0, 0};
+    if (!asked_) ask();
+    MPI_Wait(req, MPI_STATUS_IGNORE);
+    asked_ = false;
+    const std::pair<int, int> c{grant_[0], grant_[1]};
+    if (c.first < c.second) {
+      ask();  // the next chunk's answer travels while this one flies
+    } else {
+      finished_ = true;
+    }
+    return c;
+  }
+#endif
+  Serve();
+  return Take();
+}
+
+void WorkDealer::Serve() {
+#ifdef TVC_HAVE_MPI
+  if (!g_mpi || g_size == 1 || g_rank != 0) return;
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, kTagAsk, MPI_COMM_WORLD, &flag, &status);
+    if (flag == 0) return;
+    int nothing = 0;
+    MPI_Recv(&nothing, 1, MPI_INT, status.MPI_SOURCE, kTagAsk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    const std::pair<int, int> c = Take();
+    int grant[2] = {c.first, c.second};
+    MPI_Send(grant, 2, MPI_INT, status.MPI_SOURCE, kTagGrant, MPI_COMM_WORLD);
+    if (c.first >= c.second) ++told_done_;
+  }
+#endif
+}
+
+void WorkDealer::Finish() {
+#ifdef TVC_HAVE_MPI
+  if (!g_mpi || g_size == 1 || g_rank != 0) return;
+  while (told_done_ < g_size - 1) {
+    MPI_Status status;
+    MPI_Probe(MPI_ANY_SOURCE, kTagAsk, MPI_COMM_WORLD, &status);
+    Serve();
+  }
+#endif
 }
 
 }  // namespace tvc::tuner

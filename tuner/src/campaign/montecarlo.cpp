@@ -33,32 +33,46 @@ std::vector<FlightMetrics> FlyAll(const Airframe& airframe, const fw::Config& co
   static_assert(std::is_trivially_copyable_v<FlightMetrics>,
                 "FlightMetrics travels between processes as bytes (distributed.hpp)");
   const int n = static_cast<int>(set.draws.size());
-  // With MPI, this process flies flights rank, rank + N, ... (round robin keeps long and short
-  // flights spread); the gather puts every flight back in its slot on every process.
-  const int rank = ProcessRank();
-  const int processes = ProcessCount();
-  const int local_n = n / processes + (rank < n % processes ? 1 : 0);
-  std::vector<FlightMetrics> out(static_cast<size_t>(local_n));
   SilOptions quiet = options;
   quiet.record_truth = false;
   quiet.record_log = false;
   // Only the metrics are kept: a flight to apogee may end once its drogue decision is judged.
   quiet.end_once_judged = true;
   const int nthreads = threads > 0 ? threads : omp_get_max_threads();
-  // Dynamic schedule: flights differ in length (a diverging one ends early), and the result of
-  // each flight goes to its own slot, so the schedule cannot change the numbers.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
-  for (int j = 0; j < local_n; ++j) {
-    const size_t k = static_cast<size_t>(rank + j * processes);
+  auto fly = [&](int k) {
     try {
-      out[static_cast<size_t>(j)] = FlySil(airframe, config, set.draws[k], quiet).metrics;
+      return FlySil(airframe, config, set.draws[static_cast<size_t>(k)], quiet).metrics;
     } catch (const std::exception&) {
       FlightMetrics failed;
       failed.finite = false;
-      out[static_cast<size_t>(j)] = failed;
+      return failed;
     }
+  };
+  // Dynamic schedule: flights differ in length (a diverging one ends early), and the result of
+  // each flight goes to its own slot, so the schedule cannot change the numbers.
+  if (ProcessCount() == 1) {
+    std::vector<FlightMetrics> out(static_cast<size_t>(n));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
+    for (int k = 0; k < n; ++k) out[static_cast<size_t>(k)] = fly(k);
+    return out;
   }
-  return GatherRoundRobin(std::move(out), n);
+  // With MPI the processes take chunks of the set on demand (a process on a slower core flies
+  // fewer); the gather puts every flight back in its slot on every process. Process 0's main
+  // thread answers the others' requests before each flight it flies.
+  WorkDealer dealer(n, nthreads);
+  std::vector<std::pair<int, FlightMetrics>> mine;
+  for (std::pair<int, int> c = dealer.Next(); c.first < c.second; c = dealer.Next()) {
+    std::vector<FlightMetrics> part(static_cast<size_t>(c.second - c.first));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
+    for (int k = c.first; k < c.second; ++k) {
+      if (omp_get_thread_num() == 0) dealer.Serve();
+      part[static_cast<size_t>(k - c.first)] = fly(k);
+    }
+    for (int k = c.first; k < c.second; ++k)
+      mine.emplace_back(k, part[static_cast<size_t>(k - c.first)]);
+  }
+  dealer.Finish();
+  return GatherByIndex(mine, n);
 }
 
 double Percentile(std::vector<double> v, double p) {
