@@ -11,12 +11,15 @@
 #include <set>
 #include <string>
 
+#include "io_test_util.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/config_schema.hpp"
 
 namespace tvc::tuner {
 namespace {
+
+using testing::ErrorOf;
 
 const std::string kDefaultAirframe = TVC_DATA_DIR "/airframes/default.toml";
 const std::string kDefaultScenario = TVC_DATA_DIR "/scenarios/default.toml";
@@ -42,15 +45,6 @@ void ExpectSameMembers(const std::vector<KeyRow<O>>& rows, O a, O b, const std::
       EXPECT_EQ(row.bounds(a), row.bounds(b)) << what << ": " << row.key;
     }
   }
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(ConfigSchema, AScenarioFileThatOmitsEveryKeyGetsTheDefaultColumn) {

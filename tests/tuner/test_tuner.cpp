@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io_test_util.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/campaign/objective.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
@@ -17,6 +18,8 @@
 
 namespace tvc::tuner {
 namespace {
+
+using testing::ErrorOf;
 
 Airframe DefaultAirframe() { return LoadAirframe(TVC_DATA_DIR "/airframes/default.toml"); }
 Scenario DefaultScenario() { return LoadScenario(TVC_DATA_DIR "/scenarios/default.toml"); }
@@ -28,16 +31,6 @@ SilOptions ToApogee() {
 }
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::runtime_error thrown";
-  return "";
-}
 
 TEST(MonteCarlo, OneAndTwoThreadsGiveTheSameFlightsBitForBit) {
   const Airframe a = DefaultAirframe();

@@ -133,12 +133,10 @@ std::pair<int, int> WorkDealer::Next() {
       int nothing = 0;
       MPI_Send(&nothing, 1, MPI_INT, 0, kTagAsk, MPI_COMM_WORLD);
       MPI_Irecv(grant_, 2, MPI_INT, 0, kTagGrant, MPI_COMM_WORLD, req);
-      asked_ = true;
     };
     if (finished_) return {0, 0};
-    if (!asked_) ask();
-    MPI_Wait(req, MPI_STATUS_IGNORE);
-    asked_ = false;
+    if (*req == MPI_REQUEST_NULL) ask();  // the first call: nothing asked yet
+    MPI_Wait(req, MPI_STATUS_IGNORE);     // (sets *req back to MPI_REQUEST_NULL)
     const std::pair<int, int> c{grant_[0], grant_[1]};
     if (c.first < c.second) {
       ask();  // the next chunk's answer travels while this one flies

@@ -74,9 +74,8 @@ class WorkDealer {
   std::pair<int, int> Take();
   int n_;
   int min_chunk_;
-  int next_ = 0;        // process 0: the first item not yet dealt
-  int told_done_ = 0;   // process 0: processes told the set is dealt
-  bool asked_ = false;  // others: a request is out
+  int next_ = 0;       // process 0: the first item not yet dealt
+  int told_done_ = 0;  // process 0: processes told the set is dealt
   bool finished_ = false;
   int grant_[2] = {0, 0};
   struct Pending;  // others: the receive of the answer (an MPI_Request)
