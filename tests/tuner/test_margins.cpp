@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -97,6 +98,77 @@ TEST(Margins, GainAndDelayMarginsAreTheClosedLoopsStabilityBoundary) {
     t.extra_delay_s = above / t.control_rate_hz;
     EXPECT_GT(ClosedLoopSpectralRadius(config, c, t), 1.0) << above << " ticks";
   }
+}
+
+// Margins read off loops built to have closed-form margins, on shapes the rocket loops reach on
+// airframes unlike the default one. Each loop is L(w) = |L(w)| e^{j phi(w)} with its gain
+// crossovers and phase crossovers known exactly.
+using Response = std::function<std::complex<double>(double)>;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The phase above 0 deg at the crossover: L = (w_c / w) e^{j (theta0 - w tau)}, +20 deg at w_c.
+// L lies 160 deg from -1 (lead reaches -1 first), so the phase margin is 160 deg, not -160; a
+// delay reaches -1 after 200 deg of lag: DM = 200 deg / w_c.
+TEST(MarginsOfResponse, PhaseAboveZeroIsTheAngleToMinusOne) {
+  const double wc = 10.0, tau = 0.01;
+  const double theta0 = 20.0 * kDeg + wc * tau;
+  const Response L = [&](double w) { return std::polar(wc / w, theta0 - w * tau); };
+  const Margins m = MarginsOfResponse(L, 0.1, 100.0, 0.0);
+  EXPECT_NEAR(m.phase_margin_deg, 160.0, 1e-3);
+  EXPECT_NEAR(m.delay_margin_s, 200.0 * kDeg / wc, 1e-6);
+  EXPECT_NEAR(m.crossover_hz, wc / (2 * std::numbers::pi), 1e-6);
+  EXPECT_TRUE(std::isinf(m.gain_margin_db));  // the phase never reaches -180 deg below 100 rad/s
+  EXPECT_EQ(m.left_out, 0);
+}
+
+// The phase below -360 deg: L = (w_c / w) e^{-j (pi/2 + w tau)}, -400 deg at w_c (40 deg past a
+// full turn): 140 deg from -1, and 140 deg of lag to the next -540 deg. The phase passes -180 deg
+// at w1 = (pi/2) / tau, where |L| > 1 (a downward gain margin w_c / w1), and -540 deg at
+// w2 = (5 pi / 2) / tau, where |L| < 1 (an upward one, w2 / w_c).
+TEST(MarginsOfResponse, PhaseBelowMinus360DegreesWrapsToTheNearestMinusOne) {
+  const double wc = 10.0;
+  const double tau = (400.0 - 90.0) * kDeg / wc;
+  const Response L = [&](double w) { return std::polar(wc / w, -(0.5 * std::numbers::pi + w * tau)); };
+  const Margins m = MarginsOfResponse(L, 0.5, 50.0, 0.0);
+  const double w1 = 0.5 * std::numbers::pi / tau, w2 = 2.5 * std::numbers::pi / tau;
+  EXPECT_NEAR(m.phase_margin_deg, 140.0, 1e-3);
+  EXPECT_NEAR(m.delay_margin_s, 140.0 * kDeg / wc, 1e-6);
+  EXPECT_NEAR(m.gain_margin_low_db, 20.0 * std::log10(wc / w1), 1e-4);
+  EXPECT_NEAR(m.gain_margin_db, 20.0 * std::log10(w2 / wc), 1e-4);
+  EXPECT_NEAR(m.phase_crossover_hz, w2 / (2 * std::numbers::pi), 1e-6);
+}
+
+// Three gain crossovers, w1 < w2 < w3: ln|L| = -s (x - x1)(x - x2)(x - x3), x = ln w, is zero
+// exactly there. The phase -90 deg - a exp(-(x - x2)^2) dips at w2: the smallest phase margin is
+// at w2, the smallest delay margin (PM_i / w_i) at w3. Gain crossovers below the demanded
+// frequency are left out, and counted.
+TEST(MarginsOfResponse, SeveralCrossoversTheSmallestMarginCounts) {
+  const double w[3] = {2.0, 5.0, 20.0};
+  const double a = 1.2;
+  auto phase = [&](double x) { return -0.5 * std::numbers::pi - a * std::exp(-std::pow(x - std::log(w[1]), 2)); };
+  const Response L = [&](double om) {
+    const double x = std::log(om);
+    const double lm = -0.5 * (x - std::log(w[0])) * (x - std::log(w[1])) * (x - std::log(w[2]));
+    return std::polar(std::exp(lm), phase(x));
+  };
+  double pm[3], dm[3];
+  for (int i = 0; i < 3; ++i) {
+    pm[i] = 180.0 + phase(std::log(w[i])) / kDeg;
+    dm[i] = (std::numbers::pi + phase(std::log(w[i]))) / w[i];
+  }
+  ASSERT_LT(pm[1], std::min(pm[0], pm[2]));  // the loop is built so
+  ASSERT_LT(dm[2], std::min(dm[0], dm[1]));
+  const Margins all = MarginsOfResponse(L, 0.2, 200.0, 0.0);
+  EXPECT_NEAR(all.phase_margin_deg, pm[1], 1e-3);
+  EXPECT_NEAR(all.delay_margin_s, dm[2], 1e-6);
+  EXPECT_NEAR(all.crossover_hz, w[2] / (2 * std::numbers::pi), 1e-6);
+  EXPECT_TRUE(std::isinf(all.gain_margin_db));  // the phase stays above -180 deg
+  EXPECT_EQ(all.left_out, 0);
+  // Demanded from 8 rad/s: w1 and w2 left out, w3's margins alone.
+  const Margins fast = MarginsOfResponse(L, 0.2, 200.0, 8.0 / (2 * std::numbers::pi));
+  EXPECT_EQ(fast.left_out, 2);
+  EXPECT_NEAR(fast.phase_margin_deg, pm[2], 1e-3);
+  EXPECT_NEAR(fast.delay_margin_s, dm[2], 1e-6);
 }
 
 TEST(Margins, StepResponseSettlesAtTheReference) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -288,6 +289,14 @@ std::vector<FlightCondition> KeyConditions(const std::vector<FlightCondition>& a
   return {rail, maxq, burnout};
 }
 
+double LowestDemandedHz(const std::vector<FlightCondition>& along) {
+  if (along.size() < 2) return 0.0;
+  const double controlled_s = along.back().t_s - along.front().t_s;
+  // w T_c >= 2 rad: the crossover's mode turns through a third of a period in the ascent.
+  constexpr double kLeastTurnRad = 2.0;
+  return controlled_s > 0.0 ? kLeastTurnRad / (kTwoPi * controlled_s) : 0.0;
+}
+
 LoopTiming TimingFor(const Airframe& airframe, const Scenario& scenario, const fw::Config& config,
                      double step_s) {
   LoopTiming t;
@@ -312,31 +321,26 @@ double ClosedLoopSpectralRadius(const fw::Config& config, const FlightCondition&
   return SpectralRadius(BuildModel(config, c, timing));
 }
 
-Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
-                       const LoopTiming& timing) {
-  const LoopModel m = BuildModel(config, c, timing);
+Margins MarginsOfResponse(const std::function<Complex(double)>& loop, double w_lo, double w_hi,
+                          double lowest_demanded_hz) {
   Margins r;
-  r.spectral_radius = SpectralRadius(m);
-  r.stable = r.spectral_radius < 1.0;
   r.gain_margin_db = r.gain_margin_low_db = kInf;
   r.phase_margin_deg = kInf;
   r.delay_margin_s = kInf;
-
-  const double w_hi = kPi / m.T;  // Nyquist
-  const double w_lo = kTwoPi * 0.01;
+  const double w_min = kTwoPi * std::max(lowest_demanded_hz, 0.0);
   constexpr int kPoints = 600;
   std::vector<double> w(kPoints);
   std::vector<Complex> L(kPoints);
   for (int i = 0; i < kPoints; ++i) {
     const double f = static_cast<double>(i) / (kPoints - 1);
     w[i] = i == kPoints - 1 ? w_hi : w_lo * std::pow(w_hi / w_lo, f);
-    L[i] = Loop(m, w[i]);
+    L[i] = loop(w[i]);
   }
-  auto log_mag = [&](double x) { return std::log(std::abs(Loop(m, x))); };
-  auto imag = [&](double x) { return Loop(m, x).imag(); };
+  auto log_mag = [&](double x) { return std::log(std::abs(loop(x))); };
+  auto imag = [&](double x) { return loop(x).imag(); };
   double best_k_up = kInf, best_k_down = 0.0;
   auto phase_crossing = [&](double x) {
-    const Complex l = Loop(m, x);
+    const Complex l = loop(x);
     if (l.real() >= 0.0) return;
     const double k = 1.0 / std::abs(l);
     if (k > 1.0 && k < best_k_up) {
@@ -349,25 +353,39 @@ Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
     const double m0 = std::log(std::abs(L[i])), m1 = std::log(std::abs(L[i + 1]));
     if ((m0 <= 0.0) != (m1 <= 0.0)) {
       const double wc = Refine(log_mag, w[i], w[i + 1]);
-      const Complex l = Loop(m, wc);
-      double pm = std::arg(l) + kPi;                    // in (0, 2 pi]
-      pm = std::remainder(pm, kTwoPi);                  // (-pi, pi]
-      const double lag = pm >= 0.0 ? pm : pm + kTwoPi;  // the delay's phase that reaches -1
-      const double tau = lag / wc;
-      r.phase_margin_deg = std::min(r.phase_margin_deg, pm * 180.0 / kPi);
-      if (tau < r.delay_margin_s) {
-        r.delay_margin_s = tau;
-        r.crossover_hz = wc / kTwoPi;
+      if (wc < w_min) {
+        ++r.left_out;
+      } else {
+        // The signed angle from -1 to L, in (-pi, pi]: positive when L lies ahead of -1 (lag
+        // reaches it), negative when behind (lead reaches it first, lag after a further turn).
+        const double ahead = std::remainder(std::arg(loop(wc)) + kPi, kTwoPi);
+        const double lag = ahead >= 0.0 ? ahead : ahead + kTwoPi;
+        const double tau = lag / wc;
+        r.phase_margin_deg = std::min(r.phase_margin_deg, std::abs(ahead) * 180.0 / kPi);
+        if (tau < r.delay_margin_s) {
+          r.delay_margin_s = tau;
+          r.crossover_hz = wc / kTwoPi;
+        }
       }
     }
     const double i0 = L[i].imag(), i1 = L[i + 1].imag();
     if ((i0 <= 0.0) != (i1 <= 0.0) && (L[i].real() < 0.0 || L[i + 1].real() < 0.0))
       phase_crossing(Refine(imag, w[i], w[i + 1]));
   }
-  // Nyquist: the loop is real there when the delay is whole ticks.
+  // At the upper end: the discrete loop is real at Nyquist when the delay is whole ticks.
   if (std::abs(L.back().imag()) <= 1e-9 * std::abs(L.back())) phase_crossing(w_hi);
   if (best_k_up < kInf) r.gain_margin_db = 20.0 * std::log10(best_k_up);
   if (best_k_down > 0.0) r.gain_margin_low_db = -20.0 * std::log10(best_k_down);
+  return r;
+}
+
+Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
+                       const LoopTiming& timing) {
+  const LoopModel m = BuildModel(config, c, timing);
+  Margins r = MarginsOfResponse([&m](double w) { return Loop(m, w); }, kTwoPi * 0.01, kPi / m.T,
+                                timing.lowest_demanded_hz);
+  r.spectral_radius = SpectralRadius(m);
+  r.stable = r.spectral_radius < 1.0;
   if (r.crossover_hz > 0.0)
     r.rate_limit_amplitude_deg =
         timing.rate_limit_dps / (kTwoPi * r.crossover_hz);  // (deg/s) / (rad/s) = deg
@@ -442,7 +460,9 @@ MarginReport MarginsAtKeyConditions(const Airframe& airframe, const Scenario& sc
                                     const fw::Config& config, double step_s) {
   MarginReport r;
   r.timing = TimingFor(airframe, scenario, config, step_s);
-  r.conditions = KeyConditions(NominalConditions(airframe, config));
+  const std::vector<FlightCondition> along = NominalConditions(airframe, config);
+  r.timing.lowest_demanded_hz = LowestDemandedHz(along);
+  r.conditions = KeyConditions(along);
   for (const FlightCondition& c : r.conditions)
     r.margins.push_back(ComputeMargins(config, c, r.timing));
   return r;
@@ -474,7 +494,13 @@ std::vector<std::string> MarginLines(const MarginReport& report) {
                     m.phase_margin_deg, 1e3 * m.delay_margin_s,
                     m.delay_margin_s * report.timing.control_rate_hz, m.crossover_hz);
     }
-    lines.emplace_back(buf);
+    std::string line = buf;
+    if (m.stable && m.left_out > 0) {
+      std::snprintf(buf, sizeof buf, "; %d crossover%s below %.2f Hz left out", m.left_out,
+                    m.left_out == 1 ? "" : "s", report.timing.lowest_demanded_hz);
+      line += buf;
+    }
+    lines.push_back(std::move(line));
   }
   return lines;
 }

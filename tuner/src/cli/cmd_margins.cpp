@@ -44,6 +44,7 @@ Json MarginsJson(const MarginReport& report, const MarginLimits& limits) {
   lim["min_delay_margin_ticks"] = limits.delay_margin_ticks;
   out["limits"] = std::move(lim);
   out["meets_limits"] = report.meets(limits);
+  out["lowest_demanded_hz"] = report.timing.lowest_demanded_hz;
   Json conds = Json::array();
   for (size_t i = 0; i < report.conditions.size(); ++i) {
     const Margins& m = report.margins[i];
@@ -58,6 +59,7 @@ Json MarginsJson(const MarginReport& report, const MarginLimits& limits) {
     j["crossover_hz"] = m.crossover_hz;
     j["phase_crossover_hz"] = m.phase_crossover_hz;
     j["rate_limit_amplitude_deg"] = m.rate_limit_amplitude_deg;
+    j["crossovers_left_out"] = m.left_out;
     conds.push_back(std::move(j));
   }
   out["conditions"] = std::move(conds);
@@ -85,6 +87,7 @@ int RunMargins(const MarginsArgs& args) {
   timing["update_hz"] = report.timing.update_hz;
   timing["rate_limit_dps"] = report.timing.rate_limit_dps;
   timing["sensor_latency_ticks"] = report.timing.sensor_latency_ticks;
+  timing["lowest_demanded_hz"] = report.timing.lowest_demanded_hz;
   j["timing"] = std::move(timing);
   Json m = MarginsJson(report, limits);
   j["limits"] = m["limits"];

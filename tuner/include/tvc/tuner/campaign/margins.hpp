@@ -32,14 +32,30 @@
 //   L(z) = g_c R(z) P(z) z^-L F(z) [ (Kp + Ki T z^-1 / (1 - z^-1)) T / (1 - z^-1) + Kd ],
 // g_c = I' / (max(T, T_min) max(l, l_min)), P(z) from the command to the sampled rate.
 // Margins: gain margin (upward: the smallest gain multiplier > 1 that puts -1 on the Nyquist
-// curve; downward: the largest < 1, for a loop that needs a least gain), phase margin at the gain
-// crossover (the smallest over several), delay margin min_i PM_i / w_i, crossover frequency.
+// curve; downward: the largest < 1, for a loop that needs a least gain), phase margin at each gain
+// crossover (the smallest over several), delay margin min_i lag_i / w_i, crossover frequency.
 // They mean something only for a closed loop that is stable at gain 1: checked from the
 // eigenvalues of the closed loop's one-tick map (all states: airframe, actuator, delays, filters,
-// integrators), whose spectral radius must be below 1.
+// integrators), whose spectral radius must be below 1. Given that, the phase margin at a
+// crossover is the smallest phase change, lead or lag, that puts L there on -1: the angle between
+// L(j w_c) and -1, in [0, 180] deg, wherever the phase has wrapped to (above 0 deg, below
+// -360 deg). The delay margin takes the lag alone (a delay only lags): the lag from L's phase down
+// to the next odd multiple of -180 deg, over w_c.
+// Which gain crossovers are demanded: the phase and delay margins at a gain crossover w_c describe
+// the damping of the closed loop's oscillatory pair near w_c at a frozen condition, and the
+// condition lasts the controlled ascent (rail exit to burnout, T_c) at most. The pair turns
+// through w_c T_c radians in that time; one that turns less than 2 rad (a third of a period) can
+// neither ring nor, with its margin used up, grow by more than e^(sigma T_c), sigma << w_c, before
+// the ascent is over. So gain crossovers below f_min = 2 / (2 pi T_c) (LowestDemandedHz) are left
+// out of the phase and delay margins and counted (Margins::left_out). The gain margins are
+// demanded at every phase crossover: a loop gain below the downward margin leaves an airframe
+// that diverges by itself (K_a < 0) to diverge at its own rate sqrt(-K_a), whatever the frequency
+// of the crossing. The closed loop's stability is demanded at every frequency. docs/MARGINS.md
+// gives the reasoning and the SIL cross-check on every corpus airframe.
 #pragma once
 
 #include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,6 +93,7 @@ struct LoopTiming {
   int sensor_latency_ticks = 1;
   double extra_delay_s = 0.0;  // between actuator and airframe, whole steps (as SilOptions')
   double gain = 1.0;           // loop-gain multiplier (margins tests)
+  double lowest_demanded_hz = 0.0;  // crossovers below are left out (LowestDemandedHz)
 };
 
 struct Margins {
@@ -89,6 +106,7 @@ struct Margins {
   double crossover_hz = 0.0;              // gain crossover of the smallest delay margin
   double phase_crossover_hz = 0.0;        // of the upward gain margin (0: none)
   double rate_limit_amplitude_deg = 0.0;  // A_max: nozzle swing at w_c the rate limit allows
+  int left_out = 0;  // gain crossovers below LoopTiming::lowest_demanded_hz
   // The smaller of the two gain margins (what a minimum gain margin constrains).
   double min_gain_margin_db() const {
     return gain_margin_db < gain_margin_low_db ? gain_margin_db : gain_margin_low_db;
@@ -102,6 +120,10 @@ std::vector<FlightCondition> NominalConditions(const Airframe& airframe, const f
                                                double step_s = 0.01);
 std::vector<FlightCondition> KeyConditions(const std::vector<FlightCondition>& along);
 
+// f_min = 2 / (2 pi T_c), T_c the controlled ascent of `along` (rail exit to burnout): the lowest
+// frequency at which a frozen-condition margin is demanded (see the top of this file).
+double LowestDemandedHz(const std::vector<FlightCondition>& along);
+
 LoopTiming TimingFor(const Airframe& airframe, const Scenario& scenario, const fw::Config& config,
                      double step_s);
 
@@ -111,6 +133,13 @@ std::complex<double> OpenLoop(const fw::Config& config, const FlightCondition& c
 
 Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
                        const LoopTiming& timing);
+
+// The frequency-response part of the margins, for any loop L(w) (w in rad/s) on [w_lo, w_hi]:
+// gain and phase crossovers located on a logarithmic grid and refined by bisection, gain
+// crossovers below lowest_demanded_hz left out of the phase and delay margins. Fills the gain, phase and delay margins, the crossover
+// frequencies and left_out; `stable` and the spectral radius are the caller's.
+Margins MarginsOfResponse(const std::function<std::complex<double>(double)>& loop, double w_lo,
+                          double w_hi, double lowest_demanded_hz);
 
 // Spectral radius of the closed loop's one-tick map with the loop gain and extra delay of
 // `timing` (less the neutral mode of the attitude's offset, see margins.cpp).
