@@ -12,6 +12,7 @@
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/tune/first_gains.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
 
 namespace tvc::tuner {
@@ -48,7 +49,7 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   const World world = LoadWorld(args.world);
   std::string start_path;
   const GainsHeader start_header = LoadGainsHeader(args.gains, &start_path);
-  const Gains start = GainsFromHeader(start_header);
+  Gains start = GainsFromHeader(start_header);
 
   TuneOptions o;
   o.objective.kind = ParseObjective(args.objective);
@@ -65,7 +66,18 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   CheckBounds(o.bounds);
   // The airframe's figures must make a valid header before any flight is flown (a candidate
   // whose configuration throws would only score the failure penalty).
-  (void)ConfigForAirframe(world.airframe, start);
+  const fw::Config base = ConfigForAirframe(world.airframe, start);
+  // The start: the header named by --gains; without one, the committed header when it was made
+  // for this airframe, else gains from the airframe's own figures (tune/first_gains.hpp).
+  std::string start_from = start_path;
+  if (!args.gains && !HeaderMismatchWarnings(start_header, start_path, world).empty()) {
+    const FirstGainsReport first =
+        FirstGains(world.airframe, world.scenario, base, start, o.bounds);
+    start = first.gains;
+    start_from = first.summary;
+    std::fprintf(stderr, "start: %s was made for another airframe; gains %s\n",
+                 start_path.c_str(), first.summary.c_str());
+  }
   const std::string out_path = args.out ? *args.out : DefaultGainsHeaderPath();
 
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -88,10 +100,12 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
     refusal = "no candidate met the margin limits (see tvc-tune margins)";
   } else if (!std::isfinite(r.best_validation)) {
     refusal = "the winner's validation score is not finite";
-  } else if (r.best_validation_eval.failures > r.start_validation_eval.failures) {
+  } else if (r.start_feasible &&
+             r.best_validation_eval.failures > r.start_validation_eval.failures) {
+    // (A start that misses the margins is no bar: it cannot be the answer.)
     refusal = fmt::format("the winner failed {} validation flights, the starting gains {}",
                           r.best_validation_eval.failures, r.start_validation_eval.failures);
-  } else if (r.best_validation > r.start_validation) {
+  } else if (r.start_feasible && r.best_validation > r.start_validation) {
     refusal =
         fmt::format("the winner's validation score {:.4f} is worse than the starting gains' {:.4f}",
                     r.best_validation, r.start_validation);
@@ -111,6 +125,7 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   p.start_validation_score = r.start_validation;
   p.validation_failures = r.best_validation_eval.failures;
   const MarginLimits& lim = o.margin_limits;
+  if (start_from != start_path) p.notes.push_back("start: gains " + start_from);
   p.notes.push_back(
       fmt::format("stability margins of these gains (nominal flight; limits GM >= {:g} dB both "
                   "ways, PM >= {:g} "
@@ -135,6 +150,9 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   report["interrupted"] = was_interrupted;
   report["stop_reason"] = r.stop_reason;
   report["start_gains_header"] = start_path;
+  report["start_from"] = start_from;
+  report["start_meets_margins"] = r.start_feasible;
+  if (!r.diagnosis.empty()) report["diagnosis"] = r.diagnosis;
   report["start"] = GainsJson(r.start);
   report["best"] = GainsJson(r.best);
   Json training = Json::object();
@@ -205,6 +223,10 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   if (!refusal.empty())
     fmt::print("  header not {}: {}{}\n", write ? "refused (forced)" : "written", refusal,
                write ? "" : " (--force writes it anyway)");
+  if (!r.diagnosis.empty()) {
+    fmt::print("  the gains nearest to meeting the margins:\n");
+    for (const std::string& line : r.diagnosis) fmt::print("    {}\n", line);
+  }
   if (write)
     fmt::print("  wrote {}\n", out_path);
   else if (args.dry_run)

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/tune/infeasible.hpp"
 
 namespace tvc::tuner {
 
@@ -327,8 +328,10 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   CheckMarginLimits(options.margin_limits, airframe.source);
   // The flight conditions do not depend on the gains: found once, from the nominal flight.
   const fw::Config base = ConfigForAirframe(airframe, start);
-  const LoopTiming timing = TimingFor(airframe, scenario, base, options.sil.step_s);
-  const std::vector<FlightCondition> conditions = KeyConditions(NominalConditions(airframe, base));
+  LoopTiming timing = TimingFor(airframe, scenario, base, options.sil.step_s);
+  const std::vector<FlightCondition> along = NominalConditions(airframe, base);
+  timing.lowest_demanded_hz = LowestDemandedHz(along);
+  const std::vector<FlightCondition> conditions = KeyConditions(along);
 
   SearchState s{&airframe, &base,       &searched, &start,    "airframe " + airframe.source,
                 &training, &options,    stop,      &progress, t0,
@@ -337,12 +340,15 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   s.budget_left = options.max_evals;
   s.calls_left = 2;  // the start and the restored start
   r.start_training = NloptObjective(dims, x.data(), nullptr, &s);
+  r.start_feasible = r.best_feasible;
   if (!r.best_feasible) r.best_training = r.start_training;
   // Starting gains that miss the margins: the nearest ones that meet them are the second
   // candidate, and the local stage's start unless the global stage finds better.
+  Gains closest = start;  // the gains nearest to meeting the limits, for a diagnosis
   if (!r.best_feasible && !r.interrupted) {
     Point xr = x;
     RestoreFeasibility(s, xr, lo, hi);
+    closest = FromX(searched, start, xr.data());
     if (MaxShortfall(Shortfalls(s, xr.data())) <= 0.0) {
       NloptObjective(dims, xr.data(), nullptr, &s);
       x = xr;
@@ -366,6 +372,10 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
       MarginsAtKeyConditions(airframe, scenario, CandidateConfig(s, start), options.sil.step_s);
   r.best_margins =
       MarginsAtKeyConditions(airframe, scenario, CandidateConfig(s, r.best), options.sil.step_s);
+  if (!r.best_feasible)
+    r.diagnosis = DiagnoseInfeasible(
+        MarginsAtKeyConditions(airframe, scenario, CandidateConfig(s, closest), options.sil.step_s),
+        options.margin_limits, airframe);
 
   if (!r.interrupted) {
     const FlightSet validation =

@@ -5,10 +5,14 @@
 // (Kp, Ki, Kd, cutoff) within the airframe's (or scenario's) [tuning] bounds: the gains span
 // decades and act multiplicatively, so log space makes the search well-scaled. Every candidate is
 // flown on the same N training flights (common random numbers), so differences between candidates
-// are differences of the gains, not of the weather. Default search: a global stage (DIRECT-L, 60 %
-// of the budget) then a local polish (BOBYQA) from the global stage's best. The winner and the
+// are differences of the gains, not of the weather. Default search: COBYLA (margin constraints
+// native) from the starting gains, or from the nearest gains that meet the margins when the start
+// misses them; --algorithm picks a global stage before it or another local search
+// (AlgorithmHelp). The winner and the
 // starting gains are then both flown on M fresh validation flights (indices from
 // kValidationIndexBase on, disjoint from training).
+// The winner is the best feasible point flown: a start that misses the margins is flown and
+// reported, but can neither be returned nor bar a feasible winner.
 #pragma once
 
 #include <atomic>
@@ -77,6 +81,8 @@ struct TuneResult {
   bool interrupted = false;
   bool validated = false;       // the validation stage ran
   bool best_feasible = false;   // `best` meets the margin limits (else it is the start)
+  bool start_feasible = false;  // the start meets them (only then is it a bar for the winner)
+  std::vector<std::string> diagnosis;  // when no candidate met them (tune/infeasible.hpp)
   long infeasible_skipped = 0;  // points DIRECT learnt were infeasible without flying them
   MarginReport start_margins;
   MarginReport best_margins;
