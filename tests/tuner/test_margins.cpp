@@ -128,7 +128,9 @@ TEST(MarginsOfResponse, PhaseAboveZeroIsTheAngleToMinusOne) {
 TEST(MarginsOfResponse, PhaseBelowMinus360DegreesWrapsToTheNearestMinusOne) {
   const double wc = 10.0;
   const double tau = (400.0 - 90.0) * kDeg / wc;
-  const Response L = [&](double w) { return std::polar(wc / w, -(0.5 * std::numbers::pi + w * tau)); };
+  const Response L = [&](double w) {
+    return std::polar(wc / w, -(0.5 * std::numbers::pi + w * tau));
+  };
   const Margins m = MarginsOfResponse(L, 0.5, 50.0, 0.0);
   const double w1 = 0.5 * std::numbers::pi / tau, w2 = 2.5 * std::numbers::pi / tau;
   EXPECT_NEAR(m.phase_margin_deg, 140.0, 1e-3);
@@ -145,7 +147,9 @@ TEST(MarginsOfResponse, PhaseBelowMinus360DegreesWrapsToTheNearestMinusOne) {
 TEST(MarginsOfResponse, SeveralCrossoversTheSmallestMarginCounts) {
   const double w[3] = {2.0, 5.0, 20.0};
   const double a = 1.2;
-  auto phase = [&](double x) { return -0.5 * std::numbers::pi - a * std::exp(-std::pow(x - std::log(w[1]), 2)); };
+  auto phase = [&](double x) {
+    return -0.5 * std::numbers::pi - a * std::exp(-std::pow(x - std::log(w[1]), 2));
+  };
   const Response L = [&](double om) {
     const double x = std::log(om);
     const double lm = -0.5 * (x - std::log(w[0])) * (x - std::log(w[1])) * (x - std::log(w[2]));

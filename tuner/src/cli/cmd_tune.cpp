@@ -75,8 +75,8 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
         FirstGains(world.airframe, world.scenario, base, start, o.bounds);
     start = first.gains;
     start_from = first.summary;
-    std::fprintf(stderr, "start: %s was made for another airframe; gains %s\n",
-                 start_path.c_str(), first.summary.c_str());
+    std::fprintf(stderr, "start: %s was made for another airframe; gains %s\n", start_path.c_str(),
+                 first.summary.c_str());
   }
   const std::string out_path = args.out ? *args.out : DefaultGainsHeaderPath();
 

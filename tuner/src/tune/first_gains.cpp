@@ -20,7 +20,8 @@ FirstGainsReport FirstGains(const Airframe& airframe, const Scenario& scenario,
   const double nyquist_hz = 0.5 * t.control_rate_hz;
   const double cutoff =
       std::clamp(0.8 * nyquist_hz, bounds.cutoff_hz[0], std::min(bounds.cutoff_hz[1], nyquist_hz));
-  const int refresh_ticks = std::max(1, static_cast<int>(std::lround(t.control_rate_hz / t.update_hz)));
+  const int refresh_ticks =
+      std::max(1, static_cast<int>(std::lround(t.control_rate_hz / t.update_hz)));
   FirstGainsReport r;
   r.dead_time_s = (t.sensor_latency_ticks + 1) * T + t.time_constant_s +
                   0.5 * (refresh_ticks - 1) * T + std::sqrt(2.0) / (2.0 * kPi * cutoff);
@@ -39,8 +40,8 @@ FirstGainsReport FirstGains(const Airframe& airframe, const Scenario& scenario,
   r.summary = fmt::format(
       "from the airframe's own figures: dead time {:.1f} ms, crossover {:.2f} Hz, least "
       "stiffness K_a {:.1f} /s^2: Kp {:.4g} /s^2, Ki {:.4g} /s^3, Kd {:.4g} /s, cutoff {:.4g} Hz",
-      1e3 * r.dead_time_s, r.crossover_hz, r.least_stiffness, r.gains.kp_per_s2,
-      r.gains.ki_per_s3, r.gains.kd_per_s, r.gains.cutoff_hz);
+      1e3 * r.dead_time_s, r.crossover_hz, r.least_stiffness, r.gains.kp_per_s2, r.gains.ki_per_s3,
+      r.gains.kd_per_s, r.gains.cutoff_hz);
   return r;
 }
 

@@ -20,41 +20,42 @@ std::vector<std::string> DiagnoseInfeasible(const MarginReport& closest, const M
   const size_t worst = static_cast<size_t>(std::max_element(s.begin(), s.end()) - s.begin());
   const FlightCondition& c = closest.conditions[worst / 4];
   const Margins& m = closest.margins[worst / 4];
-  const std::string where = fmt::format("at {} (t {:.2f} s, V {:.1f} m/s)", c.name, c.t_s,
-                                        c.speed_mps);
+  const std::string where =
+      fmt::format("at {} (t {:.2f} s, V {:.1f} m/s)", c.name, c.t_s, c.speed_mps);
   if (!m.stable) {
     out.push_back(fmt::format("binding: the closed loop is unstable {} (spectral radius {:.4f})",
                               where, m.spectral_radius));
   } else {
     switch (worst % 4) {
       case 0:
-        out.push_back(fmt::format("binding: upward gain margin {:.1f} dB {} against {:g} dB, "
-                                  "phase crossover {:.2f} Hz",
-                                  m.gain_margin_db, where, limits.gain_margin_db,
-                                  m.phase_crossover_hz));
+        out.push_back(
+            fmt::format("binding: upward gain margin {:.1f} dB {} against {:g} dB, "
+                        "phase crossover {:.2f} Hz",
+                        m.gain_margin_db, where, limits.gain_margin_db, m.phase_crossover_hz));
         break;
       case 1:
-        out.push_back(fmt::format("binding: downward gain margin {:.1f} dB {} against {:g} dB "
-                                  "(the airframe needs a least loop gain)",
-                                  m.gain_margin_low_db, where, limits.gain_margin_db));
+        out.push_back(
+            fmt::format("binding: downward gain margin {:.1f} dB {} against {:g} dB "
+                        "(the airframe needs a least loop gain)",
+                        m.gain_margin_low_db, where, limits.gain_margin_db));
         break;
       case 2:
-        out.push_back(fmt::format("binding: phase margin {:.1f} deg {} against {:g} deg, "
-                                  "crossover {:.2f} Hz",
-                                  m.phase_margin_deg, where, limits.phase_margin_deg,
-                                  m.crossover_hz));
+        out.push_back(
+            fmt::format("binding: phase margin {:.1f} deg {} against {:g} deg, "
+                        "crossover {:.2f} Hz",
+                        m.phase_margin_deg, where, limits.phase_margin_deg, m.crossover_hz));
         break;
       default:
-        out.push_back(fmt::format("binding: delay margin {:.1f} ms ({:.2f} ticks) {} against {:g} "
-                                  "ticks, crossover {:.2f} Hz",
-                                  1e3 * m.delay_margin_s,
-                                  m.delay_margin_s * closest.timing.control_rate_hz, where,
-                                  limits.delay_margin_ticks, m.crossover_hz));
+        out.push_back(
+            fmt::format("binding: delay margin {:.1f} ms ({:.2f} ticks) {} against {:g} "
+                        "ticks, crossover {:.2f} Hz",
+                        1e3 * m.delay_margin_s, m.delay_margin_s * closest.timing.control_rate_hz,
+                        where, limits.delay_margin_ticks, m.crossover_hz));
     }
   }
   // Control authority: the gimbal's moment per radian against the airframe's, and the angle of
   // attack full gimbal holds.
-  const double control = c.thrust_n * c.moment_arm_m;                    // T l, N m/rad
+  const double control = c.thrust_n * c.moment_arm_m;                      // T l, N m/rad
   const double aero = std::abs(c.aero_stiffness_per_s2) * c.inertia_kgm2;  // N_alpha d, N m/rad
   const double max_gimbal = airframe.gimbal.max_angle_deg * kDegToRad;
   if (aero > 0.0) {
@@ -79,9 +80,10 @@ std::vector<std::string> DiagnoseInfeasible(const MarginReport& closest, const M
         m.rate_limit_amplitude_deg));
   }
   if (t.lowest_demanded_hz > 0.0)
-    out.push_back(fmt::format("margins demanded at crossovers above {:.2f} Hz (2 rad of turn "
-                              "within the {:.2f} s controlled ascent)",
-                              t.lowest_demanded_hz, 1.0 / (kPi * t.lowest_demanded_hz)));
+    out.push_back(
+        fmt::format("margins demanded at crossovers above {:.2f} Hz (2 rad of turn "
+                    "within the {:.2f} s controlled ascent)",
+                    t.lowest_demanded_hz, 1.0 / (kPi * t.lowest_demanded_hz)));
   return out;
 }
 

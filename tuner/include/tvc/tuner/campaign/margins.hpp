@@ -91,8 +91,8 @@ struct LoopTiming {
   double update_hz = 100.0;
   double rate_limit_dps = 90.0;
   int sensor_latency_ticks = 1;
-  double extra_delay_s = 0.0;  // between actuator and airframe, whole steps (as SilOptions')
-  double gain = 1.0;           // loop-gain multiplier (margins tests)
+  double extra_delay_s = 0.0;       // between actuator and airframe, whole steps (as SilOptions')
+  double gain = 1.0;                // loop-gain multiplier (margins tests)
   double lowest_demanded_hz = 0.0;  // crossovers below are left out (LowestDemandedHz)
 };
 
@@ -106,7 +106,7 @@ struct Margins {
   double crossover_hz = 0.0;              // gain crossover of the smallest delay margin
   double phase_crossover_hz = 0.0;        // of the upward gain margin (0: none)
   double rate_limit_amplitude_deg = 0.0;  // A_max: nozzle swing at w_c the rate limit allows
-  int left_out = 0;  // gain crossovers below LoopTiming::lowest_demanded_hz
+  int left_out = 0;                       // gain crossovers below LoopTiming::lowest_demanded_hz
   // The smaller of the two gain margins (what a minimum gain margin constrains).
   double min_gain_margin_db() const {
     return gain_margin_db < gain_margin_low_db ? gain_margin_db : gain_margin_low_db;
@@ -136,8 +136,9 @@ Margins ComputeMargins(const fw::Config& config, const FlightCondition& c,
 
 // The frequency-response part of the margins, for any loop L(w) (w in rad/s) on [w_lo, w_hi]:
 // gain and phase crossovers located on a logarithmic grid and refined by bisection, gain
-// crossovers below lowest_demanded_hz left out of the phase and delay margins. Fills the gain, phase and delay margins, the crossover
-// frequencies and left_out; `stable` and the spectral radius are the caller's.
+// crossovers below lowest_demanded_hz left out of the phase and delay margins. Fills the gain,
+// phase and delay margins, the crossover frequencies and left_out; `stable` and the spectral radius
+// are the caller's.
 Margins MarginsOfResponse(const std::function<std::complex<double>(double)>& loop, double w_lo,
                           double w_hi, double lowest_demanded_hz);
 

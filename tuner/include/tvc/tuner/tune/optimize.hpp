@@ -83,7 +83,7 @@ struct TuneResult {
   bool best_feasible = false;   // `best` meets the margin limits (else it is the start)
   bool start_feasible = false;  // the start meets them (only then is it a bar for the winner)
   std::vector<std::string> diagnosis;  // when no candidate met them (tune/infeasible.hpp)
-  long infeasible_skipped = 0;  // points DIRECT learnt were infeasible without flying them
+  long infeasible_skipped = 0;         // points DIRECT learnt were infeasible without flying them
   MarginReport start_margins;
   MarginReport best_margins;
   std::string stop_reason;
