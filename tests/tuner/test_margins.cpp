@@ -7,8 +7,10 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -253,16 +255,17 @@ double WorstGrowth(const fw::Config& config, const std::vector<FlightCondition>&
 
 // The linear margins against the SIL. The flight condition changes along the ascent, so the SIL
 // loses control at the extra delay (or gain) where the loop first diverges somewhere AND has the
-// time to grow from the noise's level (a few hundredths of a degree of nozzle) to the 5 deg stop,
-// ln(5 / 0.005) = 6.9 e-folds at most. So the first-loss delay lies between the smallest linear
-// delay margin along the ascent (below it the loop decays everywhere) and the delay at which the
-// frozen-condition growth over the worst stretch reaches 6.9 e-folds, both from the linear model;
-// widened by the SIL's 1 ms delay resolution (0.01 in gain).
-TEST(Margins, SilFirstLossOfControlAgreesWithTheLinearMargins) {
-  const Airframe a = DefaultAirframe();
-  const fw::Config config = DefaultGains();
-  const LoopTiming timing = TimingFor(a, DefaultScenario(), config, 0.001);
+// time to grow from the noise's level (a few hundredths of a degree of nozzle) to the gimbal's
+// stop, ln(5 / 0.005) = 6.9 e-folds at most. So the first-loss delay lies between the smallest
+// linear delay margin along the ascent (below it the loop decays everywhere, but for the slow
+// crossovers the margins leave out, which cannot grow that much in the ascent) and the delay at
+// which the frozen-condition growth over the worst stretch reaches 6.9 e-folds, both from the
+// linear model; widened by the SIL's 1 ms delay resolution (0.01 in gain).
+void ExpectFirstLossWithinTheLinearBand(const Airframe& a, const fw::Config& config) {
+  const LoopTiming timing0 = TimingFor(a, DefaultScenario(), config, 0.001);
   const std::vector<FlightCondition> all = NominalConditions(a, config);
+  LoopTiming timing = timing0;
+  timing.lowest_demanded_hz = LowestDemandedHz(all);
   constexpr int kStride = 10;
   std::vector<FlightCondition> along;
   for (size_t i = 0; i < all.size(); i += kStride) along.push_back(all[i]);
@@ -273,36 +276,96 @@ TEST(Margins, SilFirstLossOfControlAgreesWithTheLinearMargins) {
     gm = std::min(gm, std::pow(10.0, m.gain_margin_db / 20.0));
   }
   constexpr double kEfolds = 6.9;
+  // How far the band is searched: 100 ms of extra delay, three times the gain margin. A short
+  // controlled ascent may not give the loop the time to grow 6.9 e-folds even there: then the
+  // SIL must hold there too.
+  const double delay_cap = dm + 0.1, gain_cap = 3.0 * gm;
+  // The first point of a grid from `from` in steps of `step` where the growth reaches 6.9
+  // e-folds (or `cap`), found on a grid ten times coarser first.
   LoopTiming t = timing;
-  double delay_hi = dm;
-  for (t.extra_delay_s = dm; WorstGrowth(config, along, kStride, t) < kEfolds;
-       t.extra_delay_s += 0.0005)
-    delay_hi = t.extra_delay_s + 0.0005;
-  t.extra_delay_s = 0.0;
-  double gain_hi = gm;
-  for (t.gain = gm; WorstGrowth(config, along, kStride, t) < kEfolds; t.gain += 0.01)
-    gain_hi = t.gain + 0.01;
+  auto band_end = [&](double LoopTiming::*x, double from, double step, double cap) {
+    double at = from;
+    for (t.*x = from + 10 * step; t.*x < cap && WorstGrowth(config, along, kStride, t) < kEfolds;
+         t.*x += 10 * step)
+      at = t.*x;
+    for (t.*x = at; t.*x < cap && WorstGrowth(config, along, kStride, t) < kEfolds; t.*x += step)
+      at = t.*x + step;
+    t.extra_delay_s = 0.0;
+    t.gain = 1.0;
+    return std::min(at, cap);
+  };
+  const double delay_hi = band_end(&LoopTiming::extra_delay_s, dm, 0.0005, delay_cap);
+  const double gain_hi = band_end(&LoopTiming::gain, gm, 0.01, gain_cap);
 
   // First loss in the SIL, by bisection between a delay (gain) that holds and one that does not.
+  auto lost = [&](double x, bool is_delay) {
+    return SilLost(a, config, is_delay ? x : 0.0, is_delay ? 1.0 : x);
+  };
   auto first_loss = [&](double lo, double hi, double resolution, bool is_delay) {
-    EXPECT_FALSE(SilLost(a, config, is_delay ? lo : 0.0, is_delay ? 1.0 : lo));
-    EXPECT_TRUE(SilLost(a, config, is_delay ? hi : 0.0, is_delay ? 1.0 : hi));
+    EXPECT_FALSE(lost(lo, is_delay));
+    EXPECT_TRUE(lost(hi, is_delay));
     while (hi - lo > resolution) {
       const double mid = 0.5 * (lo + hi);
-      (SilLost(a, config, is_delay ? mid : 0.0, is_delay ? 1.0 : mid) ? hi : lo) = mid;
+      (lost(mid, is_delay) ? hi : lo) = mid;
     }
     return hi;
   };
-  const double sil_delay = first_loss(0.0, 0.06, 0.0005, true);
-  const double sil_gain = first_loss(1.0, 4.0, 0.01, false);
-  std::printf("delay margin: linear %.1f ms (growth band to %.1f ms), SIL first loss %.1f ms\n",
-              1e3 * dm, 1e3 * delay_hi, 1e3 * sil_delay);
-  std::printf("gain margin: linear x%.3f (band to x%.3f), SIL first loss x%.3f\n", gm, gain_hi,
-              sil_gain);
-  EXPECT_GE(sil_delay, dm - 0.001);
-  EXPECT_LE(sil_delay, delay_hi + 0.001);
-  EXPECT_GE(sil_gain, gm - 0.01);
-  EXPECT_LE(sil_gain, gain_hi + 0.01);
+  if (delay_hi >= delay_cap) {
+    std::printf(
+        "%s: delay margin: linear %.1f ms, the loop grows less than %.1f e-folds up to "
+        "%.1f ms: the SIL holds there: %s\n",
+        a.name.c_str(), 1e3 * dm, kEfolds, 1e3 * delay_cap, lost(delay_cap, true) ? "no" : "yes");
+    EXPECT_FALSE(lost(delay_cap, true));
+  } else {
+    const double sil_delay = first_loss(0.0, std::max(0.06, delay_hi + 0.02), 0.0005, true);
+    std::printf(
+        "%s: delay margin: linear %.1f ms (growth band to %.1f ms), SIL first loss "
+        "%.1f ms\n",
+        a.name.c_str(), 1e3 * dm, 1e3 * delay_hi, 1e3 * sil_delay);
+    EXPECT_GE(sil_delay, dm - 0.001);
+    EXPECT_LE(sil_delay, delay_hi + 0.001);
+  }
+  // The gain's lower end within 1 % (0.01 at least): a loop this near its gain margin rings at
+  // the phase crossover with almost no damping, and the sensor noise's ringing, amplified by
+  // about 1 / zeta, reaches the gimbal's stop through the deadband and resolution before the
+  // linear boundary itself.
+  const double gain_tolerance = std::max(0.01, 0.01 * gm);
+  if (gain_hi >= gain_cap) {
+    std::printf(
+        "%s: gain margin: linear x%.3f, the loop grows less than %.1f e-folds up to x%.3f: "
+        "the SIL holds there: %s\n",
+        a.name.c_str(), gm, kEfolds, gain_cap, lost(gain_cap, false) ? "no" : "yes");
+    EXPECT_FALSE(lost(gain_cap, false));
+  } else {
+    const double sil_gain = first_loss(1.0, std::max(4.0, gain_hi + 0.5), 0.01, false);
+    std::printf("%s: gain margin: linear x%.3f (band to x%.3f), SIL first loss x%.3f\n",
+                a.name.c_str(), gm, gain_hi, sil_gain);
+    EXPECT_GE(sil_gain, gm - gain_tolerance);
+    EXPECT_LE(sil_gain, gain_hi + 0.01);
+  }
+}
+
+TEST(Margins, SilFirstLossOfControlAgreesWithTheLinearMargins) {
+  ExpectFirstLossWithinTheLinearBand(DefaultAirframe(), DefaultGains());
+}
+
+// The same on every airframe of the tuning corpus (data/corpus.txt), with its committed header.
+TEST(Margins, SilFirstLossAgreesWithTheLinearMarginsOnEveryCorpusAirframe) {
+  std::ifstream list(TVC_DATA_DIR "/corpus.txt");
+  ASSERT_TRUE(list) << "data/corpus.txt";
+  std::string line;
+  int count = 0;
+  while (std::getline(list, line)) {
+    std::istringstream in(line.substr(0, line.find('#')));
+    std::string airframe, header;
+    if (!(in >> airframe >> header)) continue;
+    SCOPED_TRACE(airframe);
+    ++count;
+    const Airframe a = LoadAirframe(TVC_DATA_DIR "/" + airframe);
+    const fw::Config config = ConfigFromHeader(ReadGainsHeader(TVC_DATA_DIR "/" + header));
+    ExpectFirstLossWithinTheLinearBand(a, config);
+  }
+  EXPECT_GE(count, 2);
 }
 
 }  // namespace
