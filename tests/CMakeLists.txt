@@ -43,6 +43,11 @@ add_test(NAME finless_example
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/finless_example_test.sh $<TARGET_FILE:tvc-tune>
                  ${PROJECT_SOURCE_DIR})
 
+# The tuning corpus: each committed tuned header meets its airframe's margins and loses no flight.
+add_test(NAME corpus
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/corpus_test.sh $<TARGET_FILE:tvc-tune>
+                 ${PROJECT_SOURCE_DIR})
+
 # The plotting scripts on real outputs of the tool (Python 3 + the distribution's matplotlib).
 add_test(NAME plot_scripts COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_plots.sh $<TARGET_FILE:tvc-tune>)
 
