@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Processor in the loop: builds the flight software for the Cortex-M7 (firmware/pil, the cross
-# build's toolchain and flags) against the header tvc-tune sim loads (firmware/generated), then
-# flies the default airframe's nominal flight of seed 1 twice, in the host SIL and on QEMU's
-# mps2-an500 in lockstep (tvc-tune sim --pil), and fails if the events differ or the gimbal
-# commands differ by more than the stated float tolerance. Skipped (exit 0, one line) without
-# qemu-system-arm. About 10 s on this machine.
+# build's toolchain and flags) against a gains header and flies that header's airframe's nominal
+# flight of seed 1 with the host's flight software and the image on QEMU's mps2-an500 in lockstep
+# (tvc-tune sim --pil: the same inputs every tick, the host driving the plant), failing if the
+# pyro lines or the flight state ever differ or a command or estimate differs by more than the
+# stated float tolerance. Every header: the committed firmware/generated one (on the default
+# airframe) and each tuning-corpus header (data/corpus.txt) on its own airframe. Skipped (exit 0,
+# one line) without qemu-system-arm. About 5 s per header on this machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v qemu-system-arm >/dev/null; then
@@ -12,7 +14,31 @@ if ! command -v qemu-system-arm >/dev/null; then
   exit 0
 fi
 build="${TVC_PIL_BUILD_DIR:-build-pil}"
-cmake -S firmware/pil -B "$build" -DCMAKE_TOOLCHAIN_FILE="$PWD/firmware/cross/arm-none-eabi.cmake" \
-  -DCMAKE_BUILD_TYPE=MinSizeRel -DTVC_GAINS_DIR="$PWD/firmware/generated" >/dev/null
-cmake --build "$build" -j 2
-build/tuner/tvc-tune sim --nominal --seed 1 --pil "$build/tvc_pil_m7.elf" --out "$build/sim"
+failures=0
+# fly NAME AIRFRAME HEADER: the image built against HEADER (one build folder, reconfigured: only
+# what includes the header is rebuilt), the lockstep flight on AIRFRAME.
+fly() {
+  local name=$1 airframe=$2 header=$3
+  local gains="$PWD/$build/gains-$name"
+  mkdir -p "$gains"
+  cp "$header" "$gains/tvc_gains.h"
+  cmake -S firmware/pil -B "$build" -DCMAKE_TOOLCHAIN_FILE="$PWD/firmware/cross/arm-none-eabi.cmake" \
+    -DCMAKE_BUILD_TYPE=MinSizeRel -DTVC_GAINS_DIR="$gains" >/dev/null
+  cmake --build "$build" -j 2 >/dev/null
+  echo "== $name: $header on $airframe"
+  build/tuner/tvc-tune sim --nominal --seed 1 --airframe "$airframe" --gains "$header" \
+    --pil "$build/tvc_pil_m7.elf" --out "$build/sim-$name" || {
+    echo "ci_pil: FAIL: $name"
+    failures=$((failures + 1))
+  }
+}
+fly committed data/airframes/default.toml firmware/generated/tvc_gains.h
+while read -r airframe header _; do
+  case "$airframe" in '' | '#'*) continue ;; esac
+  fly "$(basename "$airframe" .toml)" "data/$airframe" "data/$header"
+done <data/corpus.txt
+if ((failures)); then
+  echo "ci_pil: $failures header(s) failed"
+  exit 1
+fi
+echo "ci_pil: every header agrees"

@@ -141,7 +141,8 @@ extern "C" int TvcMain() {
     const tvc::fw::Outputs o = fc.Update(inputs, &g_log);
     g_log.Drain(g_storage, inputs.time_us);
     const uint32_t counts = Since(start);
-    tvc::fw::PackPilOutputs(o, counts, frame_out);
+    const tvc::fw::PilInternals k{fc.attitude(), fc.estimator().v_W(), fc.controller().integral()};
+    tvc::fw::PackPilOutputs(o, counts, k, frame_out);
     WriteAll(out, frame_out, sizeof(frame_out));
   }
   Exit();

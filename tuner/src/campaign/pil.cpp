@@ -93,7 +93,7 @@ PilTarget::PilTarget(const std::string& elf_path, const std::string& qemu) {
   instructions_per_count_ = static_cast<double>(1u << 21) / static_cast<double>(counts);
 }
 
-fw::Outputs PilTarget::Update(const fw::Inputs& in) {
+fw::Outputs PilTarget::Update(const fw::Inputs& in, fw::PilInternals* internals) {
   uint8_t frame[fw::kPilInputBytes];
   fw::PackPilInputs(in, frame);
   WriteAll(to_target_, frame, sizeof(frame));
@@ -101,9 +101,11 @@ fw::Outputs PilTarget::Update(const fw::Inputs& in) {
   ReadAll(from_target_, reply, sizeof(reply), "outputs");
   fw::Outputs out{};
   uint32_t counts = 0;
-  if (!fw::UnpackPilOutputs(reply, &out, &counts))
+  fw::PilInternals k{};
+  if (!fw::UnpackPilOutputs(reply, &out, &counts, &k))
     throw std::runtime_error("PIL: a malformed output frame");
   instructions_.push_back(static_cast<double>(counts) * instructions_per_count_);
+  if (internals) *internals = k;
   return out;
 }
 

@@ -3,7 +3,9 @@
 // little-endian frames, floats as their IEEE-754 bits, so both ends read exactly the values the
 // other wrote.
 //   host -> target  kPilInputBytes:  'I', Inputs (time, IMU sample, barometer sample)
-//   target -> host  kPilOutputBytes: 'O', Outputs, the SysTick cycles the Update took
+//   target -> host  kPilOutputBytes: 'O', Outputs, the SysTick cycles the Update took, then the
+//                   state inside that the outputs rest on (PilInternals: the attitude estimate,
+//                   the velocity estimate, the PID integral), for the host's tick-by-tick check
 //   target -> host  at start: 'H', the MVFR0 register (which FPU the core has), the SysTick
 //                   counts of a loop of 2^21 instructions (the counts-to-instructions factor)
 #pragma once
@@ -13,11 +15,19 @@
 #include <cstring>
 
 #include "tvc/fw/hal.hpp"
+#include "tvc/fw/math.hpp"
 
 namespace tvc::fw {
 
 inline constexpr size_t kPilInputBytes = 1 + 4 + 13 * 4 + 1 + 4 + 2;
-inline constexpr size_t kPilOutputBytes = 1 + 2 * 4 + 3 + 4;
+inline constexpr size_t kPilOutputBytes = 1 + 2 * 4 + 3 + 4 + (4 + 3 + 3) * 4;
+
+// What the flight software's outputs rest on inside, sent back with them (cheap: ten floats).
+struct PilInternals {
+  Quat q_WB;     // the attitude estimate the controller uses
+  Vec3 v_W;      // the estimator's velocity
+  Vec3 integral; // the PID's integral of the filtered tilt error
+};
 inline constexpr size_t kPilHelloBytes = 1 + 4 + 4;  // 'H', MVFR0, calibration counts
 
 namespace pil_detail {
@@ -73,7 +83,8 @@ inline bool UnpackPilInputs(const uint8_t* data, Inputs* in) {
   return true;
 }
 
-inline void PackPilOutputs(const Outputs& o, uint32_t cycles, uint8_t* out) {
+inline void PackPilOutputs(const Outputs& o, uint32_t cycles, const PilInternals& k,
+                           uint8_t* out) {
   using namespace pil_detail;
   uint8_t* p = out;
   *p++ = 'O';
@@ -83,9 +94,13 @@ inline void PackPilOutputs(const Outputs& o, uint32_t cycles, uint8_t* out) {
   *p++ = o.pyro_main ? 1 : 0;
   *p++ = static_cast<uint8_t>(o.state);
   PutU32(p, cycles);
+  const float inside[10] = {k.q_WB.w, k.q_WB.x,       k.q_WB.y,       k.q_WB.z,      k.v_W.x,
+                            k.v_W.y,  k.v_W.z,        k.integral.x,   k.integral.y, k.integral.z};
+  for (float v : inside) PutF(p, v);
 }
 
-inline bool UnpackPilOutputs(const uint8_t* data, Outputs* o, uint32_t* cycles) {
+inline bool UnpackPilOutputs(const uint8_t* data, Outputs* o, uint32_t* cycles,
+                             PilInternals* k) {
   using namespace pil_detail;
   const uint8_t* p = data;
   if (*p++ != 'O') return false;
@@ -97,6 +112,10 @@ inline bool UnpackPilOutputs(const uint8_t* data, Outputs* o, uint32_t* cycles) 
   if (state > static_cast<uint8_t>(FlightState::kGround)) return false;
   o->state = static_cast<FlightState>(state);
   *cycles = GetU32(p);
+  float* const inside[10] = {&k->q_WB.w,     &k->q_WB.x,     &k->q_WB.y, &k->q_WB.z,
+                             &k->v_W.x,      &k->v_W.y,      &k->v_W.z,  &k->integral.x,
+                             &k->integral.y, &k->integral.z};
+  for (float* v : inside) *v = GetF(p);
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tvc/fw/hal.hpp"
+#include "tvc/fw/pil_frame.hpp"
 
 namespace tvc::tuner {
 
@@ -22,7 +23,8 @@ class PilTarget {
   PilTarget(const PilTarget&) = delete;
   PilTarget& operator=(const PilTarget&) = delete;
 
-  fw::Outputs Update(const fw::Inputs& in);
+  // One control tick; `internals` (nullable) receives the state the outputs rest on.
+  fw::Outputs Update(const fw::Inputs& in, fw::PilInternals* internals = nullptr);
   void Finish();  // ends the image and waits for QEMU
 
   uint32_t mvfr0() const { return mvfr0_; }
