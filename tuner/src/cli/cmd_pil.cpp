@@ -77,17 +77,15 @@ struct Agreement {
     const double vz = hw * tz - tw * hz - (hx * ty - hy * tx);
     attitude.Add(2.0 * std::sqrt(vx * vx + vy * vy + vz * vz), ts);
     const fw::Vec3& v = host.estimator().v_W();
-    velocity_max = std::max({velocity_max, std::fabs(double{v.x}), std::fabs(double{v.y}),
-                             std::fabs(double{v.z})});
+    velocity_max = std::max(
+        {velocity_max, std::fabs(double{v.x}), std::fabs(double{v.y}), std::fabs(double{v.z})});
     velocity.Add(std::max({std::fabs(double{v.x} - k.v_W.x), std::fabs(double{v.y} - k.v_W.y),
                            std::fabs(double{v.z} - k.v_W.z)}),
                  ts);
     const fw::Vec3& i = host.controller().integral();
-    integral_max =
-        std::max({integral_max, std::fabs(double{i.x}), std::fabs(double{i.y})});
-    integral.Add(std::max(std::fabs(double{i.x} - k.integral.x),
-                          std::fabs(double{i.y} - k.integral.y)),
-                 ts);
+    integral_max = std::max({integral_max, std::fabs(double{i.x}), std::fabs(double{i.y})});
+    integral.Add(
+        std::max(std::fabs(double{i.x} - k.integral.x), std::fabs(double{i.y} - k.integral.y)), ts);
     if (h.pyro_drogue != t.pyro_drogue || h.pyro_main != t.pyro_main || h.state != t.state) {
       if (discrete_differences == 0) first_discrete_t_s = ts;
       ++discrete_differences;
@@ -126,9 +124,9 @@ int RunSimPil(const SimArgs& args) {
   const double attitude_tol = kUlps * Ulp(1.0);
   const double velocity_tol = kUlps * Ulp(agree.velocity_max);
   // The integral's range is its clamp, |Ki I| <= integral limit.
-  const double integral_range =
-      config.ki_per_s3 > 0.0f ? double{config.integral_limit_radps2} / config.ki_per_s3
-                              : agree.integral_max;
+  const double integral_range = config.ki_per_s3 > 0.0f
+                                    ? double{config.integral_limit_radps2} / config.ki_per_s3
+                                    : agree.integral_max;
   const double integral_tol = kUlps * Ulp(std::max(integral_range, agree.integral_max));
   const bool agrees = same_events && max_diff <= command_tol &&
                       agree.attitude.worst <= attitude_tol &&

@@ -24,9 +24,9 @@ inline constexpr size_t kPilOutputBytes = 1 + 2 * 4 + 3 + 4 + (4 + 3 + 3) * 4;
 
 // What the flight software's outputs rest on inside, sent back with them (cheap: ten floats).
 struct PilInternals {
-  Quat q_WB;     // the attitude estimate the controller uses
-  Vec3 v_W;      // the estimator's velocity
-  Vec3 integral; // the PID's integral of the filtered tilt error
+  Quat q_WB;      // the attitude estimate the controller uses
+  Vec3 v_W;       // the estimator's velocity
+  Vec3 integral;  // the PID's integral of the filtered tilt error
 };
 inline constexpr size_t kPilHelloBytes = 1 + 4 + 4;  // 'H', MVFR0, calibration counts
 
@@ -83,8 +83,7 @@ inline bool UnpackPilInputs(const uint8_t* data, Inputs* in) {
   return true;
 }
 
-inline void PackPilOutputs(const Outputs& o, uint32_t cycles, const PilInternals& k,
-                           uint8_t* out) {
+inline void PackPilOutputs(const Outputs& o, uint32_t cycles, const PilInternals& k, uint8_t* out) {
   using namespace pil_detail;
   uint8_t* p = out;
   *p++ = 'O';
@@ -94,13 +93,12 @@ inline void PackPilOutputs(const Outputs& o, uint32_t cycles, const PilInternals
   *p++ = o.pyro_main ? 1 : 0;
   *p++ = static_cast<uint8_t>(o.state);
   PutU32(p, cycles);
-  const float inside[10] = {k.q_WB.w, k.q_WB.x,       k.q_WB.y,       k.q_WB.z,      k.v_W.x,
-                            k.v_W.y,  k.v_W.z,        k.integral.x,   k.integral.y, k.integral.z};
+  const float inside[10] = {k.q_WB.w, k.q_WB.x, k.q_WB.y,     k.q_WB.z,     k.v_W.x,
+                            k.v_W.y,  k.v_W.z,  k.integral.x, k.integral.y, k.integral.z};
   for (float v : inside) PutF(p, v);
 }
 
-inline bool UnpackPilOutputs(const uint8_t* data, Outputs* o, uint32_t* cycles,
-                             PilInternals* k) {
+inline bool UnpackPilOutputs(const uint8_t* data, Outputs* o, uint32_t* cycles, PilInternals* k) {
   using namespace pil_detail;
   const uint8_t* p = data;
   if (*p++ != 'O') return false;
@@ -112,8 +110,8 @@ inline bool UnpackPilOutputs(const uint8_t* data, Outputs* o, uint32_t* cycles,
   if (state > static_cast<uint8_t>(FlightState::kGround)) return false;
   o->state = static_cast<FlightState>(state);
   *cycles = GetU32(p);
-  float* const inside[10] = {&k->q_WB.w,     &k->q_WB.x,     &k->q_WB.y, &k->q_WB.z,
-                             &k->v_W.x,      &k->v_W.y,      &k->v_W.z,  &k->integral.x,
+  float* const inside[10] = {&k->q_WB.w,     &k->q_WB.x,    &k->q_WB.y, &k->q_WB.z,
+                             &k->v_W.x,      &k->v_W.y,     &k->v_W.z,  &k->integral.x,
                              &k->integral.y, &k->integral.z};
   for (float* v : inside) *v = GetF(p);
   return true;
