@@ -130,5 +130,67 @@ TEST(MotorFiles, RaspMotorsEndAtTheNextHeader) {
   EXPECT_TRUE(Contains(e, "x.eng:5: B: the thrust curve needs at least 2 points")) << e;
 }
 
+// Repeated time points as OpenRocket reads them: two points at t = 0 keep the second, an exact
+// repeat is dropped, the last two at one time with one of them zero keep the other; any other
+// repeat is an error on its line.
+TEST(MotorFiles, RepeatedTimePointsAreReadAsOpenRocketReadsThem) {
+  const std::string head = "X 10 20 0 0.01 0.02 M\n";
+  const MotorData start = ParseRasp(head + "0 0\n0 5\n1 4\n2 0\n", "x.eng");
+  EXPECT_EQ(start.time_s, (std::vector<double>{0.0, 1.0, 2.0}));
+  EXPECT_EQ(start.thrust_n, (std::vector<double>{5.0, 4.0, 0.0}));
+  const MotorData repeat = ParseRasp(head + "0.5 5\n1 4\n1 4\n2 0\n", "x.eng");
+  EXPECT_EQ(repeat.time_s, (std::vector<double>{0.0, 0.5, 1.0, 2.0}));
+  const MotorData end = ParseRasp(head + "0.5 5\n1 4\n2 3\n2 0\n", "x.eng");
+  EXPECT_EQ(end.time_s, (std::vector<double>{0.0, 0.5, 1.0, 2.0}));
+  EXPECT_EQ(end.thrust_n.back(), 3.0);
+  const MotorData end_zero_first = ParseRasp(head + "0.5 5\n1 4\n2 0\n2 3\n", "x.eng");
+  EXPECT_EQ(end_zero_first.thrust_n.back(), 3.0);
+  EXPECT_TRUE(Contains(ErrorOf([&] { ParseRasp(head + "0.5 5\n1 4\n1 3\n2 0\n", "x.eng"); }),
+                       "x.eng:4: X: time must be strictly increasing"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { ParseRasp(head + "0.5 5\n1 4\n0.9 3\n2 0\n", "x.eng"); }),
+                       "x.eng:4: X: time must be strictly increasing"));
+}
+
+// A library read as found: a malformed motor is left out and named, the others are read; asking
+// for the malformed one gives its own error and line.
+TEST(MotorFiles, AMalformedMotorInALibraryDoesNotHideTheOthers) {
+  ScratchDir dir;
+  const auto lib = dir.Write("lib.eng",
+                             "A 10 20 0 0.01 0.02 M\n0.1 1\n0.2 0\n;\n"
+                             "B 10 20 0 0.01 0.02 M\n0.1 1\n0.05 2\n0.3 0\n;\n"
+                             "C 10 20 0 0.01 0.02 M\n0.1 3\n0.2 0\n;\n");
+  std::vector<RaspSkipped> skipped;
+  const auto all = LoadAllMotors(lib, &skipped);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].designation, "A");
+  EXPECT_EQ(all[1].designation, "C");
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_EQ(skipped[0].designation, "B");
+  EXPECT_TRUE(Contains(skipped[0].message, "lib.eng:7: B: time must be strictly increasing"))
+      << skipped[0].message;
+  EXPECT_DOUBLE_EQ(LoadMotorFile(lib.string() + ":C").thrust_n[1], 3.0);
+  EXPECT_TRUE(Contains(ErrorOf([&] { LoadMotorFile(lib.string() + ":B"); }), "lib.eng:7: B:"));
+  // The file strictly (no designation asked for, several motors): the first error.
+  EXPECT_TRUE(Contains(ErrorOf([&] { LoadMotorFile(lib); }), "lib.eng:7"));
+}
+
+// OpenRocket's own motor file, as found: every motor but the one whose time goes back is read,
+// and a motor is found under OpenRocket's names (without the delay suffix).
+TEST(MotorFiles, OpenRocketsMotorLibraryReadsAsFound) {
+  std::vector<RaspSkipped> skipped;
+  const auto all = LoadAllMotors(kMotors / "RASAero_Motors.eng", &skipped);
+  EXPECT_EQ(all.size() + skipped.size(), 889u);  // its header lines
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_EQ(skipped[0].designation, "I315SK");
+  EXPECT_TRUE(Contains(skipped[0].message, "RASAero_Motors.eng:8710:")) << skipped[0].message;
+  const std::string file = (kMotors / "RASAero_Motors.eng").string();
+  const MotorData j = LoadMotorFile(file + ":J144_pp");  // ends "5.8 6.12" then "5.8 0"
+  EXPECT_DOUBLE_EQ(j.time_s.back(), 5.8);
+  EXPECT_DOUBLE_EQ(j.thrust_n.back(), 6.12);
+  EXPECT_EQ(LoadMotorFile(file + ":ES:B6").designation, "B6-0");
+  EXPECT_TRUE(SameDesignation("C6-P", "c6"));
+  EXPECT_FALSE(SameDesignation("H128W-14A", "H128W"));
+}
+
 }  // namespace
 }  // namespace tvc::tuner

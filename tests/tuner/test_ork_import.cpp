@@ -106,6 +106,25 @@ TEST(OrkImport, ListsWhatItCannotMap) {
   EXPECT_TRUE(noted);
 }
 
+// OpenRocket's own motor library, as found, for every stored simulation of both designs: each
+// simulation's motor is found in it (no "not in" note, no motor to give by hand).
+TEST(OrkImport, OpenRocketsMotorLibraryServesEveryStoredSimulation) {
+  const std::filesystem::path library =
+      std::filesystem::path(TVC_SOURCE_DIR) / "tests" / "data" / "motors" / "RASAero_Motors.eng";
+  for (const auto& [ork, count] : {std::pair{kSimple, 5}, std::pair{kDual, 6}}) {
+    for (int sim = 1; sim <= count; ++sim) {
+      SCOPED_TRACE(ork.filename().string() + " simulation " + std::to_string(sim));
+      ImportOptions o;
+      o.simulation = sim;
+      o.motors = library;
+      o.out = "x.toml";
+      const ImportResult r = ImportOrk(ork, o);
+      for (const std::string& u : r.unmapped) EXPECT_FALSE(Contains(u, "motor ")) << u;
+      EXPECT_TRUE(Contains(r.airframe_toml, "RASAero_Motors.eng:")) << r.airframe_toml;
+    }
+  }
+}
+
 TEST(OrkImport, MassPropertiesMatchOpenRocketsAtIgnition) {
   // OpenRocket's first datapoint: the rocket with its loaded motor. Stored to 3 significant
   // figures (0.5 % rounding); components are summed from materials here as there, the fins' and

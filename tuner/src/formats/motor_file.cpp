@@ -41,14 +41,16 @@ int LineOf(const std::string& text, std::ptrdiff_t offset) {
 
 bool IsRse(const std::filesystem::path& p) { return Lower(p.extension().string()) == ".rse"; }
 
-std::vector<MotorData> ParseAny(const std::filesystem::path& path, const std::string& bytes) {
+// Every motor of the file; a RASP library's malformed motors are left out into `skipped`.
+std::vector<MotorData> ParseAny(const std::filesystem::path& path, const std::string& bytes,
+                                std::vector<RaspSkipped>* skipped) {
   if (bytes.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw std::runtime_error(path.string() +
                              ": empty motor file (expected a RASP .eng header and thrust points, "
                              "or a RockSim .rse engine list)");
   }
   if (IsRse(path)) return ParseRse(bytes, path.string());
-  return ParseRaspAll(bytes, path.string());
+  return ParseRaspLibrary(bytes, path.string(), skipped);
 }
 
 }  // namespace
@@ -151,15 +153,36 @@ std::vector<MotorData> ParseRse(const std::string& text, const std::string& sour
   return motors;
 }
 
-std::vector<MotorData> LoadAllMotors(const std::filesystem::path& path) {
-  return ParseAny(path, ReadFile(path, kMaxConfigBytes, "a motor file"));
+std::string WithoutDelaySuffix(const std::string& d) {
+  const auto dash = d.rfind('-');
+  if (dash == std::string::npos || dash == 0 || dash + 1 >= d.size()) return d;
+  const std::string tail = d.substr(dash + 1);
+  const bool delay = Lower(tail) == "p" || std::all_of(tail.begin(), tail.end(), [](char c) {
+                       return std::isdigit(static_cast<unsigned char>(c)) != 0;
+                     });
+  return delay ? d.substr(0, dash) : d;
+}
+
+std::vector<MotorData> LoadAllMotors(const std::filesystem::path& path,
+                                     std::vector<RaspSkipped>* skipped) {
+  std::vector<RaspSkipped> left_out;
+  std::vector<MotorData> all =
+      ParseAny(path, ReadFile(path, kMaxConfigBytes, "a motor file"), &left_out);
+  if (skipped) *skipped = std::move(left_out);
+  return all;
+}
+
+bool SameDesignation(const std::string& a, const std::string& b) {
+  return Lower(a) == Lower(b) || Lower(WithoutDelaySuffix(a)) == Lower(WithoutDelaySuffix(b));
 }
 
 MotorData LoadMotorFile(const std::filesystem::path& spec, std::string& bytes) {
   const auto [path, wanted] = SplitSpec(spec);
   bytes = ReadFile(path, kMaxConfigBytes, "a motor file");
-  std::vector<MotorData> motors = ParseAny(path, bytes);
+  std::vector<RaspSkipped> skipped;
+  std::vector<MotorData> motors = ParseAny(path, bytes, &skipped);
   if (wanted.empty()) {
+    if (!skipped.empty()) throw std::runtime_error(skipped.front().message);
     if (motors.size() == 1) return motors.front();
     std::string names;
     for (std::size_t i = 0; i < motors.size() && i < 5; ++i) names += " " + motors[i].designation;
@@ -172,13 +195,21 @@ MotorData LoadMotorFile(const std::filesystem::path& spec, std::string& bytes) {
     maker = wanted.substr(0, colon);
     designation = wanted.substr(colon + 1);
   }
+  const auto maker_ok = [&](const std::string& m) {
+    return maker.empty() || Lower(m) == Lower(maker);
+  };
+  // The wanted motor malformed in the file: its own error, naming it and its line.
+  for (const RaspSkipped& k : skipped)
+    if (SameDesignation(k.designation, designation) && maker_ok(k.maker))
+      throw std::runtime_error(k.message);
   std::vector<const MotorData*> found;
   for (const MotorData& m : motors) {
-    if (Lower(m.designation) == Lower(designation) &&
-        (maker.empty() || Lower(m.maker) == Lower(maker))) {
-      found.push_back(&m);
-    }
+    if (Lower(m.designation) == Lower(designation) && maker_ok(m.maker)) found.push_back(&m);
   }
+  // Else as OpenRocket names motors, without the delay suffix ("B6" finds "B6-0").
+  if (found.empty())
+    for (const MotorData& m : motors)
+      if (SameDesignation(m.designation, designation) && maker_ok(m.maker)) found.push_back(&m);
   if (found.empty()) {
     throw std::runtime_error(path.string() + ": no motor " + wanted + " among its " +
                              std::to_string(motors.size()) + " motors");

@@ -646,8 +646,13 @@ void Importer::Simulations(pugi::xml_node root) {
 }
 
 // The motor file and designation for a simulation's motor: --motors, else the data directory's
-// motors. Matches maker (OpenRocket's names or the RASP abbreviations), diameter and length, and
-// the designation exactly or up to a trailing propellant letter (G64W ~ G64).
+// motors. Matches as OpenRocket names motors: the maker by its names and the RASP abbreviations;
+// the designation exactly, without the delay suffix ("B6" is "B6-0"), up to a trailing
+// propellant letter (G64W ~ G64), or a hybrid's common name, the part after its last '-'
+// ("2800CC172L-L540" is "L540"); the diameter within 1.5 mm and the length within 10 % (a design
+// may hold a motor's older or rounded length: 248 mm for a 240 mm I211W). Among the matches the
+// closest in length wins; with none, the one motor of that maker and exact name, noted. A library's
+// malformed motors are left out (noted when one is the design's).
 std::string Importer::MotorFileFor(const OrkSimulation& s) {
   if (!opt_.motors) {
     Unmapped("motor " + s.motor_maker + " " + s.motor_designation +
@@ -658,11 +663,20 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
       {"aerotech", {"at", "aerotech", "aerotech/rcs", "rcs"}},
       {"estes", {"es", "estes"}},
       {"cesaroni", {"cti", "cesaroni", "cesaroni technology"}},
+      {"cesaroni technology", {"cti", "cesaroni", "cesaroni technology"}},
       {"quest", {"qu", "quest"}},
       {"apogee", {"ap", "apogee"}},
       {"loki", {"loki", "loki research"}},
+      {"loki research", {"loki", "loki research"}},
+      {"hypertek", {"ht", "hypertek"}},
+      {"animal motor works", {"amw", "animal motor works"}},
+      {"kosdon by aerotech", {"kba", "kosdon"}},
+      {"sky ripper systems", {"srs", "sky ripper systems"}},
+      {"gorilla rocket motors", {"gm", "gorilla"}},
+      {"contrail rockets", {"cr", "contrail"}},
   };
-  const std::vector<MotorData> all = LoadAllMotors(*opt_.motors);
+  std::vector<RaspSkipped> skipped;
+  const std::vector<MotorData> all = LoadAllMotors(*opt_.motors, &skipped);
   const std::string maker = Lower(s.motor_maker);
   const auto maker_ok = [&](const std::string& m) {
     const std::string lm = Lower(m);
@@ -672,28 +686,70 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
     }
     return false;
   };
+  // The design's designation and the names OpenRocket would also find it under.
+  std::vector<std::string> names = {Lower(s.motor_designation),
+                                    Lower(WithoutDelaySuffix(s.motor_designation))};
+  if (const auto dash = s.motor_designation.rfind('-');
+      dash != std::string::npos && dash + 2 < s.motor_designation.size() &&
+      std::isalpha(static_cast<unsigned char>(s.motor_designation[dash + 1])) &&
+      std::isdigit(static_cast<unsigned char>(s.motor_designation[dash + 2]))) {
+    names.push_back(Lower(s.motor_designation.substr(dash + 1)));
+  }
+  const auto score_of = [&](const std::string& designation) {
+    int best = 0;
+    for (const std::string& b : names) {
+      const std::string a = Lower(WithoutDelaySuffix(designation));
+      const auto letters_after = [](const std::string& longer, size_t from) {
+        return std::all_of(longer.begin() + static_cast<std::ptrdiff_t>(from), longer.end(),
+                           [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)); });
+      };
+      if (a == b || Lower(designation) == b) {
+        best = std::max(best, 3);
+      } else if (b.rfind(a, 0) == 0 && letters_after(b, a.size())) {
+        best = std::max(best, 2);
+      } else if (a.rfind(b, 0) == 0 && letters_after(a, b.size())) {
+        best = std::max(best, 1);
+      }
+    }
+    return best;
+  };
+  for (const RaspSkipped& k : skipped)
+    if (maker_ok(k.maker) && score_of(k.designation) > 0)
+      Note("motor " + s.motor_maker + " " + s.motor_designation + ": " + k.message +
+           " (left out of " + opt_.motors->string() + ")");
   const MotorData* best = nullptr;
   int best_score = 0;
+  double best_length_error = 0.0;
   for (const MotorData& m : all) {
     if (!maker_ok(m.maker)) continue;
     if (std::abs(m.diameter_m - s.motor_diameter_m) > 1.5e-3) continue;
-    if (std::abs(m.length_m - s.motor_length_m) > 3e-3) continue;
-    const std::string a = Lower(m.designation), b = Lower(s.motor_designation);
-    int score = 0;
-    if (a == b) {
-      score = 3;
-    } else if (b.rfind(a, 0) == 0 &&
-               std::all_of(b.begin() + static_cast<std::ptrdiff_t>(a.size()), b.end(),
-                           [](char ch) { return std::isalpha(ch); })) {
-      score = 2;
-    } else if (a.rfind(b, 0) == 0 &&
-               std::all_of(a.begin() + static_cast<std::ptrdiff_t>(b.size()), a.end(),
-                           [](char ch) { return std::isalpha(ch); })) {
-      score = 1;
-    }
-    if (score > best_score) {
+    const double length_error = std::abs(m.length_m - s.motor_length_m);
+    if (length_error > 0.1 * std::max(m.length_m, s.motor_length_m)) continue;
+    const int score = score_of(m.designation);
+    if (score == 0) continue;
+    if (score > best_score || (score == best_score && length_error < best_length_error)) {
       best = &m;
       best_score = score;
+      best_length_error = length_error;
+    }
+  }
+  // None of those dimensions: the one motor of that maker and name, whatever its size (a
+  // hybrid's design often holds its tank and injector in the length), with a note.
+  bool noted = false;
+  if (best == nullptr) {
+    std::vector<const MotorData*> named;
+    for (const MotorData& m : all)
+      if (maker_ok(m.maker) && score_of(m.designation) == 3) named.push_back(&m);
+    if (named.size() == 1) {
+      best = named.front();
+      best_score = 3;
+      best_length_error = std::abs(best->length_m - s.motor_length_m);
+      Note("motor " + s.motor_maker + " " + s.motor_designation + " (" +
+           F(s.motor_diameter_m * 1e3) + " x " + F(s.motor_length_m * 1e3) +
+           " mm in the design): the only " + best->maker + " " + best->designation + " in " +
+           opt_.motors->string() + " is " + F(best->diameter_m * 1e3) + " x " +
+           F(best->length_m * 1e3) + " mm; its curve and masses are flown");
+      noted = true;
     }
   }
   if (best == nullptr) {
@@ -702,7 +758,7 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
              opt_.motors->string());
     return "";
   }
-  if (best_score < 3) {
+  if (!noted && (best_score < 3 || best_length_error > 3e-3)) {
     Note("motor " + s.motor_maker + " " + s.motor_designation + " matched " + best->maker + " " +
          best->designation + " (" + F(best->diameter_m * 1e3) + " x " + F(best->length_m * 1e3) +
          " mm) in " + opt_.motors->string());

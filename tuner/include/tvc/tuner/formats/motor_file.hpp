@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tvc/core/params.hpp"
+#include "tvc/core/rasp.hpp"
 
 namespace tvc::tuner {
 
@@ -30,7 +31,17 @@ MotorData LoadMotorFile(const std::filesystem::path& spec, std::string& bytes);
 // Every motor of a .rse text. Errors name `source` and the line.
 std::vector<MotorData> ParseRse(const std::string& text, const std::string& source);
 
-// Every motor in a motor file (.eng or .rse by extension).
-std::vector<MotorData> LoadAllMotors(const std::filesystem::path& path);
+// Every motor in a motor file (.eng or .rse by extension). A RASP library is read as found: a
+// malformed motor is left out (into `skipped`, when given) and the others are kept.
+std::vector<MotorData> LoadAllMotors(const std::filesystem::path& path,
+                                     std::vector<RaspSkipped>* skipped = nullptr);
+
+// The designation without a delay suffix, as OpenRocket names motors: a trailing '-' and digits
+// or "P" ("B6-0" is "B6", "C6-P" "C6"; "H128W-14A" stays).
+std::string WithoutDelaySuffix(const std::string& designation);
+
+// Two designations name the same motor: equal but for case, or but for a delay suffix ("B6-0"
+// and "B6", "C6-P" and "C6").
+bool SameDesignation(const std::string& a, const std::string& b);
 
 }  // namespace tvc::tuner
