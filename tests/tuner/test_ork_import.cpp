@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <pugixml.hpp>
 #include <sstream>
@@ -123,6 +124,111 @@ TEST(OrkImport, OpenRocketsMotorLibraryServesEveryStoredSimulation) {
       EXPECT_TRUE(Contains(r.airframe_toml, "RASAero_Motors.eng:")) << r.airframe_toml;
     }
   }
+}
+
+// The simple model rocket's design with `edit` applied to its XML, imported from a scratch file.
+ImportResult ImportEdited(const ScratchDir& dir, const std::function<void(std::string&)>& edit,
+                          const char* name) {
+  std::string xml = ReadOrkXml(kSimple);
+  edit(xml);
+  ImportOptions o;
+  o.motors = kMotors;
+  o.simulation = 2;
+  o.out = dir.path() / "x.toml";
+  return ImportOrk(dir.Write(name, xml), o);
+}
+
+// The fin set element of the simple model rocket, and the text with its fin count set to n.
+std::string FinSetWith(const std::string& xml, int n, const std::string& name) {
+  const size_t a = xml.find("<trapezoidfinset>");
+  const size_t b = xml.find("</trapezoidfinset>") + std::string("</trapezoidfinset>").size();
+  std::string fin = xml.substr(a, b - a);
+  for (const char* tag : {"instancecount", "fincount"}) {
+    const std::string open = std::string("<") + tag + ">";
+    const size_t i = fin.find(open) + open.size();
+    fin.replace(i, fin.find('<', i) - i, std::to_string(n));
+  }
+  const size_t i = fin.find("<name>") + 6;
+  fin.replace(i, fin.find('<', i) - i, name);
+  return fin;
+}
+
+// Three single-fin sets of one planform at one station (as designs often draw them) are one set
+// of three: the same rocket as the design's own three-fin set, mass and fins.
+TEST(OrkImport, SingleFinSetsOfOnePlanformAreOneFinSet) {
+  ScratchDir dir;
+  const ImportResult whole = ImportEdited(
+      dir, [](std::string&) {}, "whole.ork");
+  const ImportResult split = ImportEdited(
+      dir,
+      [](std::string& xml) {
+        const size_t a = xml.find("<trapezoidfinset>");
+        const size_t b = xml.find("</trapezoidfinset>") + std::string("</trapezoidfinset>").size();
+        xml.replace(a, b - a,
+                    FinSetWith(xml, 1, "A") + FinSetWith(xml, 1, "B") + FinSetWith(xml, 1, "C"));
+      },
+      "split.ork");
+  EXPECT_NEAR(split.mass_kg, whole.mass_kg, 1e-12);
+  EXPECT_NEAR(split.cg_m, whole.cg_m, 1e-12);
+  EXPECT_TRUE(Contains(split.airframe_toml, "count = 3")) << split.airframe_toml;
+  bool noted = false;
+  for (const auto& n : split.notes) noted = noted || Contains(n, "one set of 3 fins");
+  EXPECT_TRUE(noted);
+  // Two fins alone cannot be one axisymmetric set: refused, naming the set.
+  const std::string two = ErrorOf([&] {
+    ImportEdited(
+        dir,
+        [](std::string& xml) {
+          const size_t a = xml.find("<trapezoidfinset>");
+          const size_t b =
+              xml.find("</trapezoidfinset>") + std::string("</trapezoidfinset>").size();
+          xml.replace(a, b - a, FinSetWith(xml, 2, "Canards"));
+        },
+        "two.ork");
+  });
+  EXPECT_TRUE(Contains(two, "\"Canards\": 2 fins")) << two;
+}
+
+// A payload section drawn as its own stage on a booster that holds the motor, separating at the
+// ejection charge, flies the ascent as one rocket: the same mass and CG as the one-stage design.
+// A stage that separates earlier (staging) is refused, naming it.
+TEST(OrkImport, StagesFlownTogetherAreOneRocketAndStagingIsRefused) {
+  ScratchDir dir;
+  const ImportResult whole = ImportEdited(
+      dir, [](std::string&) {}, "whole.ork");
+  const auto split_at = [](const std::string& event) {
+    return [event](std::string& xml) {
+      const size_t at = xml.find("</nosecone>") + std::string("</nosecone>").size();
+      xml.insert(at,
+                 "</subcomponents></stage><stage><name>Booster</name>"
+                 "<separationconfiguration><separationevent>" +
+                     event + "</separationevent></separationconfiguration><subcomponents>");
+    };
+  };
+  const ImportResult two = ImportEdited(dir, split_at("ejection"), "two.ork");
+  EXPECT_NEAR(two.mass_kg, whole.mass_kg, 1e-12);
+  EXPECT_NEAR(two.cg_m, whole.cg_m, 1e-12);
+  bool said = false;
+  for (const auto& u : two.unmapped) said = said || Contains(u, "stage \"Booster\": flown with");
+  EXPECT_TRUE(said);
+  const std::string e = ErrorOf([&] { ImportEdited(dir, split_at("burnout"), "staged.ork"); });
+  EXPECT_TRUE(Contains(e, "stage \"Booster\": separates at \"burnout\"")) << e;
+}
+
+// Pods, boosters and tube fins change the rocket the SIL would fly: refused with the component's
+// name, never left out with a note.
+TEST(OrkImport, PodsAreRefusedNamingTheComponent) {
+  ScratchDir dir;
+  const std::string e = ErrorOf([&] {
+    ImportEdited(
+        dir,
+        [](std::string& xml) {
+          const size_t at = xml.find("<trapezoidfinset>");
+          xml.insert(at, "<podset><name>Side pods</name><subcomponents/></podset>");
+        },
+        "pods.ork");
+  });
+  EXPECT_TRUE(Contains(e, "podset \"Side pods\": pods and boosters are not modelled")) << e;
 }
 
 TEST(OrkImport, MassPropertiesMatchOpenRocketsAtIgnition) {

@@ -148,6 +148,7 @@ class Importer {
             std::vector<MassProps>& parts);
   void Simulations(pugi::xml_node root);
   void MotorMount(pugi::xml_node n, double x, double len);
+  void MergeLoneFins();
   std::string Toml();
   std::string Scenario(const OrkSimulation& s) const;
   std::string MotorFileFor(const OrkSimulation& s);
@@ -177,6 +178,7 @@ class Importer {
     std::vector<std::array<double, 2>> points;
   };
   std::vector<FinSet> fins_;
+  std::vector<std::pair<FinSet, std::string>> lone_fins_;  // sets of 1 or 2 fins, with names
   struct Protuberance {
     bool button;
     int count;
@@ -218,7 +220,8 @@ void Importer::Body(pugi::xml_node stage) {
       }
       parts.push_back(p);
     } else if (kind == "podset" || kind == "parallelstage") {
-      Unmapped(Name(c) + ": pods and boosters are not modelled");
+      Fail(Name(c) + ": pods and boosters are not modelled (the SIL flies one axisymmetric body " +
+           "of flat fins)");
     } else {
       Unmapped(Name(c) + ": not a body component (nose cone, body tube, transition)");
     }
@@ -325,6 +328,8 @@ void Importer::Body(pugi::xml_node stage) {
       }
       r = p.fore.value;
       own = Tube(x, p.len, r, filled ? 0.0 : r - t, rho);
+      // A body tube may be the motor mount itself (a minimum-diameter rocket).
+      if (c.child("motormount")) MotorMount(c, x, p.len);
     } else {
       if (std::abs(p.fore.value - r) > 1e-6) {
         transitions_.push_back({x, 0.0, 2.0 * p.fore.value});
@@ -502,6 +507,11 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   } else if (kind == "masscomponent") {
     const double plen2 = Num(c, "packedlength"), pr = Num(c, "packedradius");
     own.push_back(Packed(Place(c, px, plen, plen2), plen2, pr, Num(c, "mass")));
+  } else if (kind == "podset" || kind == "parallelstage" || kind == "tubefinset") {
+    Fail(Name(c) + ": " +
+         (kind == "tubefinset" ? std::string("tube fins are not modelled")
+                               : std::string("pods and boosters are not modelled")) +
+         " (the SIL flies one axisymmetric body of flat fins)");
   } else {
     Unmapped(Name(c) + ": component type not modelled");
   }
@@ -556,10 +566,6 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   if (Num(c, "cant") != 0.0)
     Unmapped(Name(c) + ": fin cant " + c.child_value("cant") + " (not modelled)");
   if (Num(c, "filletradius") > 0.0) Unmapped(Name(c) + ": fin fillets (neither mass nor drag)");
-  if (f.count < 3 || f.count > 8) {
-    Unmapped(Name(c) + ": " + std::to_string(f.count) + " fins (3 to 8 are modelled; left out)");
-    return;
-  }
   // Mass: planform area (polygon) times thickness, plus the tab; at the planform's centroid.
   double area = 0.0, cx = 0.0, cy = 0.0;
   for (std::size_t i = 0; i < poly.size(); ++i) {
@@ -585,7 +591,43 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   p.ia = m * rc * rc;
   p.it = m * (rc * rc / 2.0 + root * root / 18.0);
   parts.push_back(p);
+  // A set of 1 or 2 fins (its mass is kept above) waits for sets of the same fin at the same
+  // station to make one set of 3 to 8 (MergeLoneFins).
+  if (f.count < 3 || f.count > 8) {
+    lone_fins_.push_back({f, Name(c)});
+    return;
+  }
   fins_.push_back(f);
+}
+
+// Sets of 1 or 2 fins of one planform at one station are one fin set of their total count
+// (OpenRocket designs often draw three single-fin sets at 120 deg); a count that still is not 3
+// to 8 is refused, naming the set: the model's fin sets are axisymmetric.
+void Importer::MergeLoneFins() {
+  std::vector<bool> used(lone_fins_.size(), false);
+  for (std::size_t i = 0; i < lone_fins_.size(); ++i) {
+    if (used[i]) continue;
+    FinSet merged = lone_fins_[i].first;
+    std::string names = lone_fins_[i].second;
+    for (std::size_t j = i + 1; j < lone_fins_.size(); ++j) {
+      const FinSet& a = lone_fins_[i].first;
+      const FinSet& b = lone_fins_[j].first;
+      const bool same = !used[j] && a.shape == b.shape && a.root == b.root && a.tip == b.tip &&
+                        a.span == b.span && a.sweep == b.sweep && a.thickness == b.thickness &&
+                        a.points == b.points && std::abs(a.x - b.x) < 1e-6;
+      if (!same) continue;
+      used[j] = true;
+      merged.count += b.count;
+      names += ", " + lone_fins_[j].second;
+    }
+    if (merged.count < 3 || merged.count > 8)
+      Fail(lone_fins_[i].second + ": " + std::to_string(merged.count) +
+           " fins of this planform at this station (the model's fin sets hold 3 to 8 fins, "
+           "spaced evenly)");
+    if (names != lone_fins_[i].second)
+      Note(names + ": one set of " + std::to_string(merged.count) + " fins");
+    fins_.push_back(merged);
+  }
 }
 
 void Importer::MotorMount(pugi::xml_node c, double x, double len) {
@@ -797,7 +839,8 @@ std::string Importer::Toml() {
     }
     sim = &none;
   }
-  if (!nozzle_station_) Fail("no motor mount (an inner tube with a motor) in the design");
+  if (!nozzle_station_)
+    Fail("no motor mount (an inner tube or body tube with a motor) in the design");
   if (dry_.m <= 0.0) Fail("the design's components add up to no mass");
   const std::string motor_file = MotorFileFor(*sim);
   const double motor_len = sim->motor_length_m > 0.0 ? sim->motor_length_m : 0.1;
@@ -940,10 +983,37 @@ ImportResult Importer::Run(const std::string& xml) {
   std::vector<pugi::xml_node> stages;
   for (pugi::xml_node s : rocket.child("subcomponents").children("stage")) stages.push_back(s);
   if (stages.empty()) Fail("no stage in the rocket");
-  for (std::size_t i = 1; i < stages.size(); ++i) {
-    Unmapped(Name(stages[i]) + ": upper stages and boosters (only the first stage is imported)");
+  // Stages that fly the powered ascent together are one rocket: the motors in the last (lowest)
+  // stage alone, every stage below the top separating at the ejection charge or never (a payload
+  // section on a booster). True staging, a motor in an upper stage or a separation before the
+  // ejection, is refused: the SIL flies one body.
+  pugi::xml_document stack;
+  if (stages.size() > 1) {
+    const auto has_motor = [](pugi::xml_node st) {
+      return !st.select_nodes(".//motormount/motor").empty();
+    };
+    for (std::size_t i = 0; i + 1 < stages.size(); ++i)
+      if (has_motor(stages[i]))
+        Fail(Name(stages[i]) + ": a motor in an upper stage (staging is not modelled; import " +
+             "a single-stage design)");
+    for (std::size_t i = 1; i < stages.size(); ++i) {
+      std::string event = stages[i].child("separationconfiguration").child_value("separationevent");
+      if (event.empty()) event = stages[i].child_value("separationevent");
+      if (!event.empty() && event != "ejection" && event != "never")
+        Fail(Name(stages[i]) + ": separates at \"" + event +
+             "\" (staging during the ascent is not modelled)");
+    }
+    pugi::xml_node all = stack.append_child("stage").append_child("subcomponents");
+    for (pugi::xml_node st : stages)
+      for (pugi::xml_node c : st.child("subcomponents").children()) all.append_copy(c);
+    for (std::size_t i = 1; i < stages.size(); ++i)
+      Unmapped(Name(stages[i]) + ": flown with the stages above it (their separation at the " +
+               "ejection charge is not modelled)");
+    Body(stack.child("stage"));
+  } else {
+    Body(stages.front());
   }
-  Body(stages.front());
+  MergeLoneFins();
   Simulations(root);
   result_.mass_kg = dry_.m;
   result_.cg_m = dry_.cg;
