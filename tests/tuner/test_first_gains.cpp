@@ -81,21 +81,27 @@ TEST(FirstGains, CloseAStableLoopOnEveryCorpusAirframe) {
   }
 }
 
+// A small tuning run on `a`'s own bounds and margin limits, one thread, to apogee.
+TuneOptions Small(const Airframe& a, int flights, int max_evals) {
+  TuneOptions o;
+  o.flights = flights;
+  o.validation_flights = flights;
+  o.max_evals = max_evals;
+  o.threads = 1;
+  o.bounds = a.tuning;
+  o.margin_limits = a.margin_limits;
+  o.sil.stop = StopAt::kApogee;
+  return o;
+}
+
 // The finless airframe from the default rocket's tuned header: that start misses the margins
 // there, so it is flown and reported but the winner is the best feasible candidate flown.
 TEST(Tuner, AStartThatMissesTheMarginsNeverStandsInForTheWinner) {
   const Airframe a = LoadAirframe(TVC_DATA_DIR "/airframes/finless_F39T.toml");
   const Scenario s = DefaultScenario();
   const Gains start = GainsFromHeader(ReadGainsHeader(TVC_DATA_DIR "/examples/default_gains.h"));
-  TuneOptions o;
-  o.flights = 4;
-  o.validation_flights = 4;
-  o.max_evals = 20;
+  TuneOptions o = Small(a, 4, 20);
   o.seed = 3;
-  o.threads = 1;
-  o.bounds = a.tuning;
-  o.margin_limits = a.margin_limits;
-  o.sil.stop = StopAt::kApogee;
   const TuneResult r = Tune(a, s, start, o, nullptr, nullptr);
   ASSERT_FALSE(r.start_feasible);
   ASSERT_TRUE(r.best_feasible);
@@ -115,15 +121,7 @@ TEST(Tuner, NoFeasibleCandidateGivesADiagnosis) {
   const Airframe a = LoadAirframe(TVC_DATA_DIR "/airframes/finless.toml");
   const Scenario s = DefaultScenario();
   const Gains start = GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
-  TuneOptions o;
-  o.flights = 2;
-  o.validation_flights = 2;
-  o.max_evals = 6;
-  o.threads = 1;
-  o.bounds = a.tuning;
-  o.margin_limits = a.margin_limits;
-  o.sil.stop = StopAt::kApogee;
-  const TuneResult r = Tune(a, s, start, o, nullptr, nullptr);
+  const TuneResult r = Tune(a, s, start, Small(a, 2, 6), nullptr, nullptr);
   ASSERT_FALSE(r.best_feasible);
   ASSERT_GE(r.diagnosis.size(), 3u);
   EXPECT_EQ(r.diagnosis[0].rfind("binding: ", 0), 0u) << r.diagnosis[0];
