@@ -15,6 +15,7 @@ namespace tvc::tuner {
 int RunSim(const SimArgs& args) {
   if (args.reset_trials > 0) return RunResetTrials(args);
   if (args.pil) return RunSimPil(args);
+  if (args.hil) return RunSimHil(args);
   const World world = LoadWorld(args.world);
   const FlownHeader flown = LoadFlownHeader(args.gains, world, args.control);
   const fw::Config& config = flown.config;

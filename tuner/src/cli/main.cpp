@@ -155,6 +155,24 @@ int Run(int argc, char** argv) {
   sim_cmd->add_option("--pil", sim.pil,
                       "Fly the flight also with this cross-built image (build-pil/tvc_pil_m7.elf) "
                       "on qemu-system-arm -M mps2-an500 in lockstep, and compare with the SIL");
+  sim_cmd
+      ->add_option("--hil", sim.hil,
+                   "Fly the flight also on the board at the end of this serial device (a Teensy's "
+                   "/dev/ttyACM0, QEMU's UART on a pty) in lockstep, and compare with the SIL")
+      ->excludes("--pil");
+  sim_cmd
+      ->add_option("--hil-timeout-ms", sim.hil_timeout_ms,
+                   "With --hil: wait this long for each reply before sending the request again")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 60000.0));
+  sim_cmd->add_flag("--hil-realtime", sim.hil_realtime,
+                    "With --hil: one tick per control period of wall time, as in flight (the "
+                    "servos move as they would)");
+  sim_cmd
+      ->add_option("--hil-pad-s", sim.hil_pad_s,
+                   "With --hil: seconds on the pad before ignition (default: the flight "
+                   "computer's calibration time; time to arm from the console)")
+      ->check(CLI::Range(0.0, 3600.0));
 
   EvaluateArgs eval;
   std::string eval_control = "on";

@@ -41,10 +41,19 @@ struct SimArgs {
   int reset_trials = 0;
   // An image: fly the flight also on QEMU's Cortex-M7 (processor in the loop) and compare.
   std::optional<std::string> pil;
+  // A serial device: fly the flight also on the board at its other end (hardware in the loop:
+  // a Teensy's USB serial, QEMU's UART on a pty) and compare.
+  std::optional<std::string> hil;
+  double hil_timeout_ms = 200.0;  // per request, then it is sent again
+  bool hil_realtime = false;      // one tick per control period of wall time, as in flight
+  double hil_pad_s = 0.0;         // > 0: the time on the pad before ignition (to arm on the bench)
 };
 
 // tvc-tune sim --pil IMAGE (cmd_pil.cpp).
 int RunSimPil(const SimArgs& args);
+
+// tvc-tune sim --hil DEVICE (cmd_hil.cpp).
+int RunSimHil(const SimArgs& args);
 
 // tvc-tune sim --reset-trials N (cmd_reset_trials.cpp).
 int RunResetTrials(const SimArgs& args);
