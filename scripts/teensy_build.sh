@@ -3,6 +3,9 @@
 # core, the Arduino libraries firmware/teensy uses and the flight software (firmware/src and
 # firmware/teensy/src) with the flags Teensyduino passes, links build-teensy/tvc_teensy41.elf with
 # the core's cores/teensy4/imxrt1062_t41.ld, writes the .hex and prints the flash and RAM use.
+# Then the hardware-in-the-loop image beside it, build-teensy/tvc_teensy41_hil.elf and .hex: the
+# same objects with firmware/teensy/hil/main.cpp in place of firmware/teensy/src/main.cpp (the
+# flight image's link is the same with or without it).
 #
 #   scripts/teensy_build.sh [SDK_DIR]
 #
@@ -85,7 +88,7 @@ for f in "${inc[@]}"; do sys_inc+=(-isystem "${f#-I}"); done
 project_inc=(-I"$repo/firmware/include" -I"$gains")
 warn=(-Wall -Wextra -Wshadow -Wdouble-promotion -Wno-psabi)
 
-rm -rf "$out/obj" && mkdir -p "$out/obj/core" "$out/obj/lib" "$out/obj/project" "$out/log"
+rm -rf "$out/obj" && mkdir -p "$out/obj/core" "$out/obj/lib" "$out/obj/project" "$out/obj/hil" "$out/log"
 
 # One line per compile: kind|source|object. kind: sdk (as Teensyduino builds it) or project.
 jobs_file="$out/compile.list"
@@ -110,6 +113,8 @@ for lib in "${libs[@]}"; do
 done
 mapfile -t project_src < <(find "$repo/firmware/src" "$repo/firmware/teensy/src" -name '*.cpp' | sort)
 add project project "${project_src[@]}"
+mapfile -t hil_src < <(find "$repo/firmware/teensy/hil" -name '*.cpp' | sort)
+add project hil "${hil_src[@]}"
 
 launcher=()
 command -v ccache >/dev/null && launcher=(ccache)
@@ -175,6 +180,16 @@ arm-none-eabi-gcc "${cpu[@]}" -O2 -Wl,--gc-sections,--relax -T"$core/imxrt1062_t
   -Wl,-Map="$out/tvc_teensy41.map" -o "$elf" "$out"/obj/project/*.o \
   -Wl,--start-group "$out/libteensy_libs.a" "$out/libteensy_core.a" -Wl,--end-group -lm -lstdc++
 arm-none-eabi-objcopy -O ihex -R .eeprom "$elf" "$out/tvc_teensy41.hex"
+# The HIL image: the portable objects and the HIL main, without the flight main.
+hil_elf="$out/tvc_teensy41_hil.elf"
+hil_objs=()
+for o in "$out"/obj/project/*.o; do
+  [[ $o == *_firmware_teensy_src_main.cpp.o ]] || hil_objs+=("$o")
+done
+arm-none-eabi-gcc "${cpu[@]}" -O2 -Wl,--gc-sections,--relax -T"$core/imxrt1062_t41.ld" \
+  -Wl,-Map="$out/tvc_teensy41_hil.map" -o "$hil_elf" "${hil_objs[@]}" "$out"/obj/hil/*.o \
+  -Wl,--start-group "$out/libteensy_libs.a" "$out/libteensy_core.a" -Wl,--end-group -lm -lstdc++
+arm-none-eabi-objcopy -O ihex -R .eeprom "$hil_elf" "$out/tvc_teensy41_hil.hex"
 
 # The flight software must not use the heap or exceptions: the portable objects reference none
 # of it; the glue (main.cpp) allocates nothing (it still references operator delete through the
@@ -183,9 +198,9 @@ arm-none-eabi-objcopy -O ihex -R .eeprom "$elf" "$out/tvc_teensy41.hex"
 forbidden='^(malloc|free|calloc|realloc|_malloc_r|_free_r|_Znw.*|_Zna.*|_Zdl.*|_Zda.*|__cxa_throw)$'
 alloc='^(malloc|calloc|realloc|_malloc_r|_Znw.*|_Zna.*|__cxa_throw)$'
 bad=""
-for o in "$out"/obj/project/*.o; do
+for o in "$out"/obj/project/*.o "$out"/obj/hil/*.o; do
   pattern=$forbidden
-  [[ $o == *_firmware_teensy_src_* ]] && pattern=$alloc
+  [[ $o == *_firmware_teensy_src_* || $o == *_firmware_teensy_hil_* ]] && pattern=$alloc
   b=$(arm-none-eabi-nm -u "$o" | awk '{print $NF}' | grep -E "$pattern" || true)
   [[ -z "$b" ]] || bad+="${o##*/}: $(echo $b)"$'\n'
 done
@@ -199,25 +214,31 @@ fi
 # FlexSPI flash (boot headers, code, read-only data, the image of the ITCM code and of .data);
 # RAM1 (512 kB tightly coupled) = the ITCM code rounded up to its 32 kB banks + .data + .bss;
 # RAM2 (512 kB OCRAM) = .bss.dma.
-sections=$(arm-none-eabi-size -A "$elf")
-sec() { awk -v n="$1" '$1 == n {s += $2} END {print s + 0}' <<<"$sections"; }
-in_flash=$(awk '$1 ~ /^\.text\./ && $1 != ".text.itcm" && $3 >= 1610612736 && $3 < 1879048192 \
-  {s += $2} END {print s + 0}' <<<"$sections")
-itcm=$(( $(sec .text.itcm) + $(sec .fini) + $(sec .ARM.exidx) ))
-data=$(sec .data)
-bss=$(sec .bss)
-dma=$(sec .bss.dma)
-itcm_blocks=$(( (itcm + 32767) / 32768 ))
-flash=$(( in_flash + itcm + data ))
-ram1=$(( itcm_blocks * 32768 + data + bss ))
 pct() { awk -v a="$1" -v b="$2" 'BEGIN {print 100 * a / b}'; }
+print_size() {  # ELF HEX LABEL
+  local sections
+  sections=$(arm-none-eabi-size -A "$1")
+  sec() { awk -v n="$1" '$1 == n {s += $2} END {print s + 0}' <<<"$sections"; }
+  local in_flash itcm data bss dma itcm_blocks flash ram1
+  in_flash=$(awk '$1 ~ /^\.text\./ && $1 != ".text.itcm" && $3 >= 1610612736 && $3 < 1879048192 \
+    {s += $2} END {print s + 0}' <<<"$sections")
+  itcm=$(( $(sec .text.itcm) + $(sec .fini) + $(sec .ARM.exidx) ))
+  data=$(sec .data)
+  bss=$(sec .bss)
+  dma=$(sec .bss.dma)
+  itcm_blocks=$(( (itcm + 32767) / 32768 ))
+  flash=$(( in_flash + itcm + data ))
+  ram1=$(( itcm_blocks * 32768 + data + bss ))
+  printf 'teensy_build: %s%s and %s\n' "$3" "$1" "$2"
+  printf 'teensy_build: %sFLASH %7d B of 8126464 (%.1f %%): headers and flash code %d, ITCM code %d, data %d\n' \
+    "$3" "$flash" "$(pct "$flash" 8126464)" "$in_flash" "$itcm" "$data"
+  printf 'teensy_build: %sRAM1  %7d B of  524288 (%.1f %%): ITCM %d (%d x 32 kB), data %d, bss %d\n' \
+    "$3" "$ram1" "$(pct "$ram1" 524288)" "$itcm" "$itcm_blocks" "$data" "$bss"
+  printf 'teensy_build: %sRAM2  %7d B of  524288 (%.1f %%): DMA buffers\n' \
+    "$3" "$dma" "$(pct "$dma" 524288)"
+}
 printf 'teensy_build: SDK %s\n' "$sdk"
-printf 'teensy_build: %s and %s\n' "$elf" "$out/tvc_teensy41.hex"
-printf 'teensy_build: FLASH %7d B of 8126464 (%.1f %%): headers and flash code %d, ITCM code %d, data %d\n' \
-  "$flash" "$(pct "$flash" 8126464)" "$in_flash" "$itcm" "$data"
-printf 'teensy_build: RAM1  %7d B of  524288 (%.1f %%): ITCM %d (%d x 32 kB), data %d, bss %d\n' \
-  "$ram1" "$(pct "$ram1" 524288)" "$itcm" "$itcm_blocks" "$data" "$bss"
-printf 'teensy_build: RAM2  %7d B of  524288 (%.1f %%): DMA buffers\n' \
-  "$dma" "$(pct "$dma" 524288)"
+print_size "$elf" "$out/tvc_teensy41.hex" ""
+print_size "$hil_elf" "$out/tvc_teensy41_hil.hex" "HIL image: "
 printf 'teensy_build: warnings: %d in project code, %d in the SDK sources\n' \
   "$project_warnings" "$sdk_warnings"

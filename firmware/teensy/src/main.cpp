@@ -8,13 +8,15 @@
 // mode, mounted with its z axis along the rocket axis toward the nose; BMP390 on the same bus
 // (0x77); gimbal servos on pins 2 (about body x) and 3 (about body y), driven by FlexPWM4.2 at
 // the header's kServoUpdate_hz; pyro MOSFET gates on pins 5 (drogue) and 6 (main), continuity
-// sense on A0 (pin 14) and A1 (pin 15); SD card in the Teensy's own slot (SDIO).
+// sense on A0 (pin 14) and A1 (pin 15); SD card in the Teensy's own slot (SDIO). The pins and
+// the servo and log figures are in board.hpp (shared with the HIL image, ../hil/main.cpp).
 #include <Arduino.h>
 #include <SdFat.h>
 #include <Wire.h>
 #include <avr/eeprom.h>
 #include <bmp3.h>
 
+#include "board.hpp"
 #include "tvc/fw/bno055.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/console.hpp"
@@ -26,32 +28,11 @@
 
 namespace {
 
-constexpr int kServoXPin = 2;
-constexpr int kServoYPin = 3;
-constexpr int kPyroDroguePin = 5;
-constexpr int kPyroMainPin = 6;
-constexpr int kSenseDroguePin = 14;  // A0
-constexpr int kSenseMainPin = 15;    // A1
-constexpr int kLedPin = LED_BUILTIN;
+using namespace tvc::teensy;  // board.hpp: pins, servo figures, tick, log sizes
 constexpr uint8_t kBnoAddress = 0x28;
 constexpr uint8_t kBmpAddress = 0x77;
 constexpr uint32_t kI2cClock_hz = 400000;
-// Servo horn degrees per gimbal degree (the linkage ratio), pulse width at centre and per horn
-// degree for a standard 1000-2000 us, 120-degree servo.
-constexpr float kLinkageRatio = 4.0f;
-constexpr float kServoCentre_us = 1500.0f;
-constexpr float kServoUsPerDeg = 500.0f / 60.0f;
-constexpr int kPwmBits = 15;
 constexpr float kSeaLevel_pa = 101325.0f;  // pressure altitude, as the firmware expects
-constexpr uint32_t kTick_us = 10000;       // 100 Hz
-// Continuity: the sense divider reads the pyro battery through an intact igniter (10-bit ADC).
-constexpr int kContinuityMinCounts = 200;
-// Log: a 64 kB ring (2.6 s of 250-byte rows at 100 Hz: a card stall that long is absorbed), a
-// file pre-allocated for 60 min, a sync at most 250 ms apart.
-constexpr size_t kRingBytes = 65536;
-constexpr uint64_t kPreallocateBytes = 90ull * 1024 * 1024;
-constexpr uint32_t kSyncInterval_us = 250000;
-constexpr uint32_t kEepromMagic = 0x54564331u;  // servo settings in EEPROM from address 0
 
 DMAMEM char ring_buffer[kRingBytes];  // in RAM2 (OCRAM), out of the tightly coupled RAM
 tvc::fw::LogRing ring(ring_buffer, kRingBytes, kSyncInterval_us);
