@@ -49,10 +49,10 @@ void UartBegin() {
   asm volatile("dsb\n isb" ::: "memory");
 }
 
-// Polled, but asleep between bytes (WFI until the RX interrupt): a core spinning on the UART's
-// register keeps QEMU's I/O thread, which moves the bytes, from running. Interrupts are masked
-// around the check so that a byte arriving just before the WFI still wakes it (a pending
-// interrupt ends a WFI whatever PRIMASK says).
+// Polled, but asleep between bytes (WFI until the RX interrupt) rather than spinning on the
+// UART's register: QEMU then takes about half a host core instead of a whole one, for about the
+// same round trip. Interrupts are masked around the check so that a byte arriving just before
+// the WFI still wakes it (a pending interrupt ends a WFI whatever PRIMASK says).
 uint8_t UartGet() {
   while ((*kUartState & 2u) == 0u) {
     asm volatile("cpsid i" ::: "memory");
