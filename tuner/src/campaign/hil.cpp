@@ -5,6 +5,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -206,7 +207,8 @@ bool HilTarget::Finish() {
   uint8_t reply[fw::kHilReplyBytes];
   bool ok = true;
   try {
-    Exchange(end, 'F', options_.timeout_s, options_.max_tries, reply);
+    // The board writes out and closes its log first (on a Teensy's SD card: some time).
+    Exchange(end, 'F', std::max(options_.timeout_s, 2.0), std::min(options_.max_tries, 3), reply);
     fw::UnpackHilEnd(reply, &end_);
   } catch (const std::runtime_error&) {
     ok = false;
