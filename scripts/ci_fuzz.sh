@@ -30,7 +30,11 @@ rm -rf "$seeds"
 mkdir -p "$seeds"/{gains_header,rasp,rse,ork,airframe,scenario,set,log_tvc,log_altos,log_csv}
 cp firmware/reference/tvc_gains.h "$seeds/gains_header/reference.h"
 cp firmware/generated/tvc_gains.h "$seeds/gains_header/generated.h"
-cp data/motors/*.eng tests/data/motors/*.eng "$seeds/rasp/"
+# Seeds of a motor's size: OpenRocket's 360 kB library (tests/data/motors) would set libFuzzer's
+# input length and slow every execution a hundredfold.
+for f in data/motors/*.eng tests/data/motors/*.eng; do
+  if (($(stat -c %s "$f") <= 65536)); then cp "$f" "$seeds/rasp/"; fi
+done
 cp tests/data/motors/*.rse "$seeds/rse/"
 # The two OpenRocket designs without their stored flight data (which makes them 1 MB), as bare
 # XML and zipped, within the inputs' 64 kB.
