@@ -70,7 +70,10 @@ fly() {
 retries() { sed -n 's/^  line: \([0-9]*\) retries.*/\1/p' "$build/$1.txt"; }
 round_trip() { sed -n 's/.*at the first try): \(min [^;]*\);.*/\1/p' "$build/$1.txt"; }
 
-fly direct "$pty"
+fly direct "$pty" --write-scenario "$build/timed_scenario.toml"
+# The board's own timing as the Monte Carlo's loop-overrun figure (none of its ticks over 10 ms).
+grep -q '^loop_overrun_fraction = 0$' "$build/timed_scenario.toml" ||
+  { echo "ci_hil: FAIL: the scenario written with the board's timing"; failures=$((failures + 1)); }
 [[ "$(retries direct)" == 0 ]] || { echo "ci_hil: FAIL: retries on a clean line"; failures=$((failures + 1)); }
 
 relay_out="$build/relay.txt"

@@ -27,12 +27,20 @@ fly() {
   cmake --build "$build" -j 2 >/dev/null
   echo "== $name: $header on $airframe"
   build/tuner/tvc-tune sim --nominal --seed 1 --airframe "$airframe" --gains "$header" \
-    --pil "$build/tvc_pil_m7.elf" --out "$build/sim-$name" || {
+    --pil "$build/tvc_pil_m7.elf" --out "$build/sim-$name" "${@:4}" || {
     echo "ci_pil: FAIL: $name"
     failures=$((failures + 1))
   }
 }
-fly committed data/airframes/default.toml firmware/generated/tvc_gains.h
+# The committed header's run also writes the scenario with the image's own timing, which the
+# Monte Carlo must then fly (faults.loop_overrun_fraction: the share of ticks over 10 ms).
+fly committed data/airframes/default.toml firmware/generated/tvc_gains.h \
+  --write-scenario "$build/timed_scenario.toml"
+if ! grep -q '^loop_overrun_fraction = 0$' "$build/timed_scenario.toml" ||
+  ! build/tuner/tvc-tune evaluate --scenario "$build/timed_scenario.toml" --flights 2 >/dev/null; then
+  echo "ci_pil: FAIL: the scenario written with the image's timing"
+  failures=$((failures + 1))
+fi
 while read -r airframe header _; do
   case "$airframe" in '' | '#'*) continue ;; esac
   fly "$(basename "$airframe" .toml)" "data/$airframe" "data/$header"

@@ -36,6 +36,10 @@ expect_error "aero.cd" "$tool" sim --set aero.cd=-1 --out "$work/sim"
 printf 'not a header\n' >"$work/bad.h"
 expect_error "bad.h" "$tool" sim --gains "$work/bad.h" --out "$work/sim"
 [[ -e "$work/sim" ]] && fail "a failed sim left output in $work/sim"
+# The target's timing is written only where a target was flown.
+expect_error "--write-scenario: needs --pil or --hil" "$tool" sim --write-scenario "$work/t.toml" \
+  --out "$work/sim"
+[[ -e "$work/t.toml" || -e "$work/sim" ]] && fail "sim --write-scenario alone wrote output"
 
 # Bad stability-margin limits: one line naming the file and the key, exit 2, nothing written.
 expect_error "tuning.min_gain_margin_db: must be >= 0" "$tool" --set tuning.min_gain_margin_db=-3 \

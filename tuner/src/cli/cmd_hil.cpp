@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/campaign/hil.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/lockstep.hpp"
@@ -122,6 +123,14 @@ int RunSimHil(const SimArgs& args) {
         e.ticks, e.repeats, e.dropped);
   }
   for (const std::string& line : target.board_lines()) fmt::print("  board says: {}\n", line);
+  if (args.write_scenario) {
+    std::vector<double> seconds;
+    for (const uint32_t c : counts) seconds.push_back(static_cast<double>(c) / hello.counter_hz);
+    WriteFileAtomic(
+        *args.write_scenario,
+        ScenarioWithMeasuredTiming(flight, args, seconds, "the board's own counter, per tick"));
+    fmt::print("  wrote {} (the scenario with this timing)\n", *args.write_scenario);
+  }
   if (!ended)
     std::fprintf(stderr, "tvc-tune: warning: %s: the board did not confirm the session's end\n",
                  args.hil->c_str());

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <vector>
 
+#include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/campaign/pil.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/lockstep.hpp"
@@ -50,6 +51,15 @@ int RunSimPil(const SimArgs& args) {
       "per cycle)\n",
       max_ins, mean_ins, 100.0 * max_ins / kBudgetInstructions,
       100.0 * mean_ins / kBudgetInstructions);
+  if (args.write_scenario) {
+    std::vector<double> seconds;
+    for (const double i : ins) seconds.push_back(i / 600e6);
+    WriteFileAtomic(*args.write_scenario,
+                    ScenarioWithMeasuredTiming(
+                        flight, args, seconds,
+                        "the Cortex-M7 image's instruction counts at 600 MHz, one per cycle"));
+    fmt::print("  wrote {} (the scenario with this timing)\n", *args.write_scenario);
+  }
   return verdict.agrees ? 0 : 1;
 }
 

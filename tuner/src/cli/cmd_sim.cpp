@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
@@ -14,6 +15,9 @@ namespace tvc::tuner {
 
 int RunSim(const SimArgs& args) {
   if (args.reset_trials > 0) return RunResetTrials(args);
+  if (args.write_scenario && !args.pil && !args.hil)
+    throw std::runtime_error(
+        "--write-scenario: needs --pil or --hil (the target's measured timing)");
   if (args.pil) return RunSimPil(args);
   if (args.hil) return RunSimHil(args);
   const World world = LoadWorld(args.world);

@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "tvc/core/math.hpp"
+#include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/toml_edit.hpp"
 
 namespace tvc::tuner {
 
@@ -121,6 +123,36 @@ void PrintAgreement(const LockstepFlight& flight, const Verdict& verdict) {
   row("attitude estimate", agree.attitude, verdict.attitude_tol, "rad");
   row("velocity estimate", agree.velocity, verdict.velocity_tol, "m/s");
   row("PID integral", agree.integral, verdict.integral_tol, "rad s");
+}
+
+std::string ScenarioWithMeasuredTiming(const LockstepFlight& flight, const SimArgs& args,
+                                       const std::vector<double>& tick_seconds,
+                                       const std::string& measured_by) {
+  const double tick_s = 1.0 / flight.config.control_rate_hz;
+  long over = 0;
+  double longest = 0.0;
+  for (const double t : tick_seconds) {
+    over += t > tick_s;
+    longest = std::max(longest, t);
+  }
+  const double fraction =
+      tick_seconds.empty() ? 0.0
+                           : static_cast<double>(over) / static_cast<double>(tick_seconds.size());
+  std::vector<std::pair<std::string, std::string>> updates;
+  for (const std::string& set : args.world.scenario_sets) {
+    const auto eq = set.find('=');
+    if (eq != std::string::npos) updates.emplace_back(set.substr(0, eq), set.substr(eq + 1));
+  }
+  updates.emplace_back("faults.loop_overrun_fraction", fmt::format("{}", fraction));
+  const std::string text = UpdateTomlKeys(
+      ReadFile(flight.world.scenario_path, kMaxConfigBytes, "a scenario file"), updates);
+  return fmt::format(
+      "# {}, with the flight computer's own loop timing (tvc-tune sim --write-scenario):\n"
+      "# faults.loop_overrun_fraction = {} is the share of the {} ticks measured by\n"
+      "# {}\n"
+      "# that took longer than the {:g} ms control tick ({} did; the longest took {:.3f} ms).\n{}",
+      flight.world.scenario_path, fraction, tick_seconds.size(), measured_by, 1e3 * tick_s, over,
+      1e3 * longest, text);
 }
 
 }  // namespace tvc::tuner

@@ -160,6 +160,10 @@ int Run(int argc, char** argv) {
                    "Fly the flight also on the board at the end of this serial device (a Teensy's "
                    "/dev/ttyACM0, QEMU's UART on a pty) in lockstep, and compare with the SIL")
       ->excludes("--pil");
+  sim_cmd->add_option(
+      "--write-scenario", sim.write_scenario,
+      "With --pil or --hil: write a copy of the scenario whose faults.loop_overrun_fraction is the "
+      "share of ticks the target took longer than the control tick (its own timing)");
   sim_cmd
       ->add_option("--hil-timeout-ms", sim.hil_timeout_ms,
                    "With --hil: wait this long for each reply before sending the request again")

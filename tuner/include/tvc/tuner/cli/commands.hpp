@@ -44,9 +44,10 @@ struct SimArgs {
   // A serial device: fly the flight also on the board at its other end (hardware in the loop:
   // a Teensy's USB serial, QEMU's UART on a pty) and compare.
   std::optional<std::string> hil;
-  double hil_timeout_ms = 200.0;  // per request, then it is sent again
-  bool hil_realtime = false;      // one tick per control period of wall time, as in flight
-  double hil_pad_s = 0.0;         // > 0: the time on the pad before ignition (to arm on the bench)
+  std::optional<std::string> write_scenario;  // with --pil/--hil: the scenario with its timing
+  double hil_timeout_ms = 200.0;              // per request, then it is sent again
+  bool hil_realtime = false;  // one tick per control period of wall time, as in flight
+  double hil_pad_s = 0.0;     // > 0: the time on the pad before ignition (to arm on the bench)
 };
 
 // tvc-tune sim --pil IMAGE (cmd_pil.cpp).

@@ -11,6 +11,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
@@ -77,6 +79,14 @@ struct LockstepFlight {
 LockstepFlight PrepareLockstep(const SimArgs& args);
 // Flies the flight with the host's flight software driving the plant and `target` beside it.
 void FlyLockstep(LockstepFlight& flight, const TargetStep& target);
+
+// The target's own loop timing for the Monte Carlo (sim --pil/--hil --write-scenario): a copy of
+// the flown scenario file (with its --scenario-set values) whose faults.loop_overrun_fraction is
+// the share of the measured ticks, `tick_seconds`, that took longer than the control tick, with a
+// comment at the top saying what was measured and by whom (`measured_by`).
+std::string ScenarioWithMeasuredTiming(const LockstepFlight& flight, const SimArgs& args,
+                                       const std::vector<double>& tick_seconds,
+                                       const std::string& measured_by);
 
 // The lines every lockstep command prints after its own: the ticks and whether the pyro lines
 // and state were identical, the flight's events, each figure's largest difference against its
