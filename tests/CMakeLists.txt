@@ -18,6 +18,9 @@ endforeach()
 if(TARGET test_core)
   target_link_libraries(test_core PRIVATE Ceres::ceres)
 endif()
+if(TARGET test_tuner)
+  target_link_libraries(test_tuner PRIVATE PkgConfig::LIBZIP)  # hostile .ork archives
+endif()
 
 if(TVC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -3,6 +3,7 @@
 // centre of pressure, the geometry drag estimate, and every stored simulation flown passive on the
 // same motor and launch conditions.
 #include <gtest/gtest.h>
+#include <zip.h>
 
 #include <cmath>
 #include <functional>
@@ -446,6 +447,54 @@ TEST(OrkImport, BadFilesFailWithOneLine) {
   EXPECT_TRUE(Contains(ErrorOf([&] { ImportOrk(broken, o); }), "not well-formed XML"));
   o.simulation = 9;
   EXPECT_TRUE(Contains(ErrorOf([&] { ImportOrk(kSimple, o); }), "stores 5 simulations"));
+}
+
+// An archive of `bytes` (deflated) as rocket.ork.
+void WriteZip(const std::filesystem::path& path, const std::string& bytes) {
+  int error = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+  ASSERT_NE(z, nullptr);
+  zip_source_t* s = zip_source_buffer(z, bytes.data(), bytes.size(), 0);
+  ASSERT_GE(zip_file_add(z, "rocket.ork", s, ZIP_FL_OVERWRITE), 0);
+  ASSERT_EQ(zip_close(z), 0);
+}
+
+// A small archive that inflates past the limit is refused before it is read whole; a count in
+// the design that no rocket has ("1e53 fins", "1e9 rail buttons") is refused naming it.
+TEST(OrkImport, HostileSizesAreRefusedWithinBoundedMemory) {
+  ScratchDir dir;
+  ImportOptions o;
+  o.out = dir.path() / "x.toml";
+  const auto bomb = dir.path() / "bomb.ork";
+  WriteZip(bomb, std::string(std::size_t{80} << 20, ' '));  // 80 MiB of spaces, 80 kB deflated
+  EXPECT_LT(std::filesystem::file_size(bomb), std::uintmax_t{1} << 20);
+  const std::string e = ErrorOf([&] { ImportOrk(bomb, o); });
+  EXPECT_TRUE(Contains(e, "bomb.ork: rocket.ork inflates to more than 64 MiB")) << e;
+
+  for (const char* count : {"1e53", "-3", "2.5", "1000000000"}) {
+    SCOPED_TRACE(count);
+    const std::string fins = ErrorOf([&] {
+      ImportEdited(
+          dir,
+          [&](std::string& xml) {
+            const size_t i = xml.find("<fincount>") + 10;
+            xml.replace(i, xml.find('<', i) - i, count);
+          },
+          "fins.ork");
+    });
+    EXPECT_TRUE(Contains(fins, std::string(": fincount ") + count + " is not a whole number in"))
+        << fins;
+  }
+  const std::string lugs = ErrorOf([&] {
+    ImportEdited(
+        dir,
+        [](std::string& xml) {
+          const size_t i = xml.find("<launchlug>") + 11;
+          xml.insert(i, "<instancecount>1e9</instancecount>");
+        },
+        "lugs.ork");
+  });
+  EXPECT_TRUE(Contains(lugs, "instancecount 1e9 is not a whole number in [1, 1000]")) << lugs;
 }
 
 }  // namespace

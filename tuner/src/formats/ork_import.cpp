@@ -12,6 +12,7 @@
 #include <memory>
 #include <pugixml.hpp>
 #include <stdexcept>
+#include <vector>
 
 #include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/math.hpp"
@@ -20,6 +21,13 @@
 
 namespace tvc::tuner {
 namespace {
+
+// Bounds on the counts a design may hold (far above any rocket's, far below what a hostile
+// file's number would cost in memory).
+constexpr int kMaxInstances = 1000;
+constexpr int kMaxFins = 64;
+// The XML inside an .ork: OpenRocket's designs with a dozen stored simulations stay under 30 MB.
+constexpr std::size_t kMaxOrkXmlBytes = std::size_t{64} << 20;
 
 std::string F(double v) { return FormatDouble(v); }
 
@@ -114,6 +122,17 @@ class Importer {
     if (!c) return fallback;
     const MaybeAuto v = ParseAuto(c.child_value());
     return v.value;
+  }
+  // A count read from the design (fins in a set, instances of a part): a whole number in
+  // [lo, hi], or the import stops naming the component and the limit. The bound keeps a
+  // hostile file's "1e53" from reaching an int or a loop.
+  int Count(pugi::xml_node n, const char* child, int fallback, int lo, int hi) const {
+    const double v = Num(n, child, fallback);
+    if (!(v >= lo && v <= hi) || v != std::floor(v)) {
+      Fail(fmt::format("{}: {} {} is not a whole number in [{}, {}]", Name(n), child,
+                       n.child_value(child), lo, hi));
+    }
+    return static_cast<int>(v);
   }
   static bool Flag(pugi::xml_node n, const char* child) {
     return std::string(n.child_value(child)) == "true";
@@ -400,7 +419,7 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   const double len = Num(c, "length");
   const double x = Place(c, px, plen, len);
   const double rho = Density(c);
-  const int count = std::max(1, static_cast<int>(Num(c, "instancecount", 1.0)));
+  const int count = Count(c, "instancecount", 1, 1, kMaxInstances);
   const double sep = Num(c, "instanceseparation");
   std::vector<MassProps> own;
   auto instances = [&](MassProps one) {
@@ -526,7 +545,8 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   const std::string kind = c.name();
   FinSet f;
   f.name = c.child_value("name");
-  f.count = static_cast<int>(Num(c, "fincount", Num(c, "instancecount", 3)));
+  f.count = c.child("fincount") ? Count(c, "fincount", 3, 1, kMaxFins)
+                                : Count(c, "instancecount", 3, 1, kMaxFins);
   f.thickness = Num(c, "thickness");
   const std::string cs = c.child_value("crosssection");
   f.cross_section = cs == "square" ? "square" : cs == "airfoil" ? "airfoil" : "rounded";
@@ -1060,13 +1080,28 @@ std::string ReadOrkXml(const std::filesystem::path& ork) {
   }
   if (index < 0) throw std::runtime_error(ork.string() + ": the archive holds no rocket.ork");
   zip_stat_t st;
+  zip_stat_init(&st);
   zip_stat_index(za, static_cast<zip_uint64_t>(index), 0, &st);
+  const auto too_large = [&] {
+    return std::runtime_error(fmt::format(
+        "{}: rocket.ork inflates to more than {} MiB (the limit for a design; a zip bomb?)",
+        ork.string(), kMaxOrkXmlBytes >> 20));
+  };
+  if ((st.valid & ZIP_STAT_SIZE) != 0 && st.size > kMaxOrkXmlBytes) throw too_large();
   std::unique_ptr<zip_file_t, int (*)(zip_file_t*)> f(
       zip_fopen_index(za, static_cast<zip_uint64_t>(index), 0), zip_fclose);
   if (!f) throw std::runtime_error(ork.string() + ": cannot open rocket.ork in the archive");
-  std::string xml(static_cast<std::size_t>(st.size), '\0');
-  const zip_int64_t got = zip_fread(f.get(), xml.data(), st.size);
-  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) {
+  // Read in pieces up to the limit, whatever size the archive declares.
+  std::string xml;
+  std::vector<char> chunk(std::size_t{1} << 20);
+  while (true) {
+    const zip_int64_t got = zip_fread(f.get(), chunk.data(), chunk.size());
+    if (got < 0) throw std::runtime_error(ork.string() + ": rocket.ork is damaged in the archive");
+    if (got == 0) break;
+    if (xml.size() + static_cast<std::size_t>(got) > kMaxOrkXmlBytes) throw too_large();
+    xml.append(chunk.data(), static_cast<std::size_t>(got));
+  }
+  if ((st.valid & ZIP_STAT_SIZE) != 0 && xml.size() != st.size) {
     throw std::runtime_error(ork.string() + ": rocket.ork is truncated in the archive");
   }
   return xml;
