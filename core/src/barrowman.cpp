@@ -52,7 +52,9 @@ BarrowmanResult Barrowman(const BodyParams& body, const NoseParams& nose,
   for (std::size_t i = 0; i < fin_sets.size(); ++i) {
     const FinParams& f = fin_sets[i];
     if (f.count == 0) continue;
-    if (f.count < 3) throw std::runtime_error("barrowman: fin count must be 0 or at least 3");
+    // 1 or 2 fins: the same N/2 sum, which is their lift averaged over the roll angle (a pair's
+    // lift in its own plane is twice that, across it none; the model is axisymmetric).
+    if (f.count < 0) throw std::runtime_error("barrowman: fin count must not be negative");
     const FinPlanform p = Planform(f);
     const double s = p.span_m;
     // Body radius at the fin root: at its mid-root station.

@@ -88,6 +88,7 @@ struct FlightLoop {
   FaultInjector faults;
   bool use_sink;  // a log to record, or an SD failure to inject
   double main_altitude_m;
+  double ejection_at_s;  // the motor's ejection charge (sim time), or -1
 
   double tick_s;
   double pad_time_s;
@@ -136,6 +137,8 @@ struct FlightLoop {
         faults(d.faults),
         use_sink(o.record_log || d.faults[FaultKind::kSdFailure].active),
         main_altitude_m(a.recovery.main_altitude_m),
+        ejection_at_s(d.ejection_delay_s ? v.ignition_time_s + v.burn_time + *d.ejection_delay_s
+                                         : -1.0),
         tick_s(1.0 / static_cast<double>(config_in.control_rate_hz)),
         pad_time_s(PadTime(config_in, d, o)) {
     fc.SetArmed(true);  // the SIL flies armed; a reset keeps it (the saved flight)
@@ -338,6 +341,10 @@ struct FlightLoop {
       const double delay = LoopDelay();
       const fw::Outputs out = ControlTick(t_fc0 + t, delay, t, truth, sim.p_W().z(), airspeed);
       Judge(out, t);
+      if (ejection_at_s >= 0.0 && t >= ejection_at_s && !drogue) {
+        drogue = true;  // the plant's own event: the flight computer's pyro stays as judged
+        AddEvent("EJECTION", t);
+      }
       Command(out, t, t + delay);
       Accumulate(t, out);
       Record(t, out);

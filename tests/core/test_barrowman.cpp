@@ -118,10 +118,24 @@ TEST(Barrowman, ConicalNoseAloneHasCpAtTwoThirds) {
   EXPECT_NEAR(r.cp_m, 0.2, 1e-12);
 }
 
-TEST(Barrowman, RejectsTwoFins) {
-  FinParams two;
-  two.count = 2;
-  EXPECT_THROW(Barrowman(BodyParams{}, NoseParams{}, two), std::runtime_error);
+// One or two fins fly their lift averaged over roll: a pair's is 2 sin^2(phi) fins' in a plane at
+// phi to it, 1 on average, so N fins give N/2 of a pair's lift as three or four do (no
+// interference factor below five): the fins' lift is N/3 of three fins', at the same CP.
+TEST(Barrowman, OneOrTwoFinsGiveTheirLiftAveragedOverRoll) {
+  FinParams three;
+  three.count = 3;
+  const BarrowmanResult r3 = Barrowman(BodyParams{}, NoseParams{}, three);
+  const double nose = r3.nose.cn_alpha;
+  for (int n : {1, 2}) {
+    FinParams f = three;
+    f.count = n;
+    const BarrowmanResult r = Barrowman(BodyParams{}, NoseParams{}, f);
+    EXPECT_NEAR(r.cn_alpha - nose, (r3.cn_alpha - nose) * n / 3.0, 1e-12) << n;
+    EXPECT_NEAR(r.components.back().cp_m, r3.components.back().cp_m, 1e-12) << n;
+  }
+  FinParams negative = three;
+  negative.count = -1;
+  EXPECT_THROW(Barrowman(BodyParams{}, NoseParams{}, negative), std::runtime_error);
 }
 
 // Components beyond the classical configuration, each against Barrowman's closed form as

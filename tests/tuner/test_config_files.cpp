@@ -173,7 +173,7 @@ TEST(AirframeFile, ImpossibleValuesNameTheKey) {
       {"fins.span_m=0", "fins.span_m", "must be > 0"},
       {"fins.root_chord_m=-0.1", "fins.root_chord_m", "must be > 0"},
       {"fins.position_m=1.4", "fins.position_m", "past the aft end"},
-      {"fins.count=2", "fins.count", "0 (finless) or 3 to 8"},
+      {"fins.count=9", "fins.count", "0 (finless) to 8"},
       {"fins.count=4.0", "fins.count", "expected an integer"},
       {"nose.length_m=1.5", "nose.length_m", "not shorter than the body"},
       {"nose.shape=round", "nose.shape", "unknown shape"},

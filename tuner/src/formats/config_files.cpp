@@ -738,8 +738,8 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     FinParams fins;
     const auto count = r.OptInteger(f + ".count");
     if (!count) r.Fail(f + ".count", "missing required key");
-    if (*count != 0 && (*count < 3 || *count > 8)) {
-      r.Fail(f + ".count", "must be 0 (finless) or 3 to 8, got " + std::to_string(*count));
+    if (*count < 0 || *count > 8) {
+      r.Fail(f + ".count", "must be 0 (finless) to 8, got " + std::to_string(*count));
     }
     fins.count = static_cast<int>(*count);
     if (auto shape = r.OptString(f + ".shape")) {
@@ -1009,6 +1009,13 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
   r.ReadRows(ScenarioKeySchema().top, sc);
 
   ReadFaults(r, sc.faults);
+  sc.recovery.ejection_delay_s = r.OptNumber("recovery.ejection_delay_s");
+  if (sc.recovery.ejection_delay_s) {
+    const double d = *sc.recovery.ejection_delay_s;
+    if (!(d >= 0.0 && d <= 60.0)) {
+      r.Fail("recovery.ejection_delay_s", "must lie in [0, 60] s, got " + Num(d));
+    }
+  }
 
   if (r.Has("tuning")) {
     TuningBounds b;

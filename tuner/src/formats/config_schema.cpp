@@ -205,7 +205,8 @@ AirframeSchema MakeAirframeSchema() {
   using F = Rows<FinParams>;
   const char* with_fins = "required with fins";
   s.fins = {
-      F::Hand("fins.count", K::kInteger, "", "required", NoLimits(), "0 (finless), or 3 to 8"),
+      F::Hand("fins.count", K::kInteger, "", "required", NoLimits(),
+              "0 (finless), or 1 to 8 (1 or 2: their lift averaged over roll)"),
       F::Hand("fins.shape", K::kString, "", "trapezoidal", NoLimits(),
               "trapezoidal, elliptical, freeform"),
       F::Hand("fins.position_m", K::kNumber, "m", with_fins, NoLimits(),
@@ -356,6 +357,11 @@ ScenarioSchema MakeScenarioSchema() {
                Within(0.0, 30.0, "degrees from vertical"), "rail tilt from vertical"),
       S::Drawn("rail.tilt_direction_deg", AT(rail.tilt_direction_deg), "deg", NoLimits(),
                "direction of the tilt, clockwise from North"),
+      S::Hand("recovery.ejection_delay_s", K::kNumber, "s", "none (the flight computer deploys)",
+              Within(0.0, 60.0, "a delay in s"),
+              "the motor's ejection charge opens the drogue this long after burnout, whatever the "
+              "flight computer does (OpenRocket's deployment at the ejection charge; for passive "
+              "comparison flights)"),
       S::Drawn("airframe.mass", AT(airframe.mass), "", Within(-0.5, 0.5, relative),
                "relative change of the airframe's mass"),
       S::Drawn("airframe.inertia", AT(airframe.inertia), "", Within(-0.5, 0.5, relative),

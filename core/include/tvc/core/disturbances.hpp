@@ -58,6 +58,7 @@ struct Disturbances {
   ImuTiming imu_timing;
   ImuVibration vibration;  // reference_thrust_n: FlySil sets the motor's average thrust
   double loop_jitter_s = 0.0;
+  std::optional<double> ejection_delay_s;  // Scenario::recovery, not drawn
   FaultDraw faults;  // drawn whether or not the scenario is nominal (faults.hpp)
   // Keys of the flight's sub-streams (Rng::FromKey).
   uint64_t turbulence_key = 0;

@@ -291,6 +291,13 @@ struct RailScenario {
   Spread tilt_direction_deg;
 };
 
+// The motor's own ejection charge (the deployment OpenRocket and model rockets use): when given,
+// it opens the drogue this long after the motor burns out, whatever the flight computer decides.
+// For passive comparison flights against tools that deploy so; absent on a flight-computer rocket.
+struct RecoveryScenario {
+  std::optional<double> ejection_delay_s;
+};
+
 struct AirframeScenario {  // relative spreads unless a unit is given
   Spread mass;
   Spread inertia;
@@ -324,6 +331,7 @@ struct Scenario {
   SensorScenario sensors;
   FlightComputerScenario flight_computer;
   VibrationScenario vibration;
+  RecoveryScenario recovery;
   FaultScenario faults;                // [faults]: none by default
   std::optional<TuningBounds> tuning;  // overrides the airframe's bounds when given
   std::string source;
