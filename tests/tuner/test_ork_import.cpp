@@ -85,6 +85,8 @@ Airframe Imported(const ScratchDir& dir, const std::filesystem::path& ork, int s
   o.out = dir.path() / NameOf("a", simulation);
   const ImportResult r = ImportOrk(ork, o);
   dir.Write(o.out.filename().string(), r.airframe_toml);
+  if (!r.motor_file_text.empty())
+    dir.Write(r.motor_file_path.filename().string(), r.motor_file_text);
   if (scenario_path) {
     *scenario_path = dir.Write(NameOf("s", simulation), r.scenario_toml);
   }
@@ -96,10 +98,14 @@ TEST(OrkImport, ListsWhatItCannotMap) {
   o.motors = kMotors;
   o.out = "x.toml";
   const ImportResult simple = ImportOrk(kSimple, o);
-  // The parachute opens at the motor's ejection charge in OpenRocket, at apogee here.
-  ASSERT_FALSE(simple.unmapped.empty());
-  EXPECT_TRUE(Contains(simple.unmapped.front(), "ejection charge")) << simple.unmapped.front();
-  EXPECT_TRUE(Contains(simple.airframe_toml, "# not mapped: parachute")) << simple.airframe_toml;
+  // The parachute opens at the motor's ejection charge (the A8-3's: 3 s after burnout), said
+  // and written to the scenario.
+  EXPECT_TRUE(Contains(simple.airframe_toml,
+                       "# note: parachute \"Parachute\": opened by the "
+                       "motor's ejection charge"))
+      << simple.airframe_toml;
+  EXPECT_TRUE(Contains(simple.scenario_toml, "[recovery]\nejection_delay_s = 3 "))
+      << simple.scenario_toml;
   // The dual-deployment design's G64W is the file's G64: said, not hidden.
   o.simulation = 6;
   const ImportResult dual = ImportOrk(kDual, o);
@@ -175,19 +181,20 @@ TEST(OrkImport, SingleFinSetsOfOnePlanformAreOneFinSet) {
   bool noted = false;
   for (const auto& n : split.notes) noted = noted || Contains(n, "one set of 3 fins");
   EXPECT_TRUE(noted);
-  // Two fins alone cannot be one axisymmetric set: refused, naming the set.
-  const std::string two = ErrorOf([&] {
-    ImportEdited(
-        dir,
-        [](std::string& xml) {
-          const size_t a = xml.find("<trapezoidfinset>");
-          const size_t b =
-              xml.find("</trapezoidfinset>") + std::string("</trapezoidfinset>").size();
-          xml.replace(a, b - a, FinSetWith(xml, 2, "Canards"));
-        },
-        "two.ork");
-  });
-  EXPECT_TRUE(Contains(two, "\"Canards\": 2 fins")) << two;
+  // Two fins alone fly their lift averaged over roll, noted.
+  const ImportResult two = ImportEdited(
+      dir,
+      [](std::string& xml) {
+        const size_t a = xml.find("<trapezoidfinset>");
+        const size_t b = xml.find("</trapezoidfinset>") + std::string("</trapezoidfinset>").size();
+        xml.replace(a, b - a, FinSetWith(xml, 2, "Canards"));
+      },
+      "two.ork");
+  EXPECT_TRUE(Contains(two.airframe_toml, "count = 2")) << two.airframe_toml;
+  bool averaged = false;
+  for (const auto& n : two.notes)
+    averaged = averaged || Contains(n, "\"Canards\": 2 fins, flown with their lift averaged");
+  EXPECT_TRUE(averaged);
 }
 
 // A payload section drawn as its own stage on a booster that holds the motor, separating at the
@@ -313,73 +320,6 @@ TEST(DragEstimate, WithinTenPercentOfOpenRocketsStoredCurves) {
   }
 }
 
-// Flies simulation `sim` of `ork` passive (control off) to apogee as `tvc-tune sim` does.
-FlightMetrics FlyStored(const std::filesystem::path& ork, int sim) {
-  ScratchDir dir;
-  std::string scenario;
-  (void)Imported(dir, ork, sim, &scenario);
-  WorldArgs args;
-  args.airframe = (dir.path() / NameOf("a", sim)).string();
-  args.scenario = scenario;
-  const World w = LoadWorld(args);
-  // The flight computer as a header written for this airframe would configure it (its motor's
-  // burn, masses and drag for the estimator and the pyro decisions), with the control off.
-  fw::Config config =
-      ConfigForAirframe(w.airframe, GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath())));
-  config.control_enabled = false;
-  const SilOptions options = MakeSilOptions(args, StopAt::kApogee);
-  const Disturbances draw = SampleDisturbances(w.scenario, args.seed, 0);
-  return FlySil(w.airframe, config, draw, options).metrics;
-}
-
-TEST(OrkImport, EveryStoredSimulationFlownPassiveMatchesOpenRocket) {
-  // The bar: apogee and time to apogee within 5 %, or the difference explained. Two are
-  // explained and checked as such below: the C6-3 flight (OpenRocket opens the parachute at the
-  // ejection charge, 3 s after burnout, 2.4 s before apogee) and the H242T flight (OpenRocket's
-  // H242T curve is not the one in our motor file).
-  struct Case {
-    std::filesystem::path ork;
-    int sim;
-    bool apogee_within, time_within;
-    int sign;
-  };
-  // sign: the explained difference's direction (+1: ours higher / later).
-  const Case cases[] = {
-      {kSimple, 1, true, true, 0},   {kSimple, 2, true, true, 0}, {kSimple, 3, false, false, +1},
-      {kSimple, 4, true, false, +1}, {kSimple, 5, true, true, 0}, {kDual, 1, true, true, 0},
-      {kDual, 2, false, true, -1},   {kDual, 3, true, true, 0},   {kDual, 4, true, true, 0},
-      {kDual, 5, true, true, 0},     {kDual, 6, true, true, 0},
-  };
-  ImportOptions o;
-  o.motors = kMotors;
-  o.out = "x.toml";
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.ork.filename().string() + " simulation " + std::to_string(c.sim));
-    const OrkSimulation stored = ImportOrk(c.ork, o).simulations.at(c.sim - 1);
-    const FlightMetrics m = FlyStored(c.ork, c.sim);
-    const double da = m.apogee_m / *stored.apogee_m - 1.0;
-    const double dt = m.t_apogee_s / *stored.time_to_apogee_s - 1.0;
-    std::printf(
-        "  %s sim %d (%s): apogee %.1f vs %.1f m (%+.1f %%), at %.2f vs %.2f s (%+.1f %%)\n",
-        c.ork.filename().c_str(), c.sim, stored.motor_designation.c_str(), m.apogee_m,
-        *stored.apogee_m, 100 * da, m.t_apogee_s, *stored.time_to_apogee_s, 100 * dt);
-    if (c.apogee_within) {
-      EXPECT_LT(std::abs(da), 0.05);
-    }
-    if (c.time_within) {
-      EXPECT_LT(std::abs(dt), 0.05);
-    }
-    // Explained: OpenRocket's parachute opening before apogee makes its apogee lower and earlier
-    // (ours higher, later); its larger-impulse H242T curve makes its apogee higher.
-    if (!c.apogee_within) {
-      EXPECT_GT(c.sign * da, 0.0);
-    }
-    if (!c.time_within) {
-      EXPECT_GT(c.sign * dt, 0.0);
-    }
-  }
-}
-
 TEST(OrkImport, AFlightComputerConfiguredForAnotherMotorStillWaitsForApogee) {
   // The committed header's I59 figures (about 59 N for 8 s) on the H999N flight (about 1 kN
   // for 0.33 s), as `tvc-tune sim` flies it: the clipped accelerometer takes the I59's thrust,
@@ -495,6 +435,159 @@ TEST(OrkImport, HostileSizesAreRefusedWithinBoundedMemory) {
         "lugs.ork");
   });
   EXPECT_TRUE(Contains(lugs, "instancecount 1e9 is not a whole number in [1, 1000]")) << lugs;
+}
+
+}  // namespace
+}  // namespace tvc::tuner
+
+namespace tvc::tuner {
+namespace {
+
+const std::filesystem::path kLibrary = kData / "motors" / "RASAero_Motors.eng";
+
+// One stored simulation of a shipped example, imported with OpenRocket's own motor library and
+// flown passive as `tvc-tune sim --control off` flies it.
+struct ExampleFlight {
+  OrkSimulation stored;
+  Vehicle vehicle;
+  FlightMetrics flown;
+  std::vector<std::string> unmapped;
+  Airframe airframe;
+  double ejection_s = -1.0;  // the ejection charge, from launch (-1: none)
+};
+
+ExampleFlight FlyExample(const std::filesystem::path& ork, int sim) {
+  ScratchDir dir;
+  ImportOptions o;
+  o.simulation = sim;
+  o.motors = kLibrary;
+  o.out = dir.path() / "a.toml";
+  const ImportResult r = ImportOrk(ork, o);
+  dir.Write("a.toml", r.airframe_toml);
+  if (!r.motor_file_text.empty())
+    dir.Write(r.motor_file_path.filename().string(), r.motor_file_text);
+  WorldArgs args;
+  args.airframe = (dir.path() / "a.toml").string();
+  args.scenario = dir.Write("s.toml", r.scenario_toml).string();
+  const World w = LoadWorld(args);
+  fw::Config config =
+      ConfigForAirframe(w.airframe, GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath())));
+  config.control_enabled = false;
+  const Disturbances draw = SampleDisturbances(w.scenario, args.seed, 0);
+  ExampleFlight f{r.simulations.at(sim - 1), BuildVehicle(w.airframe),
+                  FlySil(w.airframe, config, draw, MakeSilOptions(args, StopAt::kApogee)).metrics,
+                  r.unmapped, w.airframe};
+  if (w.scenario.recovery.ejection_delay_s)
+    f.ejection_s = f.vehicle.burn_time + *w.scenario.recovery.ejection_delay_s;
+  return f;
+}
+
+// Every stored simulation of OpenRocket's nine shipped examples but the pods design (refused,
+// PodsAreRefused...): the imported rocket's mass without motor and its CG at ignition against
+// OpenRocket's per-step rows (stored to 3 figures), the motors' mass, the drag coefficient at a
+// coasting point, apogee and time to apogee against its results. The bars: 1 % on the rocket's
+// mass, 3 % on the rest, for every design the SIL flies as OpenRocket does; each exception is
+// asserted as what it is.
+TEST(OrkImport, EveryShippedExampleMatchesOpenRocketsStoredFlights) {
+  enum class Why {
+    kNone,
+    kMotorCurve,   // OpenRocket's curve of that name is another (TheH242TDifferenceIs...)
+    kMotorData,    // the library's motor of that name is another motor (its mass differs)
+    kAirStart,     // OpenRocket's AirStart extension starts the flight aloft
+    kPayloadAway,  // the payload stage separates at the ejection charge, before apogee
+    kFinish,       // components of different finishes; one roughness (the nose's) is flown
+  };
+  struct Example {
+    const char* file;
+    std::vector<Why> sims;
+  };
+  using W = Why;
+  const Example examples[] = {
+      {"simple_model_rocket.ork", {W::kNone, W::kNone, W::kNone, W::kNone, W::kNone}},
+      {"dual_parachute_deployment.ork",
+       {W::kNone, W::kMotorCurve, W::kNone, W::kNone, W::kNone, W::kNone}},
+      {"3d_printable_nose_cone_and_fins.ork",
+       {W::kFinish, W::kMotorData, W::kFinish, W::kFinish, W::kFinish}},
+      {"arc_payload_rocket.ork", {W::kMotorData}},
+      {"airstart_timing.ork", {W::kNone, W::kNone, W::kNone, W::kNone, W::kNone}},
+      {"clustered_motors.ork", {W::kNone, W::kNone, W::kNone, W::kNone, W::kNone}},
+      {"deployable_payload.ork", {W::kNone, W::kNone, W::kPayloadAway, W::kNone, W::kNone}},
+      {"simulation_extensions.ork", {W::kMotorData, W::kMotorData, W::kAirStart}},
+  };
+  std::printf(
+      "  | design | sim | motors | rocket without motor | CG at ignition | motors at ignition | "
+      "C_d coasting | apogee | time to apogee |\n");
+  int within = 0, flown = 0;
+  for (const Example& e : examples) {
+    const std::filesystem::path ork = kData / "openrocket" / e.file;
+    for (int sim = 1; sim <= static_cast<int>(e.sims.size()); ++sim) {
+      SCOPED_TRACE(std::string(e.file) + " simulation " + std::to_string(sim));
+      const Why why = e.sims[static_cast<std::size_t>(sim - 1)];
+      const ExampleFlight f = FlyExample(ork, sim);
+      const Series s = StoredSeries(ork, sim);
+      const double motor0 = s.at("Motor mass", 0);
+      const double dry0 = s.at("Mass", 0) - motor0, cg0 = s.at("CG location", 0);
+      const double dry = f.vehicle.mass.rocket_mass;
+      const double motor = f.vehicle.liftoff.mass - dry;
+      // The coasting point nearest Mach 0.2 (or the fastest below it), where C_d is the geometry's.
+      std::size_t c = 0;
+      double err = 1e9;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.at("Thrust", i) != 0.0 || !(s.at("Vertical velocity", i) > 0.0)) continue;
+        const double d = std::abs(s.at("Mach number", i) - 0.2);
+        if (d < err) err = d, c = i;
+      }
+      const double v = s.at("Total velocity", c);
+      const double nu = v * f.airframe.body.length_m / s.at("Reynolds number", c);
+      const double cd = EstimateDrag(f.airframe, s.at("Mach number", c), v, nu).total();
+      const double cd_or = s.at("Drag coefficient", c);
+      const double da = f.flown.apogee_m / *f.stored.apogee_m - 1.0;
+      const double dt = f.flown.t_apogee_s / *f.stored.time_to_apogee_s - 1.0;
+      std::printf(
+          "  | %s | %d | %s | %.3f / %.3f kg | %.3f / %.3f m | %.3f / %.3f kg | %.3f / %.3f at M "
+          "%.2f | %.1f / %.1f m (%+.1f %%) | %.2f / %.2f s (%+.1f %%) |\n",
+          e.file, sim, f.stored.motors.c_str(), dry, dry0, f.vehicle.liftoff.cg_m, cg0, motor,
+          motor0, cd, cd_or, s.at("Mach number", c), f.flown.apogee_m, *f.stored.apogee_m, 100 * da,
+          f.flown.t_apogee_s, *f.stored.time_to_apogee_s, 100 * dt);
+      ++flown;
+      EXPECT_NEAR(dry, dry0, 0.01 * dry0 + 0.001);  // + the stored figures' rounding
+      switch (why) {
+        case W::kNone:
+          EXPECT_NEAR(motor, motor0, 0.03 * motor0);
+          EXPECT_NEAR(f.vehicle.liftoff.cg_m, cg0, 0.03 * cg0);
+          EXPECT_NEAR(cd, cd_or, 0.03 * cd_or);
+          EXPECT_LT(std::abs(da), 0.03);
+          EXPECT_LT(std::abs(dt), 0.03);
+          within += std::abs(da) < 0.03 && std::abs(dt) < 0.03;
+          break;
+        case W::kMotorCurve:  // the motor's impulse differs: apogee off, the rocket the same
+          EXPECT_GT(std::abs(da), 0.03);
+          EXPECT_NEAR(motor, motor0, 0.03 * motor0);
+          break;
+        case W::kMotorData:  // another motor of that name: its mass differs by more than 3 %
+          EXPECT_GT(std::abs(motor / motor0 - 1.0), 0.03);
+          break;
+        case W::kAirStart: {
+          bool said = false;
+          for (const std::string& u : f.unmapped) said = said || Contains(u, "AirStart");
+          EXPECT_TRUE(said);
+          EXPECT_GT(*f.stored.apogee_m, 1.1 * f.flown.apogee_m);
+          break;
+        }
+        case W::kPayloadAway:  // the ejection charge fires before apogee and drops the booster
+          EXPECT_LT(f.ejection_s, *f.stored.time_to_apogee_s);
+          EXPECT_LT(std::abs(da), 0.03);
+          break;
+        case W::kFinish:  // the rocket the same, its friction drag higher
+          EXPECT_NEAR(motor, motor0, 0.03 * motor0);
+          EXPECT_GT(cd, 1.03 * cd_or);
+          EXPECT_LT(std::abs(da), 0.05);
+          break;
+      }
+    }
+  }
+  std::printf("  %d of %d stored simulations within 3 %% on apogee and time without exception\n",
+              within, flown);
 }
 
 }  // namespace

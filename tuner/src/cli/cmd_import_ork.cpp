@@ -22,6 +22,7 @@ int RunImportOrk(const ImportOrkArgs& args) {
   // Everything is in memory: both files are published together, or neither.
   OutputFiles out;
   out.Add(args.out, r.airframe_toml);
+  if (!r.motor_file_text.empty()) out.Add(r.motor_file_path, r.motor_file_text);
   if (args.scenario_out) out.Add(*args.scenario_out, r.scenario_toml);
   if (!out.Commit()) return 130;
   if (!args.quiet) {
@@ -31,9 +32,9 @@ int RunImportOrk(const ImportOrkArgs& args) {
     for (std::size_t i = 0; i < r.simulations.size(); ++i) {
       const OrkSimulation& s = r.simulations[i];
       fmt::print(
-          "  simulation {} \"{}\": {} {}, rod {} m, wind {} m/s from {} deg; OpenRocket "
+          "  simulation {} \"{}\": {}, rod {} m, wind {} m/s from {} deg; OpenRocket "
           "apogee {} m at {} s\n",
-          i + 1, s.name, s.motor_maker, s.motor_designation, FormatDouble(s.rod_length_m),
+          i + 1, s.name, s.motors.empty() ? "no motor" : s.motors, FormatDouble(s.rod_length_m),
           FormatDouble(s.wind_speed_mps), FormatDouble(s.wind_direction_deg),
           s.apogee_m ? FormatDouble(*s.apogee_m) : "-",
           s.time_to_apogee_s ? FormatDouble(*s.time_to_apogee_s) : "-");

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <memory>
 #include <pugixml.hpp>
@@ -28,6 +29,15 @@ constexpr int kMaxInstances = 1000;
 constexpr int kMaxFins = 64;
 // The XML inside an .ork: OpenRocket's designs with a dozen stored simulations stay under 30 MB.
 constexpr std::size_t kMaxOrkXmlBytes = std::size_t{64} << 20;
+
+// OpenRocket's cluster arrangements (ClusterConfiguration) by their motor counts.
+int ClusterCount(const std::string& name) {
+  static const std::map<std::string, int> kCounts = {
+      {"single", 1}, {"double", 2}, {"3-row", 3},  {"4-row", 4},  {"3-ring", 3}, {"4-ring", 4},
+      {"5-ring", 5}, {"6-ring", 6}, {"3-star", 4}, {"4-star", 5}, {"5-star", 6}, {"6-star", 7}};
+  const auto it = kCounts.find(name.empty() ? "single" : name);
+  return it == kCounts.end() ? 0 : it->second;
+}
 
 std::string F(double v) { return FormatDouble(v); }
 
@@ -170,7 +180,6 @@ class Importer {
   void MergeLoneFins();
   std::string Toml();
   std::string Scenario(const OrkSimulation& s) const;
-  std::string MotorFileFor(const OrkSimulation& s);
 
   std::string file_;
   ImportOptions opt_;
@@ -206,13 +215,40 @@ class Importer {
   std::vector<Protuberance> protuberances_;
   // Recovery.
   double drogue_cds_ = 0.0, main_cds_ = 0.0, main_altitude_ = -1.0;
-  // Motor mount and the motors of each configuration.
-  std::optional<double> nozzle_station_;
+  // Motor mounts and the motors of each configuration.
   struct MountMotor {
     std::string maker, designation, delay;
     double diameter = 0.0, length = 0.0;
   };
-  std::map<std::string, MountMotor> motors_;  // by configuration id
+  struct Ignition {
+    std::string event;  // OpenRocket's: automatic, launch, ejection, burnout, never
+    double delay_s = 0.0;
+  };
+  struct Mount {
+    std::string name;
+    double nozzle_x = 0.0;
+    int count = 1;                              // motors in its cluster
+    std::map<std::string, MountMotor> motors;   // by configuration id
+    std::map<std::string, Ignition> ignitions;  // by configuration id
+    Ignition default_ignition;
+  };
+  std::vector<Mount> mounts_;
+  // The motors one configuration flies: each mount's, with its ignition after launch.
+  struct MotorUse {
+    const Mount* mount;
+    MountMotor motor;
+    double ignition_s;
+  };
+  std::vector<MotorUse> UsesOf(const std::string& config);
+  const MotorData* FindMotor(const MountMotor& m);
+  std::string SpecOf(const MotorData& m) const;
+  std::string Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
+                        double& cg_from_nozzle);
+  std::vector<MotorData> library_;
+  std::vector<RaspSkipped> library_skipped_;
+  bool library_read_ = false;
+  bool ejection_deploy_ = false;            // a parachute opens at the ejection charge
+  std::optional<double> ejection_delay_s_;  // after burnout, for the scenario
   std::string default_config_;
   MassProps dry_;
 };
@@ -276,7 +312,10 @@ void Importer::Body(pugi::xml_node stage) {
     const pugi::xml_node c = p.node;
     const double t = Num(c, "thickness");
     const double rho = Density(c);
-    const bool filled = Flag(c, "filled");
+    // Solid: <filled>true</filled> (body tubes) or a thickness of "filled" (nose cones and
+    // transitions in OpenRocket 23 and later).
+    const bool filled =
+        Flag(c, "filled") || std::string(c.child_value("thickness")).rfind("filled", 0) == 0;
     MassProps own;
     if (p.kind == "nosecone") {
       nose_len_ = p.len;
@@ -432,12 +471,10 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   double child_ri = pri, child_ro = pro;
   if (kind == "innertube") {
     const double ro = Num(c, "outerradius"), t = Num(c, "thickness");
-    instances(Tube(x, len, ro, ro - t, rho));
-    if (std::string(c.child_value("clusterconfiguration")) != "single" &&
-        c.child("clusterconfiguration")) {
-      Unmapped(Name(c) + ": motor cluster \"" + c.child_value("clusterconfiguration") +
-               "\" (one motor modelled)");
-    }
+    // A cluster is that many tubes side by side (their offsets from the axis add to the axial
+    // inertia only, left out).
+    const int tubes = std::max(1, ClusterCount(c.child_value("clusterconfiguration")));
+    for (int k = 0; k < tubes; ++k) instances(Tube(x, len, ro, ro - t, rho));
     if (c.child("motormount")) MotorMount(c, x, len);
     child_ri = ro - t;
     child_ro = ro;
@@ -508,9 +545,10 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
       } else if (event == "apogee" || event == "ejection") {
         drogue_cds_ += cds;
         if (event == "ejection") {
-          Unmapped(Name(c) +
-                   ": deployed by the motor's ejection charge (burnout + delay) in "
-                   "OpenRocket, at apogee here");
+          ejection_deploy_ = true;
+          Note(Name(c) +
+               ": opened by the motor's ejection charge (burnout + delay), as the scenario's "
+               "recovery.ejection_delay_s");
         }
       } else {
         Unmapped(Name(c) + ": deployment event \"" + event + "\" (not deployed)");
@@ -612,7 +650,7 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   p.it = m * (rc * rc / 2.0 + root * root / 18.0);
   parts.push_back(p);
   // A set of 1 or 2 fins (its mass is kept above) waits for sets of the same fin at the same
-  // station to make one set of 3 to 8 (MergeLoneFins).
+  // station to make one set with them (MergeLoneFins).
   if (f.count < 3 || f.count > 8) {
     lone_fins_.push_back({f, Name(c)});
     return;
@@ -621,8 +659,9 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
 }
 
 // Sets of 1 or 2 fins of one planform at one station are one fin set of their total count
-// (OpenRocket designs often draw three single-fin sets at 120 deg); a count that still is not 3
-// to 8 is refused, naming the set: the model's fin sets are axisymmetric.
+// (OpenRocket designs often draw three single-fin sets at 120 deg). One or two fins left alone
+// fly with their lift averaged over roll (the model is axisymmetric), noted; more than 8 in one
+// set is refused, naming it.
 void Importer::MergeLoneFins() {
   std::vector<bool> used(lone_fins_.size(), false);
   for (std::size_t i = 0; i < lone_fins_.size(); ++i) {
@@ -640,10 +679,12 @@ void Importer::MergeLoneFins() {
       merged.count += b.count;
       names += ", " + lone_fins_[j].second;
     }
-    if (merged.count < 3 || merged.count > 8)
+    if (merged.count > 8)
       Fail(lone_fins_[i].second + ": " + std::to_string(merged.count) +
-           " fins of this planform at this station (the model's fin sets hold 3 to 8 fins, "
-           "spaced evenly)");
+           " fins of this planform at this station (a fin set holds at most 8)");
+    if (merged.count < 3)
+      Note(names + ": " + std::to_string(merged.count) + (merged.count == 1 ? " fin" : " fins") +
+           ", flown with their lift averaged over roll (the model is axisymmetric)");
     if (names != lone_fins_[i].second)
       Note(names + ": one set of " + std::to_string(merged.count) + " fins");
     fins_.push_back(merged);
@@ -652,7 +693,15 @@ void Importer::MergeLoneFins() {
 
 void Importer::MotorMount(pugi::xml_node c, double x, double len) {
   const pugi::xml_node mm = c.child("motormount");
-  nozzle_station_ = x + len + Num(mm, "overhang");
+  Mount mount;
+  mount.name = Name(c);
+  mount.nozzle_x = x + len + Num(mm, "overhang");
+  if (std::string(c.name()) == "innertube") {
+    mount.count = ClusterCount(c.child_value("clusterconfiguration"));
+    if (mount.count == 0)
+      Fail(Name(c) + ": cluster \"" + c.child_value("clusterconfiguration") + "\" is not one of " +
+           "OpenRocket's arrangements");
+  }
   for (pugi::xml_node m : mm.children("motor")) {
     MountMotor motor;
     motor.maker = m.child_value("manufacturer");
@@ -660,17 +709,38 @@ void Importer::MotorMount(pugi::xml_node c, double x, double len) {
     motor.delay = m.child_value("delay");
     motor.diameter = Num(m, "diameter");
     motor.length = Num(m, "length");
-    motors_[m.attribute("configid").value()] = motor;
+    mount.motors[m.attribute("configid").value()] = motor;
   }
-  for (pugi::xml_node ic : mm.children("ignitionconfiguration")) {
-    const std::string event = ic.child_value("ignitionevent");
-    if ((event != "automatic" && event != "launch" && !event.empty()) ||
-        Num(ic, "ignitiondelay") > 0) {
-      Unmapped("motor configuration " + std::string(ic.attribute("configid").value()) +
-               ": ignition \"" + event + "\" delay " + ic.child_value("ignitiondelay") +
-               " s (ignited at launch)");
-    }
+  const auto ignition = [&](pugi::xml_node n) {
+    Ignition i;
+    i.event = n.child_value("ignitionevent");
+    i.delay_s = Num(n, "ignitiondelay");
+    if (!(i.delay_s >= 0.0 && i.delay_s <= 600.0))
+      Fail(mount.name + ": ignition delay " + n.child_value("ignitiondelay") +
+           " s is not in [0, 600]");
+    return i;
+  };
+  mount.default_ignition = ignition(mm);
+  for (pugi::xml_node ic : mm.children("ignitionconfiguration"))
+    mount.ignitions[ic.attribute("configid").value()] = ignition(ic);
+  mounts_.push_back(std::move(mount));
+}
+
+std::vector<Importer::MotorUse> Importer::UsesOf(const std::string& config) {
+  std::vector<MotorUse> uses;
+  for (const Mount& mount : mounts_) {
+    const auto m = mount.motors.find(config);
+    if (m == mount.motors.end()) continue;
+    const auto i = mount.ignitions.find(config);
+    const Ignition& ig = i == mount.ignitions.end() ? mount.default_ignition : i->second;
+    if (ig.event == "never") continue;
+    // "automatic" is at launch for the only stage (upper stages are refused).
+    if (!ig.event.empty() && ig.event != "automatic" && ig.event != "launch")
+      Fail(mount.name + ": ignition at \"" + ig.event +
+           "\" (motors lit at launch, or a delay after it, are modelled)");
+    uses.push_back({&mount, m->second, ig.delay_s});
   }
+  return uses;
 }
 
 void Importer::Simulations(pugi::xml_node root) {
@@ -679,11 +749,23 @@ void Importer::Simulations(pugi::xml_node root) {
     sim.name = s.child_value("name");
     const pugi::xml_node c = s.child("conditions");
     sim.config_id = c.child_value("configid");
-    if (auto it = motors_.find(sim.config_id); it != motors_.end()) {
-      sim.motor_maker = it->second.maker;
-      sim.motor_designation = it->second.designation;
-      sim.motor_diameter_m = it->second.diameter;
-      sim.motor_length_m = it->second.length;
+    std::vector<MotorUse> uses;
+    try {
+      uses = UsesOf(sim.config_id);
+    } catch (const std::runtime_error&) {
+      // Refused when this configuration is the one imported (Toml).
+    }
+    for (const MotorUse& u : uses) {
+      if (sim.motor_designation.empty()) {
+        sim.motor_maker = u.motor.maker;
+        sim.motor_designation = u.motor.designation;
+        sim.motor_diameter_m = u.motor.diameter;
+        sim.motor_length_m = u.motor.length;
+      }
+      if (!sim.motors.empty()) sim.motors += " + ";
+      if (u.mount->count > 1) sim.motors += std::to_string(u.mount->count) + " x ";
+      sim.motors += u.motor.maker + " " + u.motor.designation;
+      if (u.ignition_s > 0.0) sim.motors += " (lit at " + F(u.ignition_s) + " s)";
     }
     sim.rod_length_m = Num(c, "launchrodlength");
     sim.rod_angle_deg = Num(c, "launchrodangle");
@@ -692,6 +774,11 @@ void Importer::Simulations(pugi::xml_node root) {
     sim.wind_direction_deg = Num(c, "winddirection") * 180.0 / kPi;
     sim.wind_turbulence = Num(c, "windturbulence");
     sim.site_altitude_m = Num(c, "launchaltitude");
+    for (pugi::xml_node x : s.children("extension")) {
+      std::string id = x.attribute("extensionid").value();
+      if (const auto dot = id.rfind('.'); dot != std::string::npos) id = id.substr(dot + 1);
+      sim.extensions.push_back(id);
+    }
     if (const pugi::xml_node fd = s.child("flightdata")) {
       auto attr = [&](const char* a) -> std::optional<double> {
         const pugi::xml_attribute v = fd.attribute(a);
@@ -707,19 +794,19 @@ void Importer::Simulations(pugi::xml_node root) {
   }
 }
 
-// The motor file and designation for a simulation's motor: --motors, else the data directory's
-// motors. Matches as OpenRocket names motors: the maker by its names and the RASP abbreviations;
+// The motor of a mount in --motors (nullptr, listed as not mapped, when there is none or no file):
+// matched as OpenRocket names motors: the maker by its names and the RASP abbreviations;
 // the designation exactly, without the delay suffix ("B6" is "B6-0"), up to a trailing
 // propellant letter (G64W ~ G64), or a hybrid's common name, the part after its last '-'
 // ("2800CC172L-L540" is "L540"); the diameter within 1.5 mm and the length within 10 % (a design
 // may hold a motor's older or rounded length: 248 mm for a 240 mm I211W). Among the matches the
 // closest in length wins; with none, the one motor of that maker and exact name, noted. A library's
 // malformed motors are left out (noted when one is the design's).
-std::string Importer::MotorFileFor(const OrkSimulation& s) {
+const MotorData* Importer::FindMotor(const MountMotor& s) {
   if (!opt_.motors) {
-    Unmapped("motor " + s.motor_maker + " " + s.motor_designation +
+    Unmapped("motor " + s.maker + " " + s.designation +
              ": no motor file given (--motors FILE); give one at run time with --motor");
-    return "";
+    return nullptr;
   }
   static const std::map<std::string, std::vector<std::string>> kMakers = {
       {"aerotech", {"at", "aerotech", "aerotech/rcs", "rcs"}},
@@ -737,9 +824,13 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
       {"gorilla rocket motors", {"gm", "gorilla"}},
       {"contrail rockets", {"cr", "contrail"}},
   };
-  std::vector<RaspSkipped> skipped;
-  const std::vector<MotorData> all = LoadAllMotors(*opt_.motors, &skipped);
-  const std::string maker = Lower(s.motor_maker);
+  if (!library_read_) {
+    library_ = LoadAllMotors(*opt_.motors, &library_skipped_);
+    library_read_ = true;
+  }
+  const std::vector<MotorData>& all = library_;
+  const std::vector<RaspSkipped>& skipped = library_skipped_;
+  const std::string maker = Lower(s.maker);
   const auto maker_ok = [&](const std::string& m) {
     const std::string lm = Lower(m);
     if (lm == maker) return true;
@@ -749,13 +840,12 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
     return false;
   };
   // The design's designation and the names OpenRocket would also find it under.
-  std::vector<std::string> names = {Lower(s.motor_designation),
-                                    Lower(WithoutDelaySuffix(s.motor_designation))};
-  if (const auto dash = s.motor_designation.rfind('-');
-      dash != std::string::npos && dash + 2 < s.motor_designation.size() &&
-      std::isalpha(static_cast<unsigned char>(s.motor_designation[dash + 1])) &&
-      std::isdigit(static_cast<unsigned char>(s.motor_designation[dash + 2]))) {
-    names.push_back(Lower(s.motor_designation.substr(dash + 1)));
+  std::vector<std::string> names = {Lower(s.designation), Lower(WithoutDelaySuffix(s.designation))};
+  if (const auto dash = s.designation.rfind('-');
+      dash != std::string::npos && dash + 2 < s.designation.size() &&
+      std::isalpha(static_cast<unsigned char>(s.designation[dash + 1])) &&
+      std::isdigit(static_cast<unsigned char>(s.designation[dash + 2]))) {
+    names.push_back(Lower(s.designation.substr(dash + 1)));
   }
   const auto score_of = [&](const std::string& designation) {
     int best = 0;
@@ -777,16 +867,16 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
   };
   for (const RaspSkipped& k : skipped)
     if (maker_ok(k.maker) && score_of(k.designation) > 0)
-      Note("motor " + s.motor_maker + " " + s.motor_designation + ": " + k.message +
-           " (left out of " + opt_.motors->string() + ")");
+      Note("motor " + s.maker + " " + s.designation + ": " + k.message + " (left out of " +
+           opt_.motors->string() + ")");
   const MotorData* best = nullptr;
   int best_score = 0;
   double best_length_error = 0.0;
   for (const MotorData& m : all) {
     if (!maker_ok(m.maker)) continue;
-    if (std::abs(m.diameter_m - s.motor_diameter_m) > 1.5e-3) continue;
-    const double length_error = std::abs(m.length_m - s.motor_length_m);
-    if (length_error > 0.1 * std::max(m.length_m, s.motor_length_m)) continue;
+    if (std::abs(m.diameter_m - s.diameter) > 1.5e-3) continue;
+    const double length_error = std::abs(m.length_m - s.length);
+    if (length_error > 0.1 * std::max(m.length_m, s.length)) continue;
     const int score = score_of(m.designation);
     if (score == 0) continue;
     if (score > best_score || (score == best_score && length_error < best_length_error)) {
@@ -805,34 +895,106 @@ std::string Importer::MotorFileFor(const OrkSimulation& s) {
     if (named.size() == 1) {
       best = named.front();
       best_score = 3;
-      best_length_error = std::abs(best->length_m - s.motor_length_m);
-      Note("motor " + s.motor_maker + " " + s.motor_designation + " (" +
-           F(s.motor_diameter_m * 1e3) + " x " + F(s.motor_length_m * 1e3) +
-           " mm in the design): the only " + best->maker + " " + best->designation + " in " +
-           opt_.motors->string() + " is " + F(best->diameter_m * 1e3) + " x " +
-           F(best->length_m * 1e3) + " mm; its curve and masses are flown");
+      best_length_error = std::abs(best->length_m - s.length);
+      Note("motor " + s.maker + " " + s.designation + " (" + F(s.diameter * 1e3) + " x " +
+           F(s.length * 1e3) + " mm in the design): the only " + best->maker + " " +
+           best->designation + " in " + opt_.motors->string() + " is " + F(best->diameter_m * 1e3) +
+           " x " + F(best->length_m * 1e3) + " mm; its curve and masses are flown");
       noted = true;
     }
   }
   if (best == nullptr) {
-    Unmapped("motor " + s.motor_maker + " " + s.motor_designation + " (" +
-             F(s.motor_diameter_m * 1e3) + " x " + F(s.motor_length_m * 1e3) + " mm): not in " +
-             opt_.motors->string());
-    return "";
+    Unmapped("motor " + s.maker + " " + s.designation + " (" + F(s.diameter * 1e3) + " x " +
+             F(s.length * 1e3) + " mm): not in " + opt_.motors->string());
+    return nullptr;
   }
   if (!noted && (best_score < 3 || best_length_error > 3e-3)) {
-    Note("motor " + s.motor_maker + " " + s.motor_designation + " matched " + best->maker + " " +
+    Note("motor " + s.maker + " " + s.designation + " matched " + best->maker + " " +
          best->designation + " (" + F(best->diameter_m * 1e3) + " x " + F(best->length_m * 1e3) +
          " mm) in " + opt_.motors->string());
   }
+  return best;
+}
+
+// The motor's name in the airframe file: the library's path (relative to the airframe file when
+// that stays near it, else absolute), its maker and designation.
+std::string Importer::SpecOf(const MotorData& m) const {
   std::filesystem::path file = std::filesystem::absolute(*opt_.motors);
   const std::filesystem::path out_dir = std::filesystem::absolute(opt_.out).parent_path();
-  // Relative to the airframe file when that stays near it, else absolute.
   const std::filesystem::path rel = file.lexically_relative(out_dir);
   int ups = 0;
   for (const auto& part : rel) ups += part == "..";
   if (!rel.empty() && ups <= 2) file = rel;
-  return file.generic_string() + ":" + best->maker + ":" + best->designation;
+  return file.generic_string() + ":" + m.maker + ":" + m.designation;
+}
+
+// Several motors flown as one (a cluster, or motors lit at different times): the sum of their
+// thrust curves, each from its ignition after launch, and of their masses, as a RASP file written
+// beside the airframe. The nozzle station is the aft-most nozzle's; the centre of mass is the
+// loaded motors', held fixed as for one motor; mass leaves with the summed curve's impulse (exact
+// for motors of one exhaust velocity). The motors' offsets from the axis are left out (they add
+// to the axial moment of inertia only).
+std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
+                                double& cg_from_nozzle) {
+  struct Part {
+    const MotorData* m;
+    int n;
+    double t0, nozzle;
+  };
+  std::vector<Part> parts;
+  std::string name, summary;
+  for (const MotorUse& u : uses) {
+    const MotorData* m = FindMotor(u.motor);
+    if (m == nullptr)
+      Fail("motor " + u.motor.maker + " " + u.motor.designation + " of " + u.mount->name +
+           " is not in the motor file: every motor of a cluster must be (--motors)");
+    parts.push_back({m, u.mount->count, u.ignition_s, u.mount->nozzle_x});
+    const std::string n = u.mount->count > 1 ? std::to_string(u.mount->count) + "x" : "";
+    name += (name.empty() ? "" : "+") + n + m->designation;
+    summary += (summary.empty() ? "" : ", ") + n + m->maker + " " + m->designation +
+               (u.ignition_s > 0.0 ? " lit at " + F(u.ignition_s) + " s" : "");
+  }
+  std::vector<double> times;
+  for (const Part& p : parts)
+    for (double t : p.m->time_s) times.push_back(p.t0 + t);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  const auto thrust = [](const MotorData& m, double tau) {
+    if (tau < 0.0 || tau > m.time_s.back()) return 0.0;
+    const auto hi = std::upper_bound(m.time_s.begin(), m.time_s.end(), tau);
+    if (hi == m.time_s.end()) return m.thrust_n.back();
+    const auto i = static_cast<std::size_t>(hi - m.time_s.begin());
+    const double w = (tau - m.time_s[i - 1]) / (m.time_s[i] - m.time_s[i - 1]);
+    return m.thrust_n[i - 1] + w * (m.thrust_n[i] - m.thrust_n[i - 1]);
+  };
+  double propellant = 0.0, loaded = 0.0, moment = 0.0, diameter = 0.0;
+  double fore = std::numeric_limits<double>::infinity();
+  nozzle_x = -std::numeric_limits<double>::infinity();
+  for (const Part& p : parts) nozzle_x = std::max(nozzle_x, p.nozzle);
+  for (const Part& p : parts) {
+    propellant += p.n * p.m->propellant_kg;
+    loaded += p.n * p.m->loaded_kg;
+    const double cg = p.nozzle - p.m->cg_from_nozzle_m.value_or(0.5 * p.m->length_m);
+    moment += p.n * p.m->loaded_kg * cg;
+    fore = std::min(fore, p.nozzle - p.m->length_m);
+    diameter = std::max(diameter, p.m->diameter_m);
+  }
+  length = nozzle_x - fore;
+  cg_from_nozzle = nozzle_x - moment / loaded;
+  std::string eng = fmt::format(
+      "; {}: the motors' thrust curves summed, each from its ignition (tvc-tune import-ork, {})\n"
+      "{} {} {} 0 {} {} cluster\n",
+      summary, file_, name, std::round(diameter * 1e4) / 10, std::round(length * 1e4) / 10,
+      F(propellant), F(loaded));
+  for (double t : times) {
+    if (t <= 0.0) continue;
+    double f = 0.0;
+    for (const Part& p : parts) f += p.n * thrust(*p.m, t - p.t0);
+    eng += fmt::format("{} {}\n", F(t), F(f));
+  }
+  Note("motors " + summary + ": flown as one motor, their summed curve (" +
+       opt_.out.stem().string() + "_motors.eng)");
+  return eng;
 }
 
 std::string Importer::Toml() {
@@ -851,19 +1013,62 @@ std::string Importer::Toml() {
     Unmapped(
         "the design stores no simulation: rail length 1 m, motor of the default configuration");
     none.rod_length_m = 1.0;
-    if (auto it = motors_.find(default_config_); it != motors_.end()) {
-      none.motor_maker = it->second.maker;
-      none.motor_designation = it->second.designation;
-      none.motor_diameter_m = it->second.diameter;
-      none.motor_length_m = it->second.length;
+    none.config_id = default_config_;
+    for (const MotorUse& u : UsesOf(default_config_)) {
+      none.motor_maker = u.motor.maker;
+      none.motor_designation = u.motor.designation;
+      break;
     }
     sim = &none;
   }
-  if (!nozzle_station_)
+  if (mounts_.empty())
     Fail("no motor mount (an inner tube or body tube with a motor) in the design");
   if (dry_.m <= 0.0) Fail("the design's components add up to no mass");
-  const std::string motor_file = MotorFileFor(*sim);
-  const double motor_len = sim->motor_length_m > 0.0 ? sim->motor_length_m : 0.1;
+  const std::vector<MotorUse> uses = UsesOf(sim->config_id);
+  double nozzle_x = mounts_.front().nozzle_x, motor_len = 0.1;
+  std::optional<double> motor_cg;
+  std::string motor_file;
+  const auto delay_of = [](const MountMotor& m) -> std::optional<double> {
+    char* end = nullptr;
+    const double d = std::strtod(m.delay.c_str(), &end);
+    if (m.delay.empty() || *end != '\0' || !(d >= 0.0 && d <= 60.0)) return std::nullopt;
+    return d;  // "none" or "P": a plugged motor, no ejection charge
+  };
+  if (uses.size() == 1 && uses[0].mount->count == 1 && uses[0].ignition_s == 0.0) {
+    nozzle_x = uses[0].mount->nozzle_x;
+    if (uses[0].motor.length > 0.0) motor_len = uses[0].motor.length;
+    if (const MotorData* m = FindMotor(uses[0].motor)) motor_file = SpecOf(*m);
+    ejection_delay_s_ = delay_of(uses[0].motor);
+  } else if (!uses.empty()) {
+    double cg = 0.0;
+    result_.motor_file_text = Composite(uses, nozzle_x, motor_len, cg);
+    result_.motor_file_path = opt_.out.parent_path() / (opt_.out.stem().string() + "_motors.eng");
+    motor_file = result_.motor_file_path.filename().string();
+    motor_cg = cg;
+    // The first ejection charge, after the summed curve's end.
+    double burnout = 0.0;
+    std::optional<double> first;
+    for (const MotorUse& u : uses) {
+      const MotorData* m = FindMotor(u.motor);
+      burnout = std::max(burnout, u.ignition_s + m->time_s.back());
+      if (const auto d = delay_of(u.motor)) {
+        const double at = u.ignition_s + m->time_s.back() + *d;
+        first = first ? std::min(*first, at) : at;
+      }
+    }
+    if (first) ejection_delay_s_ = std::max(0.0, *first - burnout);
+  } else {
+    Unmapped("motor configuration " + sim->config_id + ": no motor in any mount");
+  }
+  for (const std::string& x : sim->extensions) {
+    Unmapped("simulation \"" + sim->name + "\": OpenRocket's simulation extension " + x +
+             " (not flown here" + (x == "AirStart" ? ": it starts the flight aloft" : "") + ")");
+  }
+  if (ejection_deploy_ && !ejection_delay_s_) {
+    Unmapped(
+        "a parachute deployed by the ejection charge of a motor without one (plugged): "
+        "opened by the flight computer at apogee");
+  }
 
   std::string t;
   t += fmt::format("# Imported from {} by tvc-tune import-ork ({}).\n", file_,
@@ -936,9 +1141,13 @@ std::string Importer::Toml() {
     t += fmt::format("# file = ... ({} {} not found: give --motor at run time)\n", sim->motor_maker,
                      sim->motor_designation);
   }
-  t += fmt::format("position_m = {}   # nozzle exit: the mount's aft end plus its overhang\n\n",
-                   F(*nozzle_station_));
-  const double pivot = std::max(*nozzle_station_ - 0.25 * motor_len, dry_.cg + 0.01);
+  t += fmt::format("position_m = {}   # nozzle exit: the mount's aft end plus its overhang\n",
+                   F(nozzle_x));
+  if (motor_cg) {
+    t += fmt::format("cg_from_nozzle_m = {}   # the loaded motors' centre of mass\n", F(*motor_cg));
+  }
+  t += "\n";
+  const double pivot = std::max(nozzle_x - 0.25 * motor_len, dry_.cg + 0.01);
   t += fmt::format(
       "[gimbal]             # the design has none; for passive flights (--control off)\n"
       "pivot_m = {}\nmax_angle_deg = 5.0\n\n",
@@ -948,8 +1157,10 @@ std::string Importer::Toml() {
   const double main = main_cds_ > 0.0 ? main_cds_ : drogue_cds_;
   const double main_alt = main_cds_ > 0.0 ? main_altitude_ : 0.0;
   if (drogue <= 0.0 && main <= 0.0) Unmapped("no parachute: a 0.01 m^2 main is written");
-  t += fmt::format("[recovery]\ndrogue_cds_m2 = {}\nmain_cds_m2 = {}\nmain_altitude_m = {}\n\n",
-                   F(drogue), F(main > 0.0 ? main : 0.01), F(main_alt));
+  t += fmt::format(
+      "[recovery]\ndrogue_cds_m2 = {}\nmain_cds_m2 = {}\nmain_altitude_m = {}\n"
+      "inflation_time_s = 0.0  # OpenRocket opens a parachute whole at its event\n\n",
+      F(drogue), F(main > 0.0 ? main : 0.01), F(main_alt));
   t += fmt::format("[site]\nelevation_m = {}\n", F(sim->site_altitude_m));
   return t;
 }
@@ -979,6 +1190,11 @@ std::string Importer::Scenario(const OrkSimulation& s) const {
       "[rail]\ntilt_deg = {}\ntilt_direction_deg = {}\n\n"
       "[airframe]\nmass = 0.0\ninertia = 0.0\ncd = 0.0\ncg_m = 0.0\n",
       F(s.rod_angle_deg), F(s.rod_direction_deg));
+  if (ejection_deploy_ && ejection_delay_s_) {
+    t += fmt::format(
+        "\n[recovery]\nejection_delay_s = {}  # the motor's ejection charge opens the parachute\n",
+        F(*ejection_delay_s_));
+  }
   return t;
 }
 

@@ -13,9 +13,13 @@
 // deployment: apogee or altitude); the launch conditions of each simulation (rod length and angle,
 // average wind speed and direction, site altitude) and its stored results (apogee, time to
 // apogee, maximum speed, rod-exit speed).
-// Everything else is listed in ImportResult::unmapped with the component's name (never dropped
-// silently): other stages, pods, tube fins, cant, fillets, C_d overrides, deployment on a
-// timer or at the ejection charge, turbulence intensity, non-conical transition shapes, ...
+// Clusters and motors lit after launch (in one mount or several) are flown as one motor, their
+// summed curve (ImportResult::motor_file_text); a parachute opened by the motor's ejection charge
+// sets the scenario's recovery.ejection_delay_s. What would fly a different rocket is refused
+// (pods, tube fins, staging, ignition at another event). Everything else is listed in
+// ImportResult::unmapped with the component's name (never dropped silently): cant, fillets,
+// C_d overrides, a deployment delay, turbulence intensity, non-conical transition shapes,
+// OpenRocket's simulation extensions, ...
 #pragma once
 
 #include <filesystem>
@@ -28,7 +32,8 @@ namespace tvc::tuner {
 struct OrkSimulation {
   std::string name;
   std::string config_id;
-  std::string motor_maker, motor_designation;
+  std::string motor_maker, motor_designation;  // the first mount's motor
+  std::string motors;  // every motor flown, e.g. "4 x Estes A8" or "AeroTech K550W + 3 x ..."
   double motor_diameter_m = 0.0, motor_length_m = 0.0;
   double rod_length_m = 0.0;
   double rod_angle_deg = 0.0;
@@ -37,6 +42,7 @@ struct OrkSimulation {
   double wind_direction_deg = 0.0;  // blows from, clockwise from North
   double wind_turbulence = 0.0;     // OpenRocket's turbulence intensity (sigma / mean)
   double site_altitude_m = 0.0;
+  std::vector<std::string> extensions;  // OpenRocket simulation extensions (not flown here)
   // OpenRocket's stored results (absent when the simulation was never run).
   std::optional<double> apogee_m, time_to_apogee_s, max_speed_mps, rod_exit_speed_mps;
 };
@@ -50,6 +56,10 @@ struct ImportOptions {
 struct ImportResult {
   std::string airframe_toml;
   std::string scenario_toml;  // the chosen simulation's launch conditions
+  // Several motors (a cluster, or motors lit at different times) are flown as one: their summed
+  // curve, a RASP file to write at motor_file_path (beside the airframe, which names it).
+  std::string motor_file_text;
+  std::filesystem::path motor_file_path;
   std::vector<std::string> unmapped;
   std::vector<std::string> notes;  // what was approximated, how the motor was matched
   std::vector<OrkSimulation> simulations;
