@@ -243,7 +243,7 @@ class Importer {
   const MotorData* FindMotor(const MountMotor& m);
   std::string SpecOf(const MotorData& m) const;
   std::string Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
-                        double& cg_from_nozzle);
+                        double& cg_from_nozzle, std::vector<const MotorData*>& found);
   std::vector<MotorData> library_;
   std::vector<RaspSkipped> library_skipped_;
   bool library_read_ = false;
@@ -935,7 +935,7 @@ std::string Importer::SpecOf(const MotorData& m) const {
 // for motors of one exhaust velocity). The motors' offsets from the axis are left out (they add
 // to the axial moment of inertia only).
 std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
-                                double& cg_from_nozzle) {
+                                double& cg_from_nozzle, std::vector<const MotorData*>& found) {
   struct Part {
     const MotorData* m;
     int n;
@@ -949,6 +949,7 @@ std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzl
       Fail("motor " + u.motor.maker + " " + u.motor.designation + " of " + u.mount->name +
            " is not in the motor file: every motor of a cluster must be (--motors)");
     parts.push_back({m, u.mount->count, u.ignition_s, u.mount->nozzle_x});
+    found.push_back(m);
     const std::string n = u.mount->count > 1 ? std::to_string(u.mount->count) + "x" : "";
     name += (name.empty() ? "" : "+") + n + m->designation;
     summary += (summary.empty() ? "" : ", ") + n + m->maker + " " + m->designation +
@@ -1041,15 +1042,17 @@ std::string Importer::Toml() {
     ejection_delay_s_ = delay_of(uses[0].motor);
   } else if (!uses.empty()) {
     double cg = 0.0;
-    result_.motor_file_text = Composite(uses, nozzle_x, motor_len, cg);
+    std::vector<const MotorData*> found;
+    result_.motor_file_text = Composite(uses, nozzle_x, motor_len, cg, found);
     result_.motor_file_path = opt_.out.parent_path() / (opt_.out.stem().string() + "_motors.eng");
     motor_file = result_.motor_file_path.filename().string();
     motor_cg = cg;
     // The first ejection charge, after the summed curve's end.
     double burnout = 0.0;
     std::optional<double> first;
-    for (const MotorUse& u : uses) {
-      const MotorData* m = FindMotor(u.motor);
+    for (std::size_t k = 0; k < uses.size(); ++k) {
+      const MotorUse& u = uses[k];
+      const MotorData* m = found[k];
       burnout = std::max(burnout, u.ignition_s + m->time_s.back());
       if (const auto d = delay_of(u.motor)) {
         const double at = u.ignition_s + m->time_s.back() + *d;
