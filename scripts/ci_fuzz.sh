@@ -48,8 +48,22 @@ for f in sys.argv[2:]:
     (out / (stem + ".xml")).write_text(xml)
     with zipfile.ZipFile(out / (stem + ".ork"), "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("rocket.ork", xml)
+    if stem == "simple_model_rocket":
+        # The paths of stated drag coefficients and per-part finishes.
+        edited = xml.replace("<nosecone>", "<nosecone><overridecd>0.1</overridecd>", 1)
+        edited = edited.replace("<bodytube>", "<bodytube><overridecd>0.2</overridecd>"
+                                "<overridesubcomponentscd>true</overridesubcomponentscd>", 1)
+        edited = edited.replace("<stage>", "<stage><overridecd>0.05</overridecd>", 1)
+        edited = edited.replace("<trapezoidfinset>", "<trapezoidfinset><finish>rough</finish>", 1)
+        (out / "overrides.xml").write_text(edited)
 PY
 cp data/airframes/*.toml "$seeds/airframe/"
+# The geometry estimate with stretches of their own finish and stated coefficients.
+{
+  sed '/^cd = /d' data/airframes/default.toml
+  printf '\n[[body_sections]]\nfrom_m = 0\nto_m = 0.25\ncd = 0.05\n'
+  printf '\n[[body_sections]]\nfrom_m = 0.25\nto_m = 1.45\nsurface_roughness_m = 150e-6\n'
+} >"$seeds/airframe/sections.toml"
 cp data/scenarios/*.toml "$seeds/scenario/"
 printf '\0aero.cd=0.5\nmass.mass_kg=2.5\n' >"$seeds/set/airframe"
 printf '\0aero.cd_mach=[[0, 0.45], [0.8, 0.5]]\ntuning.kp=[1, 500]\nname=x\n' >"$seeds/set/curve"

@@ -263,6 +263,34 @@ double ShoulderSin(const BodyProfile& profile, const ProfileSegment& s) {
   return (s.r1 - r) / std::hypot(s.r1 - r, 0.01 * len);
 }
 
+// The stretch of `sections` that holds station x, or nullptr.
+const BodySectionParams* SectionAt(const std::vector<BodySectionParams>& sections, double x) {
+  for (const BodySectionParams& b : sections) {
+    if (x >= b.from_m && x < b.to_m) return &b;
+  }
+  return nullptr;
+}
+
+bool Stated(const BodySectionParams* b) { return b != nullptr && b->cd.has_value(); }
+
+// The part of segment s between stations p0 and p1 (radii interpolated; the nose keeps its
+// profile, which BodyProfile::WettedArea follows).
+ProfileSegment Piece(const ProfileSegment& s, double p0, double p1) {
+  if (p0 == s.x0 && p1 == s.x1) return s;
+  ProfileSegment q = s;
+  const double len = s.x1 - s.x0;
+  const auto r = [&](double x) {
+    return len > 0.0 ? s.r0 + (s.r1 - s.r0) * (x - s.x0) / len : s.r1;
+  };
+  q.x0 = p0;
+  q.x1 = p1;
+  if (s.kind != ProfileSegment::Kind::kNose) {
+    q.r0 = r(p0);
+    q.r1 = r(p1);
+  }
+  return q;
+}
+
 }  // namespace
 
 DragBreakdown EstimateDrag(const Airframe& a, double mach, double speed, double nu) {
@@ -271,21 +299,56 @@ DragBreakdown EstimateDrag(const Airframe& a, double mach, double speed, double 
   const double length = profile.length();
   const double stagnation = StagnationCd(mach);
   const double base = BaseCd(mach);
+  const std::vector<BodySectionParams>& sections = a.body_sections;
   DragBreakdown d;
 
-  // Skin friction.
+  // Skin friction: C_f is the larger of the turbulent value and the roughness-limited one of each
+  // part's finish.
   const double re = speed * length / nu;
-  const double cf = std::max(
-      FrictionCoefficient(mach, re),
-      0.032 * std::pow(a.aero.surface_roughness_m / length, 0.2) * RoughnessCorrection(mach));
-  double body_wet = 0.0;
-  for (const ProfileSegment& s : profile.segments()) body_wet += profile.WettedArea(s);
-  const double fineness_body = (length + 0.0001) / profile.max_radius();
-  d.friction = cf * (1.0 + 1.0 / (2.0 * fineness_body)) * body_wet / a_ref;
+  const double cf_smooth = FrictionCoefficient(mach, re);
+  const double roughness_correction = RoughnessCorrection(mach);
+  const auto cf_of = [&](double k) {
+    return std::max(cf_smooth, 0.032 * std::pow(k / length, 0.2) * roughness_correction);
+  };
+  // The body's wetted area by finish (stretches with a stated C_d left out), and the extent and
+  // widest radius of the estimated stretches for the fineness correction.
+  std::vector<std::array<double, 2>> wet_by_finish;  // {roughness, area}
+  double min_x = length, max_x = 0.0, max_r = 0.0;
+  for (const ProfileSegment& s : profile.segments()) {
+    std::vector<double> cuts = {s.x0};
+    for (const BodySectionParams& b : sections) {
+      for (double x : {b.from_m, b.to_m}) {
+        if (x > s.x0 && x < s.x1) cuts.push_back(x);
+      }
+    }
+    cuts.push_back(s.x1);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+      const BodySectionParams* b = SectionAt(sections, 0.5 * (cuts[i] + cuts[i + 1]));
+      if (Stated(b)) continue;
+      const ProfileSegment q = Piece(s, cuts[i], cuts[i + 1]);
+      const double k = b != nullptr && b->surface_roughness_m ? *b->surface_roughness_m
+                                                              : a.aero.surface_roughness_m;
+      auto it = std::find_if(wet_by_finish.begin(), wet_by_finish.end(),
+                             [&](const std::array<double, 2>& w) { return w[0] == k; });
+      if (it == wet_by_finish.end()) it = wet_by_finish.insert(wet_by_finish.end(), {k, 0.0});
+      (*it)[1] += profile.WettedArea(q);
+      min_x = std::min(min_x, q.x0);
+      max_x = std::max(max_x, q.x1);
+      max_r = std::max({max_r, q.r0, q.r1});
+    }
+  }
+  if (!wet_by_finish.empty()) {
+    const double fineness_body = (max_x - min_x + 0.0001) / max_r;
+    for (const auto& [k, wet] : wet_by_finish) {
+      d.friction += cf_of(k) * (1.0 + 1.0 / (2.0 * fineness_body)) * wet / a_ref;
+    }
+  }
 
   // Body pressure drag: nose and transitions.
   for (const ProfileSegment& s : profile.segments()) {
     if (s.kind == ProfileSegment::Kind::kCylinder || std::abs(s.r1 - s.r0) < 1e-12) continue;
+    if (Stated(SectionAt(sections, 0.5 * (s.x0 + s.x1)))) continue;
     const double len = s.x1 - s.x0;
     const double frontal = kPi * std::abs(s.r0 * s.r0 - s.r1 * s.r1);
     if (len < 0.001) {
@@ -307,11 +370,22 @@ DragBreakdown EstimateDrag(const Airframe& a, double mach, double speed, double 
   }
 
   // Base drag of the aft end.
-  d.base = base * kPi * Sq(profile.aft_radius()) / a_ref;
+  if (!Stated(SectionAt(sections, length - 1e-9))) {
+    d.base = base * kPi * Sq(profile.aft_radius()) / a_ref;
+  }
+
+  // Stated coefficients.
+  for (const BodySectionParams& b : sections) d.stated += b.cd.value_or(0.0);
+  for (const FinParams& f : a.fin_sets) {
+    if (f.count > 0) d.stated += f.cd.value_or(0.0);
+  }
+  for (const ProtuberanceParams& q : a.protuberances) d.stated += q.count * q.cd.value_or(0.0);
+  d.stated += a.aero.cd_added;
 
   // Fins: friction, leading-edge pressure and trailing-edge base drag.
   for (const FinParams& f : a.fin_sets) {
-    if (f.count == 0) continue;
+    if (f.count == 0 || f.cd) continue;
+    const double cf = cf_of(f.surface_roughness_m.value_or(a.aero.surface_roughness_m));
     const FinPlanform p = Planform(f);
     const double n = static_cast<double>(f.count);
     d.friction += n * cf * (1.0 + 2.0 * f.thickness_m / p.mac_m) * 2.0 * p.area_m2 / a_ref;
@@ -335,6 +409,7 @@ DragBreakdown EstimateDrag(const Airframe& a, double mach, double speed, double 
 
   // Launch lugs and rail buttons.
   for (const ProtuberanceParams& q : a.protuberances) {
+    if (q.cd) continue;
     const double n = static_cast<double>(q.count);
     if (q.kind == ProtuberanceParams::Kind::kLaunchLug) {
       if (speed <= 1e-9) continue;
@@ -346,7 +421,8 @@ DragBreakdown EstimateDrag(const Airframe& a, double mach, double speed, double 
         const double re_d = speed * dia / nu;
         const double f =
             0.25 /
-            Sq(std::log10(a.aero.surface_roughness_m / (3.7 * dia) + 5.74 / std::pow(re_d, 0.9)));
+            Sq(std::log10(q.surface_roughness_m.value_or(a.aero.surface_roughness_m) / (3.7 * dia) +
+                          5.74 / std::pow(re_d, 0.9)));
         tube = f * q.length_m / dia;
       }
       d.pressure += n * (tube * inner + 0.7 * (stagnation + base) * frontal) / a_ref;

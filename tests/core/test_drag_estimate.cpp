@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "tvc/core/drag_estimate.hpp"
 #include "tvc/core/math.hpp"
@@ -126,6 +127,78 @@ TEST(DragEstimate, FinsLugsAndButtonsAddDrag) {
   const double stagnation = 0.85 * (1 + 0.09 / 4 + 0.0081 / 40);
   EXPECT_GT(added, 0.0);
   EXPECT_LT(added, 2 * 1.25 * stagnation * area / a_ref);
+}
+
+// Finishes part by part: each stretch of the body is limited by its own roughness. A cylinder's
+// two halves, one smooth and one rough, give the two flat-plate frictions on half the area each.
+TEST(DragEstimate, EachStretchOfTheBodyHasItsOwnFinish) {
+  Airframe a = ConeCylinder();
+  a.aero.surface_roughness_m = 0.0;
+  const double m = 0.3, v = 102.0;
+  const double smooth = EstimateDrag(a, m, v, kNu).friction;
+  Airframe rough = a;
+  rough.aero.surface_roughness_m = 500e-6;
+  const double all_rough = EstimateDrag(rough, m, v, kNu).friction;
+  // The aft 0.35 m of the cylinder rough (half the cylinder's area).
+  a.body_sections = {BodySectionParams{0.65, 1.0, 500e-6, std::nullopt}};
+  const double r = 0.05;
+  const double wet_cone = kPi * r * std::hypot(r, 0.3), wet_cyl = 2.0 * kPi * r * 0.7;
+  const double wet = wet_cone + wet_cyl;
+  const double mixed = EstimateDrag(a, m, v, kNu).friction;
+  const double expected = smooth * (wet - 0.5 * wet_cyl) / wet + all_rough * 0.5 * wet_cyl / wet;
+  EXPECT_NEAR(mixed, expected, 1e-6 * expected);
+  // A stretch given the default finish changes nothing (but the order of the sums).
+  a.body_sections = {BodySectionParams{0.1, 0.65, std::nullopt, std::nullopt}};
+  EXPECT_NEAR(EstimateDrag(a, m, v, kNu).friction, smooth, 1e-12 * smooth);
+}
+
+// A stated C_d replaces the part's estimate (OpenRocket's component override): the fins' stated
+// value stands for their friction and edge drag; the nose's for its friction and pressure drag,
+// with the body's fineness then taken over the cylinder alone; the aft stretch's for the base.
+TEST(DragEstimate, AStatedCoefficientReplacesThePartsEstimate) {
+  const double m = 0.5, v = 170.0;
+  Airframe bare = ConeCylinder();
+  Airframe finned = bare;
+  finned.fin_sets = {FinParams{}};
+  finned.fin_sets[0].position_m = 0.85;
+  finned.fin_sets[0].root_chord_m = 0.12;
+  finned.fin_sets[0].sweep_m = 0.06;
+  const DragBreakdown b = EstimateDrag(bare, m, v, kNu);
+  finned.fin_sets[0].cd = 0.25;
+  const DragBreakdown f = EstimateDrag(finned, m, v, kNu);
+  EXPECT_DOUBLE_EQ(f.total(), b.total() + 0.25);
+  EXPECT_EQ(f.stated, 0.25);
+
+  // The nose stated at 0.1: the cylinder's friction over its own fineness, no nose pressure drag.
+  Airframe nose = bare;
+  nose.body_sections = {BodySectionParams{0.0, 0.3, std::nullopt, 0.1}};
+  const DragBreakdown n = EstimateDrag(nose, m, v, kNu);
+  const double r = 0.05;
+  const double re = v * 1.0 / kNu;
+  const double cf = (1.0 - 0.1 * m * m) / std::pow(1.50 * std::log(re) - 5.6, 2);
+  const double fineness_cyl = (0.7 + 0.0001) / r;
+  const double cyl = cf * (1.0 + 1.0 / (2.0 * fineness_cyl)) * 2.0 * kPi * r * 0.7 / (kPi * r * r);
+  EXPECT_NEAR(n.friction, cyl, 1e-9 * cyl);
+  EXPECT_EQ(n.pressure, 0.0);
+  EXPECT_EQ(n.base, b.base);
+  EXPECT_EQ(n.stated, 0.1);
+
+  // The aft stretch stated: its friction and the base drag go, the stated value comes in.
+  Airframe aft = bare;
+  aft.body_sections = {BodySectionParams{0.8, 1.0, std::nullopt, 0.05}};
+  const DragBreakdown t = EstimateDrag(aft, m, v, kNu);
+  EXPECT_EQ(t.base, 0.0);
+  EXPECT_LT(t.friction, b.friction);
+  EXPECT_NEAR(t.total(), b.total() - b.base - (b.friction - t.friction) + 0.05, 1e-12);
+
+  // Everything stated at zero and the rocket's own C_d added: that value at every Mach.
+  Airframe whole = finned;
+  whole.fin_sets[0].cd = 0.0;
+  whole.body_sections = {BodySectionParams{0.0, 1.0, std::nullopt, 0.0}};
+  whole.aero.cd_added = 0.62;
+  for (double mach : {0.1, 0.5, 0.9, 1.3}) {
+    EXPECT_DOUBLE_EQ(EstimateDrag(whole, mach, mach * 340.0, kNu).total(), 0.62);
+  }
 }
 
 TEST(DragEstimate, DefaultAirframesCurve) {

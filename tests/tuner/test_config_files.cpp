@@ -204,6 +204,9 @@ TEST(AirframeFile, ImpossibleValuesNameTheKey) {
       {"aero.cd_mach=[[0.5, 0.4], [0.5, 0.5]]", "aero.cd_mach", "point 2: Mach 0.5 must be above"},
       {"aero.cd_mach=[[-0.1, 0.4], [0.5, 0.5]]", "aero.cd_mach", "point 1: Mach must be >= 0"},
       {"aero.cd_mach=[[0, 0.4], [0.5, 0]]", "aero.cd_mach", "point 2: C_d must be > 0"},
+      {"aero.cd_added=0.1", "aero.cd_added", "not with aero.cd or a curve"},
+      {"fins.cd=-0.1", "fins.cd", "must be >= 0"},
+      {"fins.surface_roughness_m=nan", "fins.surface_roughness_m", "must be finite"},
   };
   for (const auto& c : cases) {
     const std::string e = ErrorOf([&] { LoadAirframe(kDefaultAirframe, {c.set}); });
@@ -232,6 +235,37 @@ TEST(AirframeFile, DragCurveScaledByCd) {
   const Vehicle w = BuildVehicle(b);
   EXPECT_DOUBLE_EQ(w.cd * w.drag_curve.Ratio(0.05), 0.4);  // held below the first point
   EXPECT_NEAR(w.cd * w.drag_curve.Ratio(0.3), 0.5, 1e-15);
+}
+
+// Stretches of the body with their own finish or stated C_d: read in station order, inside the
+// body; a stretch out of order or past the aft end is refused naming its entry.
+TEST(AirframeFile, BodySectionsAreStretchesInStationOrder) {
+  ScratchDir dir;
+  const std::string base = Replace(DefaultAirframeText(), "cd = 0.45", "");
+  const auto section = [](const char* from, const char* to, const char* extra) {
+    return std::string("\n[[body_sections]]\nfrom_m = ") + from + "\nto_m = " + to + "\n" + extra;
+  };
+  const Airframe a = LoadAirframe(
+      dir.Write("ok.toml", base + section("0", "0.25", "cd = 0.05\n") +
+                               section("0.25", "1.45", "surface_roughness_m = 150e-6\n")));
+  ASSERT_EQ(a.body_sections.size(), 2u);
+  EXPECT_EQ(a.body_sections[0].cd, 0.05);
+  EXPECT_EQ(a.body_sections[1].surface_roughness_m, 150e-6);
+  EXPECT_EQ(a.aero.cd_source, DragSource::kGeometry);
+  const struct {
+    std::string text, what;
+  } bad[] = {
+      {section("0.5", "0.2", ""), "body_sections[1].to_m: must lie in (from_m"},
+      {section("0", "2", ""), "body_sections[1].to_m: must lie in (from_m"},
+      {section("0", "0.5", "") + section("0.4", "0.6", ""),
+       "body_sections[2].from_m: station 0.4 m lies before"},
+      {section("0", "0.5", "cd = -1\n"), "body_sections[1].cd: must be >= 0"},
+      {section("0", "0.5", "spam = 1\n"), "unknown key body_sections.spam"},
+  };
+  for (const auto& b : bad) {
+    const std::string e = ErrorOf([&] { LoadAirframe(dir.Write("bad.toml", base + b.text)); });
+    EXPECT_TRUE(Contains(e, b.what)) << e;
+  }
 }
 
 TEST(AirframeFile, TipChordLongerThanRootIsFine) {

@@ -223,6 +223,95 @@ TEST(OrkImport, StagesFlownTogetherAreOneRocketAndStagingIsRefused) {
   EXPECT_TRUE(Contains(e, "stage \"Booster\": separates at \"burnout\"")) << e;
 }
 
+// The airframe an import wrote, loaded as the tool loads it.
+Airframe Loaded(const ScratchDir& dir, const ImportResult& r, const char* name) {
+  return LoadAirframe(dir.Write(name, r.airframe_toml));
+}
+
+// The XML with `text` inserted after the first `tag`.
+std::function<void(std::string&)> InsertAfter(const std::string& tag, const std::string& text) {
+  return [tag, text](std::string& xml) { xml.insert(xml.find(tag) + tag.size(), text); };
+}
+
+// OpenRocket's C_d overrides, as its BarrowmanCalculator applies them: a part's stated C_d
+// replaces its estimated drag; one that covers its subcomponents stands for theirs too; a stage's
+// is added to its parts' (or stands for all of them).
+TEST(OrkImport, StatedDragCoefficientsReplaceTheEstimateAsOpenRocketApplies) {
+  ScratchDir dir;
+  const auto cd_at = [](const Airframe& a, double mach) {
+    return EstimateDrag(a, mach, mach * 340.294, 1.4607e-5).total();
+  };
+  const Airframe plain = Loaded(dir,
+                                ImportEdited(
+                                    dir, [](std::string&) {}, "p.ork"),
+                                "p.toml");
+  ASSERT_TRUE(plain.body_sections.empty());
+
+  // The nose stated at 0.1: one stretch over the nose, stated; the fins and lug keep their drag.
+  const Airframe nose = Loaded(
+      dir, ImportEdited(dir, InsertAfter("<nosecone>", "<overridecd>0.1</overridecd>"), "n.ork"),
+      "n.toml");
+  ASSERT_EQ(nose.body_sections.size(), 1u);
+  EXPECT_EQ(nose.body_sections[0].from_m, 0.0);
+  EXPECT_NEAR(nose.body_sections[0].to_m, plain.nose.length_m, 1e-9);
+  EXPECT_EQ(nose.body_sections[0].cd, 0.1);
+  EXPECT_FALSE(nose.fin_sets[0].cd);
+  Airframe by_hand = plain;
+  by_hand.body_sections = {{0.0, plain.nose.length_m, std::nullopt, 0.1}};
+  EXPECT_EQ(cd_at(nose, 0.3), cd_at(by_hand, 0.3));
+
+  // The body tube stated at 0.2 for itself and its subcomponents: the fins and the lug state 0.
+  const Airframe tube =
+      Loaded(dir,
+             ImportEdited(dir,
+                          InsertAfter("<bodytube>",
+                                      "<overridecd>0.2</overridecd>"
+                                      "<overridesubcomponentscd>true</overridesubcomponentscd>"),
+                          "t.ork"),
+             "t.toml");
+  ASSERT_EQ(tube.body_sections.size(), 1u);
+  EXPECT_EQ(tube.body_sections[0].cd, 0.2);
+  EXPECT_EQ(tube.fin_sets[0].cd, 0.0);
+  ASSERT_FALSE(tube.protuberances.empty());
+  for (const ProtuberanceParams& q : tube.protuberances) EXPECT_EQ(q.cd, 0.0);
+
+  // The stage stated at 0.45 for everything in it (the older single flag): 0.45 at every Mach.
+  const Airframe stage =
+      Loaded(dir,
+             ImportEdited(dir,
+                          InsertAfter("<stage>",
+                                      "<overridecd>0.45</overridecd>"
+                                      "<overridesubcomponents>true</overridesubcomponents>"),
+                          "s.ork"),
+             "s.toml");
+  for (double mach : {0.05, 0.3, 0.8, 1.2}) EXPECT_DOUBLE_EQ(cd_at(stage, mach), 0.45);
+  for (const auto& [mach, cd] : stage.aero.cd_mach) EXPECT_DOUBLE_EQ(cd, 0.45) << mach;
+
+  // The stage stated at 0.05 alone: added to the parts' estimate at every Mach.
+  const Airframe added = Loaded(
+      dir, ImportEdited(dir, InsertAfter("<stage>", "<overridecd>0.05</overridecd>"), "a.ork"),
+      "a.toml");
+  for (double mach : {0.1, 0.6}) EXPECT_NEAR(cd_at(added, mach), cd_at(plain, mach) + 0.05, 1e-12);
+
+  // A finish of its own on the fins: their friction alone changes.
+  const Airframe rough = Loaded(
+      dir, ImportEdited(dir, InsertAfter("<trapezoidfinset>", "<finish>rough</finish>"), "r.ork"),
+      "r.toml");
+  EXPECT_EQ(rough.fin_sets[0].surface_roughness_m, 500e-6);
+  EXPECT_GT(cd_at(rough, 0.3), cd_at(plain, 0.3));
+
+  // An impossible override is refused, naming the part.
+  for (const char* bad : {"nan", "-0.2", "1e9"}) {
+    const std::string e = ErrorOf([&] {
+      ImportEdited(dir,
+                   InsertAfter("<nosecone>", std::string("<overridecd>") + bad + "</overridecd>"),
+                   "bad.ork");
+    });
+    EXPECT_TRUE(Contains(e, "C_d override")) << e;
+    EXPECT_TRUE(Contains(e, "nosecone \"")) << e;
+  }
+}
+
 // Pods, boosters and tube fins change the rocket the SIL would fly: refused with the component's
 // name, never left out with a note.
 TEST(OrkImport, PodsAreRefusedNamingTheComponent) {
@@ -495,7 +584,6 @@ TEST(OrkImport, EveryShippedExampleMatchesOpenRocketsStoredFlights) {
     kMotorData,    // the library's motor of that name is another motor (its mass differs)
     kAirStart,     // OpenRocket's AirStart extension starts the flight aloft
     kPayloadAway,  // the payload stage separates at the ejection charge, before apogee
-    kFinish,       // components of different finishes; one roughness (the nose's) is flown
   };
   struct Example {
     const char* file;
@@ -507,7 +595,7 @@ TEST(OrkImport, EveryShippedExampleMatchesOpenRocketsStoredFlights) {
       {"dual_parachute_deployment.ork",
        {W::kNone, W::kMotorCurve, W::kNone, W::kNone, W::kNone, W::kNone}},
       {"3d_printable_nose_cone_and_fins.ork",
-       {W::kFinish, W::kMotorData, W::kFinish, W::kFinish, W::kFinish}},
+       {W::kNone, W::kMotorData, W::kNone, W::kNone, W::kNone}},
       {"arc_payload_rocket.ork", {W::kMotorData}},
       {"airstart_timing.ork", {W::kNone, W::kNone, W::kNone, W::kNone, W::kNone}},
       {"clustered_motors.ork", {W::kNone, W::kNone, W::kNone, W::kNone, W::kNone}},
@@ -577,11 +665,6 @@ TEST(OrkImport, EveryShippedExampleMatchesOpenRocketsStoredFlights) {
         case W::kPayloadAway:  // the ejection charge fires before apogee and drops the booster
           EXPECT_LT(f.ejection_s, *f.stored.time_to_apogee_s);
           EXPECT_LT(std::abs(da), 0.03);
-          break;
-        case W::kFinish:  // the rocket the same, its friction drag higher
-          EXPECT_NEAR(motor, motor0, 0.03 * motor0);
-          EXPECT_GT(cd, 1.03 * cd_or);
-          EXPECT_LT(std::abs(da), 0.05);
           break;
       }
     }

@@ -50,6 +50,7 @@ KeySets MakeAirframeKeys() {
   AddKeys(k.keys, k.text, s.fins);
   AddKeys(k.keys, k.text, s.rail_buttons);
   AddKeys(k.keys, k.text, s.launch_lugs);
+  AddKeys(k.keys, k.text, s.body_sections);
   AddKeys(k.keys, k.text, s.tuning);
   return k;
 }
@@ -78,7 +79,8 @@ bool IsTextKey(const std::string& key) {
 
 // Sections that may also be arrays of tables ([[fins]] for several fin sets); their entries are
 // named "fins[1]", "fins[2]", ... in messages.
-const std::set<std::string> kArraySections = {"fins", "transitions", "rail_buttons", "launch_lugs"};
+const std::set<std::string> kArraySections = {"fins", "transitions", "rail_buttons", "launch_lugs",
+                                              "body_sections"};
 
 bool Contains(const std::vector<std::string>& v, std::string_view k) {
   return std::find(v.begin(), v.end(), k) != v.end();
@@ -767,6 +769,11 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
       }
     }
     r.ReadRows(schema.fins, fins, f);
+    fins.surface_roughness_m = r.OptNumber(f + ".surface_roughness_m");
+    if (fins.surface_roughness_m)
+      r.NonNegative(f + ".surface_roughness_m", *fins.surface_roughness_m);
+    fins.cd = r.OptNumber(f + ".cd");
+    if (fins.cd) r.NonNegative(f + ".cd", *fins.cd);
     const bool needed = fins.count > 0;
     // A finless set may keep its (unused) geometry in the file; it is read for type checks.
     const auto get = [&](const std::string& key, double fallback) {
@@ -821,6 +828,8 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     q.position_m = r.Number(b + ".position_m");
     within_body(b + ".position_m", q.position_m);
     r.ReadRows(schema.rail_buttons, q, b);
+    q.cd = r.OptNumber(b + ".cd");
+    if (q.cd) r.NonNegative(b + ".cd", *q.cd);
     if (q.position_m + (q.count - 1) * q.separation_m > length) {
       r.Fail(b + ".separation_m", "the last button lies past the aft end");
     }
@@ -845,10 +854,36 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     q.position_m = r.Number(l + ".position_m");
     within_body(l + ".position_m", q.position_m);
     r.ReadRows(schema.launch_lugs, q, l);
+    q.cd = r.OptNumber(l + ".cd");
+    if (q.cd) r.NonNegative(l + ".cd", *q.cd);
+    q.surface_roughness_m = r.OptNumber(l + ".surface_roughness_m");
+    if (q.surface_roughness_m) r.NonNegative(l + ".surface_roughness_m", *q.surface_roughness_m);
     if (q.inner_diameter_m >= q.outer_diameter_m) {
       r.Fail(l + ".inner_diameter_m", "the bore must be narrower than the tube");
     }
     a.protuberances.push_back(q);
+  }
+
+  // Body stretches with their own finish or a stated C_d, in station order, inside the body.
+  double section_end = 0.0;
+  for (const std::string& b : r.Entries("body_sections")) {
+    BodySectionParams sec;
+    r.ReadRows(schema.body_sections, sec, b);
+    if (sec.from_m < section_end - 1e-9) {
+      r.Fail(b + ".from_m", "station " + Num(sec.from_m) +
+                                " m lies before the body's tip or inside the previous stretch");
+    }
+    if (!(sec.to_m > sec.from_m) || sec.to_m > length + 1e-9) {
+      r.Fail(b + ".to_m",
+             "must lie in (from_m, body length " + Num(length) + " m], got " + Num(sec.to_m));
+    }
+    section_end = sec.to_m;
+    sec.surface_roughness_m = r.OptNumber(b + ".surface_roughness_m");
+    if (sec.surface_roughness_m)
+      r.NonNegative(b + ".surface_roughness_m", *sec.surface_roughness_m);
+    sec.cd = r.OptNumber(b + ".cd");
+    if (sec.cd) r.NonNegative(b + ".cd", *sec.cd);
+    a.body_sections.push_back(sec);
   }
 
   a.aero.reference_area_m2 = r.OptNumber("aero.reference_area_m2");
@@ -860,6 +895,10 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
   // give at most one of the two.
   if (r.Has("aero.cd_mach") && r.Has("aero.cd_mach_file")) {
     r.Fail("aero.cd_mach_file", "give aero.cd_mach or aero.cd_mach_file, not both");
+  }
+  if (r.Has("aero.cd_added") &&
+      (r.Has("aero.cd") || r.Has("aero.cd_mach") || r.Has("aero.cd_mach_file"))) {
+    r.Fail("aero.cd_added", "adds to the geometry estimate: not with aero.cd or a curve");
   }
   if (r.Has("aero.cd") && r.Has("aero.cd_scale")) {
     r.Fail("aero.cd_scale", "give aero.cd (the curve's first point) or aero.cd_scale, not both");

@@ -132,6 +132,9 @@ AirframeSchema MakeAirframeSchema() {
       A::Number("aero.surface_roughness_m", AT(aero.surface_roughness_m), "m", NonNegative(),
                 "for the drag estimate: 60e-6 OpenRocket's \"regular paint\", 20e-6 smooth, "
                 "150e-6 unfinished"),
+      A::Number("aero.cd_added", AT(aero.cd_added), "", NonNegative(),
+                "added to the geometry estimate at every Mach (a stated C_d of the whole rocket "
+                "that leaves its parts' drag in place); not with cd or a curve"),
       A::Hand("aero.reference_area_m2", K::kNumber, "m^2", "the nose-base cross-section",
               Positive(), "area the coefficients refer to"),
       A::Hand("aero.cn_alpha_per_rad", K::kNumber, "1/rad", "Barrowman", Positive(),
@@ -223,6 +226,11 @@ AirframeSchema MakeAirframeSchema() {
       F::Number("fins.thickness_m", AT(thickness_m), "m", Positive(), "for the drag estimate"),
       F::Hand("fins.cross_section", K::kString, "", "rounded", NoLimits(),
               "square, rounded, airfoil: for the drag estimate"),
+      F::Hand("fins.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
+              NonNegative(), "the set's finish, for the drag estimate"),
+      F::Hand("fins.cd", K::kNumber, "", "estimated", NonNegative(),
+              "a stated C_d of the whole set on the reference area, in place of its estimated "
+              "friction and edge drag (lift unchanged)"),
   };
 
   using P = Rows<ProtuberanceParams>;
@@ -238,6 +246,8 @@ AirframeSchema MakeAirframeSchema() {
       P::Required("rail_buttons.height_m", AT(height_m), "m", Positive(), "height above the body"),
       P::Hand("rail_buttons.inner_height_m", K::kNumber, "m", "0", NoLimits(),
               "waist height (the notch), in [0, height_m]"),
+      P::Hand("rail_buttons.cd", K::kNumber, "", "estimated", NonNegative(),
+              "a stated C_d of each button on the reference area, in place of the estimate"),
   };
   s.launch_lugs = {
       P::Hand("launch_lugs.count", K::kInteger, "", "1", NoLimits(), "1 to 16"),
@@ -248,6 +258,22 @@ AirframeSchema MakeAirframeSchema() {
                   "tube outer diameter"),
       P::Required("launch_lugs.inner_diameter_m", AT(inner_diameter_m), "m", NonNegative(),
                   "bore, narrower than the tube"),
+      P::Hand("launch_lugs.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
+              NonNegative(), "the bore's finish, for the drag estimate"),
+      P::Hand("launch_lugs.cd", K::kNumber, "", "estimated", NonNegative(),
+              "a stated C_d of each lug on the reference area, in place of the estimate"),
+  };
+  using B = Rows<BodySectionParams>;
+  s.body_sections = {
+      B::Required("body_sections.from_m", AT(from_m), "m", NonNegative(),
+                  "fore end of a stretch of the body profile, at or aft of the previous one's end"),
+      B::Required("body_sections.to_m", AT(to_m), "m", Positive(),
+                  "its aft end, at most the body length"),
+      B::Hand("body_sections.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
+              NonNegative(), "its finish, for the drag estimate"),
+      B::Hand("body_sections.cd", K::kNumber, "", "estimated", NonNegative(),
+              "a stated C_d on the reference area in place of the stretch's estimated friction, "
+              "pressure and base drag (OpenRocket's component C_d override)"),
   };
   return s;
 }
@@ -539,6 +565,7 @@ std::string KeysMarkdown(const std::string& file) {
     AppendRows(out, s.fins);
     AppendRows(out, s.rail_buttons);
     AppendRows(out, s.launch_lugs);
+    AppendRows(out, s.body_sections);
     AppendRows(out, s.tuning);
   } else if (file == "scenario") {
     const auto& s = ScenarioKeySchema();

@@ -27,6 +27,8 @@ namespace {
 // file's number would cost in memory).
 constexpr int kMaxInstances = 1000;
 constexpr int kMaxFins = 64;
+// The largest C_d override read (OpenRocket takes any; beyond this it is a slip).
+constexpr double kMaxStatedCd = 100.0;
 // The XML inside an .ork: OpenRocket's designs with a dozen stored simulations stay under 30 MB.
 constexpr std::size_t kMaxOrkXmlBytes = std::size_t{64} << 20;
 
@@ -197,13 +199,30 @@ class Importer {
   std::vector<Tr> transitions_;
   double length_ = 0.0;
   double max_r_ = 0.0;
-  std::string roughness_;
+  // Drag: each part's finish (roughness height) and stated C_d (OpenRocket's C_d override).
+  double Roughness(pugi::xml_node c);
+  std::optional<double> StatedCd(pugi::xml_node c);
+  static bool OverridesChildrenCd(pugi::xml_node c) {
+    return c.child("overridecd") &&
+           (Flag(c, "overridesubcomponentscd") || Flag(c, "overridesubcomponents"));
+  }
+  void AssemblyCd(pugi::xml_node assembly, const std::vector<pugi::xml_node>& stages);
+  std::optional<double> default_roughness_;  // the nose's finish, aero.surface_roughness_m
+  bool cd_inherited_ = false;  // inside a part whose stated C_d covers its subcomponents
+  double cd_added_ = 0.0;      // stated C_d of the stage and rocket (aero.cd_added)
+  struct Section {
+    double from, to, roughness;
+    std::optional<double> cd;
+  };
+  std::vector<Section> sections_;
   struct FinSet {
     std::string name, shape;
     int count;
     double x, root, tip, span, sweep, thickness;
     std::string cross_section;
     std::vector<std::array<double, 2>> points;
+    double roughness = 0.0;
+    std::optional<double> cd;
   };
   std::vector<FinSet> fins_;
   std::vector<std::pair<FinSet, std::string>> lone_fins_;  // sets of 1 or 2 fins, with names
@@ -211,6 +230,8 @@ class Importer {
     bool button;
     int count;
     double x, sep, len, od, id, height, inner_height;
+    double roughness = 0.0;
+    std::optional<double> cd;  // each one's
   };
   std::vector<Protuberance> protuberances_;
   // Recovery.
@@ -414,9 +435,14 @@ void Importer::Body(pugi::xml_node stage) {
       r = p.aft.value;
     }
     max_r_ = std::max({max_r_, p.fore.value, p.aft.value});
-    if (roughness_.empty()) roughness_ = c.child_value("finish");
+    const double roughness = Roughness(c);
+    if (!default_roughness_) default_roughness_ = roughness;
+    sections_.push_back({x, x + p.len, roughness, StatedCd(c)});
     const double ro = p.kind == "nosecone" ? nose_r_ : r;
+    const bool inherited = cd_inherited_;
+    cd_inherited_ = cd_inherited_ || OverridesChildrenCd(c) || c.attribute("tvc-cd-inherited");
     const MassProps kids = Children(c, x, p.len, ro - t, ro);
+    cd_inherited_ = inherited;
     masses.push_back(Overrides(c, own, kids));
     x += p.len;
   }
@@ -433,8 +459,10 @@ MassProps Importer::Children(pugi::xml_node n, double x, double len, double ri, 
 }
 
 MassProps Importer::Overrides(pugi::xml_node n, MassProps own, MassProps children) {
-  const bool sub_mass = Flag(n, "overridesubcomponentsmass");
-  const bool sub_cg = Flag(n, "overridesubcomponentscg");
+  // "overridesubcomponents" is the older files' one flag for all three quantities.
+  const bool sub_all = Flag(n, "overridesubcomponents");
+  const bool sub_mass = Flag(n, "overridesubcomponentsmass") || sub_all;
+  const bool sub_cg = Flag(n, "overridesubcomponentscg") || sub_all;
   const pugi::xml_node om = n.child("overridemass");
   const pugi::xml_node ocg = n.child("overridecg");
   if (om && !sub_mass) own = Scaled(own, std::strtod(om.child_value(), nullptr));
@@ -445,10 +473,6 @@ MassProps Importer::Overrides(pugi::xml_node n, MassProps own, MassProps childre
   // MassCalculation: the children's CM weight goes to zero, their inertia bodies remain).
   if (om && sub_mass) total.m = std::strtod(om.child_value(), nullptr);
   if (ocg && sub_cg) total.cg = std::strtod(ocg.child_value(), nullptr);
-  if (n.child("overridecd")) {
-    Unmapped(Name(n) + ": C_d override " + n.child_value("overridecd") +
-             " (the geometry estimate is used)");
-  }
   return total;
 }
 
@@ -507,14 +531,15 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   } else if (kind == "launchlug") {
     const double ro = Num(c, "radius"), t = Num(c, "thickness");
     instances(Tube(x, len, ro, ro - t, rho));
-    protuberances_.push_back({false, count, x, sep, len, 2 * ro, 2 * (ro - t), 0.0, 0.0});
+    protuberances_.push_back(
+        {false, count, x, sep, len, 2 * ro, 2 * (ro - t), 0.0, 0.0, Roughness(c), StatedCd(c)});
   } else if (kind == "railbutton") {
     const double od = Num(c, "outerdiameter"), id = Num(c, "innerdiameter");
     const double h = Num(c, "height"), hb = Num(c, "baseheight"), hf = Num(c, "flangeheight");
     const double inner_h = std::max(0.0, h - hb - hf);
     const double vol = kPi / 4.0 * (od * od * (hb + hf) + id * id * inner_h);
     instances(Packed(x - 0.5 * od, od, 0.5 * od, rho * vol));  // centred on its station
-    protuberances_.push_back({true, count, x, sep, 0.0, od, id, h, inner_h});
+    protuberances_.push_back({true, count, x, sep, 0.0, od, id, h, inner_h, 0.0, StatedCd(c)});
   } else if (kind == "trapezoidfinset" || kind == "ellipticalfinset" || kind == "freeformfinset") {
     Fins(c, px, plen, pro, own);
   } else if (kind == "parachute" || kind == "streamer") {
@@ -572,9 +597,20 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   } else {
     Unmapped(Name(c) + ": component type not modelled");
   }
+  const bool aerodynamic = kind == "launchlug" || kind == "railbutton" ||
+                           kind == "trapezoidfinset" || kind == "ellipticalfinset" ||
+                           kind == "freeformfinset";
+  if (!aerodynamic && c.child("overridecd")) {
+    Note(Name(c) + ": C_d override " + c.child_value("overridecd") +
+         " on a part inside the body (no drag of its own; OpenRocket leaves it out too)");
+  }
   const double child_len = kind == "innertube" || kind == "tubecoupler" ? len : plen;
   const double child_x = kind == "innertube" || kind == "tubecoupler" ? x : px;
+  const bool inherited = cd_inherited_;
+  cd_inherited_ =
+      cd_inherited_ || (aerodynamic && OverridesChildrenCd(c)) || c.attribute("tvc-cd-inherited");
   const MassProps kids = Children(c, child_x, child_len, child_ri, child_ro);
+  cd_inherited_ = inherited;
   return Overrides(c, Combine(own), kids);
 }
 
@@ -586,6 +622,8 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   f.count = c.child("fincount") ? Count(c, "fincount", 3, 1, kMaxFins)
                                 : Count(c, "instancecount", 3, 1, kMaxFins);
   f.thickness = Num(c, "thickness");
+  f.roughness = Roughness(c);
+  f.cd = StatedCd(c);
   const std::string cs = c.child_value("crosssection");
   f.cross_section = cs == "square" ? "square" : cs == "airfoil" ? "airfoil" : "rounded";
   std::vector<std::array<double, 2>> poly;
@@ -658,6 +696,53 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   fins_.push_back(f);
 }
 
+// OpenRocket's surface finishes, as roughness heights (its ExternalComponent.Finish).
+double Importer::Roughness(pugi::xml_node c) {
+  static const std::map<std::string, double> kFinish = {
+      {"rough", 500e-6},        {"unfinished", 150e-6}, {"normal", 60e-6}, {"smooth", 20e-6},
+      {"finishpolished", 2e-6}, {"polished", 2e-6},     {"mirror", 0.0}};
+  const std::string finish = c.child_value("finish");
+  if (finish.empty()) return 60e-6;
+  if (auto it = kFinish.find(finish); it != kFinish.end()) return it->second;
+  Unmapped(Name(c) + ": surface finish \"" + finish + "\" (regular paint, 60 um, is used)");
+  return 60e-6;
+}
+
+// A part's stated C_d: its own <overridecd>, or 0 inside a part (or stage) whose stated C_d
+// covers its subcomponents (their drag is in that one), else none (estimated).
+std::optional<double> Importer::StatedCd(pugi::xml_node c) {
+  if (cd_inherited_ || c.attribute("tvc-cd-inherited")) return 0.0;
+  if (!c.child("overridecd")) return std::nullopt;
+  const double cd = Num(c, "overridecd", -1.0);
+  if (!(cd >= 0.0 && cd <= kMaxStatedCd)) {
+    Fail(Name(c) + ": C_d override " + c.child_value("overridecd") + " must lie in [0, " +
+         F(kMaxStatedCd) + "]");
+  }
+  return cd;
+}
+
+// A stage's (or the rocket's) stated C_d adds to the rocket's (aero.cd_added); one that covers
+// its subcomponents stands for all their drag, so each part under it states 0.
+void Importer::AssemblyCd(pugi::xml_node assembly, const std::vector<pugi::xml_node>& stages) {
+  if (!assembly.child("overridecd")) return;
+  const double cd = Num(assembly, "overridecd", -1.0);
+  if (!(cd >= 0.0 && cd <= kMaxStatedCd)) {
+    Fail(Name(assembly) + ": C_d override " + assembly.child_value("overridecd") +
+         " must lie in [0, " + F(kMaxStatedCd) + "]");
+  }
+  cd_added_ += cd;
+  if (OverridesChildrenCd(assembly)) {
+    for (pugi::xml_node st : stages) {
+      for (pugi::xml_node c : st.child("subcomponents").children()) {
+        if (!c.attribute("tvc-cd-inherited")) c.append_attribute("tvc-cd-inherited") = "true";
+      }
+    }
+    Note(Name(assembly) + ": C_d " + F(cd) + " stated for it and everything in it");
+  } else {
+    Note(Name(assembly) + ": C_d " + F(cd) + " stated, added to its parts' own");
+  }
+}
+
 // Sets of 1 or 2 fins of one planform at one station are one fin set of their total count
 // (OpenRocket designs often draw three single-fin sets at 120 deg). One or two fins left alone
 // fly with their lift averaged over roll (the model is axisymmetric), noted; more than 8 in one
@@ -673,10 +758,12 @@ void Importer::MergeLoneFins() {
       const FinSet& b = lone_fins_[j].first;
       const bool same = !used[j] && a.shape == b.shape && a.root == b.root && a.tip == b.tip &&
                         a.span == b.span && a.sweep == b.sweep && a.thickness == b.thickness &&
-                        a.points == b.points && std::abs(a.x - b.x) < 1e-6;
+                        a.points == b.points && std::abs(a.x - b.x) < 1e-6 &&
+                        a.roughness == b.roughness && a.cd.has_value() == b.cd.has_value();
       if (!same) continue;
       used[j] = true;
       merged.count += b.count;
+      if (merged.cd) *merged.cd += *b.cd;
       names += ", " + lone_fins_[j].second;
     }
     if (merged.count > 8)
@@ -1093,6 +1180,7 @@ std::string Importer::Toml() {
     t += fmt::format("[[transitions]]\nposition_m = {}\nlength_m = {}\naft_diameter_m = {}\n\n",
                      F(tr.x), F(tr.len), F(tr.aft_d));
   }
+  const double roughness = default_roughness_.value_or(60e-6);  // the nose's finish
   if (fins_.empty()) t += "[fins]\ncount = 0\n\n";
   for (const FinSet& f : fins_) {
     t += fmt::format("[[fins]]             # \"{}\"\ncount = {}\nshape = \"{}\"\nposition_m = {}\n",
@@ -1109,30 +1197,40 @@ std::string Importer::Toml() {
         t += fmt::format("tip_chord_m = {}\nsweep_m = {}\n", F(f.tip), F(f.sweep));
       }
     }
-    t += fmt::format("thickness_m = {}\ncross_section = \"{}\"\n\n", F(f.thickness),
-                     f.cross_section);
+    t += fmt::format("thickness_m = {}\ncross_section = \"{}\"\n", F(f.thickness), f.cross_section);
+    if (f.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(f.roughness));
+    if (f.cd) t += fmt::format("cd = {}   # stated in the design\n", F(*f.cd));
+    t += "\n";
   }
   for (const Protuberance& q : protuberances_) {
     if (q.button) {
       t += fmt::format(
           "[[rail_buttons]]\ncount = {}\nposition_m = {}\nseparation_m = {}\nouter_diameter_m = "
-          "{}\ninner_diameter_m = {}\nheight_m = {}\ninner_height_m = {}\n\n",
+          "{}\ninner_diameter_m = {}\nheight_m = {}\ninner_height_m = {}\n",
           q.count, F(q.x), F(q.sep), F(q.od), F(q.id), F(q.height), F(q.inner_height));
     } else {
       t += fmt::format(
           "[[launch_lugs]]\ncount = {}\nposition_m = {}\nlength_m = {}\nouter_diameter_m = {}\n"
-          "inner_diameter_m = {}\n\n",
+          "inner_diameter_m = {}\n",
           q.count, F(q.x), F(q.len), F(q.od), F(q.id));
+      if (q.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(q.roughness));
     }
+    if (q.cd) t += fmt::format("cd = {}   # stated in the design, each\n", F(*q.cd));
+    t += "\n";
   }
-  // OpenRocket's surface finishes (roughness heights, its ExternalComponent.Finish).
-  static const std::map<std::string, double> kFinish = {
-      {"rough", 500e-6},        {"unfinished", 150e-6}, {"normal", 60e-6}, {"smooth", 20e-6},
-      {"finishpolished", 2e-6}, {"polished", 2e-6},     {"mirror", 0.0}};
-  double roughness = 60e-6;
-  if (auto it = kFinish.find(roughness_); it != kFinish.end()) roughness = it->second;
+  // Finishes and stated C_d that differ from the nose's finish, stretch by stretch.
+  for (const Section& b : sections_) {
+    if (b.roughness == roughness && !b.cd) continue;
+    t += fmt::format("[[body_sections]]\nfrom_m = {}\nto_m = {}\n", F(b.from), F(b.to));
+    if (b.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(b.roughness));
+    if (b.cd) t += fmt::format("cd = {}   # stated in the design\n", F(*b.cd));
+    t += "\n";
+  }
   t += "[aero]               # C_d(Mach) from the geometry (no aero.cd)\n";
   t += fmt::format("surface_roughness_m = {}\n", F(roughness));
+  if (cd_added_ > 0.0) {
+    t += fmt::format("cd_added = {}   # the stage's or rocket's stated C_d\n", F(cd_added_));
+  }
   if (max_r_ > nose_r_ + 1e-9) {
     t += fmt::format("reference_area_m2 = {}  # the widest body section, as OpenRocket\n",
                      F(kPi * max_r_ * max_r_));
@@ -1222,6 +1320,8 @@ ImportResult Importer::Run(const std::string& xml) {
   std::vector<pugi::xml_node> stages;
   for (pugi::xml_node s : rocket.child("subcomponents").children("stage")) stages.push_back(s);
   if (stages.empty()) Fail("no stage in the rocket");
+  AssemblyCd(rocket, stages);
+  for (pugi::xml_node st : stages) AssemblyCd(st, {st});
   // Stages that fly the powered ascent together are one rocket: the motors in the last (lowest)
   // stage alone, every stage below the top separating at the ejection charge or never (a payload
   // section on a booster). True staging, a motor in an upper stage or a separation before the

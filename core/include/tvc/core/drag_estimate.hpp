@@ -27,6 +27,13 @@
 //     0.7 (stagnation + base) on the tube's frontal ring.
 //   Rail buttons: cylinder in cross-flow (Gowen and Perkins, NACA TN-2960, fig. 7) on the button's
 //     side area, at the mean speed through the boundary layer (0.37 x / Re_x^0.2) where it stands.
+//   Finishes and stated coefficients, as OpenRocket applies them per component: each stretch of
+//     the body (body_sections), each fin set and lug has its own roughness-limited C_f. A part
+//     with a stated C_d (a stretch, a fin set, a lug or button) contributes that value instead of
+//     its friction, pressure and base drag, and a stated stretch leaves the body's fineness (the
+//     friction correction's f_B is taken over the estimated stretches). A transition's or nose's
+//     pressure drag belongs to the stretch holding its mid-station, the base drag to the stretch
+//     holding the aft end.
 #pragma once
 
 #include <array>
@@ -40,7 +47,8 @@ struct DragBreakdown {
   double friction = 0.0;
   double pressure = 0.0;  // nose, transitions, fins, lugs and buttons
   double base = 0.0;
-  double total() const { return friction + pressure + base; }
+  double stated = 0.0;  // the parts' stated C_d (overrides) and aero.cd_added
+  double total() const { return friction + pressure + base + stated; }
 };
 
 // The drag coefficient at Mach `mach`, air speed `speed_mps` and kinematic viscosity `nu_m2s`.

@@ -109,6 +109,10 @@ struct FinParams {
   double thickness_m = 0.003;
   FinCrossSection cross_section = FinCrossSection::kRounded;
   std::vector<std::array<double, 2>> points;  // freeform only
+  std::optional<double> surface_roughness_m;  // its finish; default aero.surface_roughness_m
+  // A stated drag coefficient of the whole set (on the reference area), replacing its friction,
+  // leading- and trailing-edge drag in the estimate (OpenRocket's component C_d override).
+  std::optional<double> cd;
 };
 
 // Rail buttons and launch lugs: drag only (no lift, no mass here: the mass table holds theirs).
@@ -123,6 +127,20 @@ struct ProtuberanceParams {
   double inner_diameter_m = 0.0;  // button waist / lug bore
   double height_m = 0.0;          // button height above the body (lugs: unused)
   double inner_height_m = 0.0;    // button waist height (the notch)
+  std::optional<double> surface_roughness_m;  // lug bore finish; default aero.surface_roughness_m
+  std::optional<double> cd;  // stated C_d of each one (times count), replacing the estimate's
+};
+
+// A stretch [from_m, to_m] of the body profile (a part of the nose, a tube or a transition, as a
+// design tool divides the body into components) with its own surface finish, or with a stated
+// drag coefficient that replaces the estimate's friction, pressure and base drag of the stretch
+// (OpenRocket's component C_d override). Stretches lie in station order and do not overlap;
+// stations outside every stretch take aero.surface_roughness_m.
+struct BodySectionParams {
+  double from_m = 0.0;
+  double to_m = 0.0;
+  std::optional<double> surface_roughness_m;
+  std::optional<double> cd;  // on the reference area
 };
 
 enum class DragSource { kConstant, kCurve, kGeometry };
@@ -140,6 +158,9 @@ struct AeroParams {
   std::optional<double> cn_alpha_per_rad;   // default: Barrowman
   std::optional<double> cp_m;               // default: Barrowman
   double pitch_damping = 0.0;               // extra C_mq (per rad), added to the estimate
+  // Added to the geometry estimate at every Mach: a stated C_d of an assembly (OpenRocket's stage
+  // or rocket C_d override that leaves its components' own drag in place).
+  double cd_added = 0.0;
 };
 
 struct MotorMountParams {
@@ -202,6 +223,7 @@ struct Airframe {
   std::vector<TransitionParams> transitions;  // in station order, not overlapping
   std::vector<FinParams> fin_sets = {FinParams{}};
   std::vector<ProtuberanceParams> protuberances;
+  std::vector<BodySectionParams> body_sections;  // finishes and stated C_d of body stretches
   AeroParams aero;
   MotorMountParams motor;
   GimbalParams gimbal;

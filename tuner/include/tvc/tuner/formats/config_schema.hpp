@@ -74,6 +74,7 @@ struct AirframeSchema {
   std::vector<KeyRow<FinParams>> fins;
   std::vector<KeyRow<ProtuberanceParams>> rail_buttons;
   std::vector<KeyRow<ProtuberanceParams>> launch_lugs;
+  std::vector<KeyRow<BodySectionParams>> body_sections;
   std::vector<KeyRow<TuningBounds>> tuning;  // [tuning] bounds (the margins are in `top`)
 };
 
