@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# README.md's key references ("Airframe file", "Scenario file") against the loader's schema.
-#   scripts/readme_keys.sh [--write] [TVC_TUNE] [README]
+# The key references of docs/FORMATS.md ("Airframe file", "Scenario file") against the loader's
+# schema.
+#   scripts/readme_keys.sh [--write] [TVC_TUNE] [PAGE]      (PAGE: default docs/FORMATS.md)
 # Without --write: exit 1 when the text between <!-- keys:FILE:begin --> and <!-- keys:FILE:end -->
 # differs from `tvc-tune keys FILE --format markdown`; with --write: replace that text.
 set -euo pipefail
@@ -11,7 +12,7 @@ if [[ "${1:-}" == "--write" ]]; then
 fi
 root="$(cd "$(dirname "$0")/.." && pwd)"
 tool="${1:-$root/build/tuner/tvc-tune}"
-readme="${2:-$root/README.md}"
+readme="${2:-$root/docs/FORMATS.md}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 

@@ -37,9 +37,9 @@ add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/cli_test.sh $<TARGET_FILE:tvc-tune>
                  ${PROJECT_SOURCE_DIR})
 
-# README.md's key references ("Airframe file", "Scenario file") are the loader's schema.
-add_test(NAME readme_keys COMMAND ${PROJECT_SOURCE_DIR}/scripts/readme_keys.sh $<TARGET_FILE:tvc-tune>
-                                  ${PROJECT_SOURCE_DIR}/README.md)
+# docs/FORMATS.md's key references ("Airframe file", "Scenario file") are the loader's schema.
+add_test(NAME docs_keys COMMAND ${PROJECT_SOURCE_DIR}/scripts/readme_keys.sh $<TARGET_FILE:tvc-tune>
+                                ${PROJECT_SOURCE_DIR}/docs/FORMATS.md)
 
 # The committed finless example: its tuned header meets the margins and loses no flight.
 add_test(NAME finless_example
