@@ -2,7 +2,7 @@
 // provenance: hand-chosen default: the reference header. The host build of the flight software
 // (SIL harness, tests) compiles it; tuned headers are compared against it. tvc-tune writes its
 // results to firmware/generated/tvc_gains.h, which starts as a copy of this file.
-// airframe: data/airframes/default.toml (the seed's 3-inch L2 rocket, AeroTech I59WN-P)
+// airframe: data/airframes/default.toml (the 3-inch L2 rocket of docs/DESIGN.md, AeroTech I59WN-P)
 // gains: the pitch/yaw attitude loop is a double integrator (the firmware converts the desired
 // angular acceleration into a gimbal angle through I'/(T l)), closed with PID on the tilt error:
 // s^3 + Kd s^2 + Kp s + Ki. The fins add a weathercock stiffness C_Na q A (x_cp - x_cg) / I' of

@@ -91,7 +91,7 @@ Config DefaultConfig() {
   c.pad_average_count = 100;
   c.gyro_bias_samples = 200;  // 2 s at 100 Hz
 
-  c.launch_accel_mps2 = 2.0f;  // the seed's threshold ...
+  c.launch_accel_mps2 = 2.0f;  // the design document's threshold ...
   c.launch_hold_s = 0.1f;      // ... held, so handling the rocket on the rail does not launch it
   c.burnout_thrust_n = F(5.0 * units::kPoundForce);  // 5 lbf
   c.burnout_hold_s = 0.05f;

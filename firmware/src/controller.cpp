@@ -40,7 +40,7 @@ GimbalCommand AttitudeController::Update(const Vec3& e_B, const Vec3& w_B, float
     return cmd;
   const float thrust = thrust_n > thrust_floor_ ? thrust_n : thrust_floor_;  // NaN -> floor
   const float arm = moment_arm_m > arm_floor_ ? moment_arm_m : arm_floor_;
-  const float k = inertia_kgm2 / (thrust * arm);  // seed eq. 3.8, bounded
+  const float k = inertia_kgm2 / (thrust * arm);  // eq. 3.8 (docs/DESIGN.md), bounded
   const float e[2] = {e_B.x, e_B.y};
   const float w[2] = {w_B.x, w_B.y};
   float* integral[2] = {&integral_.x, &integral_.y};

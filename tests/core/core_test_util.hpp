@@ -25,7 +25,8 @@ inline MotorData LoadDefaultMotor() {
   return ParseRasp(ReadText(path), path);
 }
 
-// tvc::Airframe{} carries the default figures (DESIGN.md section 5); add the motor.
+// tvc::Airframe{} carries the default figures (docs/DESIGN.md, "The default airframe and motor");
+// add the motor.
 inline Airframe DefaultAirframe() {
   Airframe a;
   a.motor_data = LoadDefaultMotor();

@@ -1,13 +1,13 @@
-// The crosswind case of README.md ("Crosswind response"): passive, a steady 5 m/s wind toward +x
-// at every height, vertical 2 m rail. The 6-DoF model against an independent integration of the
-// same flight written the way RocketPy's Flight.u_dot_generalized writes it: every lifting
+// The crosswind case of docs/VALIDATION.md ("Crosswind response"): passive, a steady 5 m/s wind
+// toward +x at every height, vertical 2 m rail. The 6-DoF model against an independent integration
+// of the same flight written the way RocketPy's Flight.u_dot_generalized writes it: every lifting
 // surface sees its own air velocity v + w x r_i (r_i from the CG to its CP), its own angle of
 // attack alpha_i = acos(axial / |v_i|) and a normal force q_i A C_N_alpha_i(M) alpha_i along its
-// lateral flow; the moment is sum r_i x F_i, so the pitch damping is not a separate term. With
-// the 6-DoF model's force laws (C_N proportional to sin(alpha), no Mach dependence, no jet
-// damping) the two must agree to the integration error: the moment at the CP plus the damping
-// sum is the per-surface form, linearised in w. Then each of RocketPy's differing terms is
-// switched on alone to measure what it moves:
+// lateral flow; the moment is sum r_i x F_i, so the pitch damping is not a separate term. With the
+// 6-DoF model's force laws (C_N proportional to sin(alpha), no Mach dependence, no jet damping) the
+// two must agree to the integration error: the moment at the CP plus the damping sum is the
+// per-surface form, linearised in w. Then each of RocketPy's differing terms is switched on alone
+// to measure what it moves:
 //   alpha: C_N = C_N_alpha alpha instead of C_N_alpha sin(alpha) (RocketPy);
 //   compressibility: Prandtl-Glauert 1/beta on the nose, Diederich's fin formula with beta;
 //   variable mass: jet damping mdot (x_nozzle - x_cg)^2 w against the inertia's own rate

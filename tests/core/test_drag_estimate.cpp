@@ -129,8 +129,8 @@ TEST(DragEstimate, FinsLugsAndButtonsAddDrag) {
 }
 
 TEST(DragEstimate, DefaultAirframesCurve) {
-  // The default airframe (its geometry, with no aero.cd): printed for the README; the curve is
-  // flat within a few percent below Mach 0.5 and rises through Mach 1.
+  // The default airframe (its geometry, with no aero.cd): printed for docs/VALIDATION.md; the curve
+  // is flat within a few percent below Mach 0.5 and rises through Mach 1.
   const auto curve = GeometryDragCurve(Airframe{});
   ASSERT_EQ(curve.size(), kGeometryCurveMach.size());
   for (const auto& [m, cd] : curve) std::printf("  M %.2f  C_d %.4f\n", m, cd);

@@ -94,11 +94,11 @@ TEST(Dynamics, DraggedBodyReachesTerminalVelocity) {
 namespace tvc {
 namespace {
 
-// Seed eq. 5.8: with the inverse-square model a vertical shot in vacuum climbs to the height the
-// energy balance v0^2 / 2 = mu / r1 - mu / r2 gives (mu = g0 r0^2, r measured from the Earth's
-// centre), about h^2 / r0 = 3.3 m above the constant-g height v0^2 / (2 g0) for v0 = 300 m/s.
-// RK4 at 10 ms integrates this smooth problem to far below a millimetre; the apogee is located
-// between steps by a cubic Hermite, good to 1 mm here.
+// The design document's eq. 5.8 (docs/DESIGN.md): with the inverse-square model a vertical shot in
+// vacuum climbs to the height the energy balance v0^2 / 2 = mu / r1 - mu / r2 gives (mu = g0 r0^2,
+// r measured from the Earth's centre), about h^2 / r0 = 3.3 m above the constant-g height v0^2 / (2
+// g0) for v0 = 300 m/s. RK4 at 10 ms integrates this smooth problem to far below a millimetre; the
+// apogee is located between steps by a cubic Hermite, good to 1 mm here.
 TEST(Dynamics, InverseSquareGravityMatchesTheEnergyBalance) {
   Airframe a = test::DefaultAirframe();
   a.aero.cd = 0.0;

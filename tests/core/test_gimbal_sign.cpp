@@ -1,4 +1,5 @@
-// The gimbal sign convention: the corrective command of DESIGN.md section 3 rights a tilted rocket.
+// The gimbal sign convention (docs/DESIGN.md, "Frames"): the corrective command rights a tilted
+// rocket.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,8 +1,8 @@
-// The mass model of the default airframe (DESIGN.md section 5) against sums done by hand: mass,
-// centre of mass and inertia at liftoff, mid-burn and burnout, the propellant burnt as impulse /
-// v_e, and the clamp at the loaded propellant.
+// The mass model of the default airframe (docs/DESIGN.md, "The default airframe and motor") against
+// sums done by hand: mass, centre of mass and inertia at liftoff, mid-burn and burnout, the
+// propellant burnt as impulse / v_e, and the clamp at the loaded propellant.
 //
-// Hand figures (DESIGN.md section 5 and the I59WN-P's RASP header):
+// Hand figures (docs/DESIGN.md, "The default airframe and motor", and the I59WN-P's RASP header):
 //   rocket without motor 1.9 kg at 0.85 m, I_t 0.30, I_a 0.0030 kg m^2 about its own CG;
 //   motor loaded 0.487 kg, propellant 0.272 kg, so casing 0.215 kg; motor CG 0.116 m forward of
 //   the nozzle exit at 1.45 m: 1.334 m; casing a thin tube r = 0.019 m, L = 0.232 m; propellant a

@@ -78,7 +78,7 @@ TEST(FlightComputer, NoisyAltimeterWithSpikesNeverFiresEarly) {
   for (uint64_t seed = 1; seed <= 6; ++seed) {
     FlightComputer fc(c);
     Faults f;
-    f.baro_noise_m = 0.5;  // MS5611 at its lowest oversampling (DESIGN.md section 6)
+    f.baro_noise_m = 0.5;  // MS5611 at its lowest oversampling (docs/DESIGN.md)
     f.baro_spike_probability = 0.01;
     f.baro_spike_m = 80.0;
     f.accel_noise_mps2 = 0.05;

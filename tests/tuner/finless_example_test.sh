@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The committed finless example (README "A finless example"): its tuned header and its start
-# header, each flown as written on the airframe they were generated for. The tuned header must
-# meet the airframe's margin limits at rail exit, max q and burnout and lose no flight; both
-# headers must match the airframe and motor files (no header warning: a changed airframe file
-# means the example must be tuned again with the README's command).
+# The committed finless example (docs/EXAMPLES.md): its tuned header and its start header, each
+# flown as written on the airframe they were generated for. The tuned header must meet the
+# airframe's margin limits at rail exit, max q and burnout and lose no flight; both headers must
+# match the airframe and motor files (no header warning: a changed airframe file means the example
+# must be tuned again with the command of docs/EXAMPLES.md).
 # Usage: finless_example_test.sh TVC_TUNE_BINARY SOURCE_DIR
 set -uo pipefail
 tool=$1

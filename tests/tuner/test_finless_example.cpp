@@ -1,5 +1,5 @@
 // The finless example (data/airframes/finless_F39T.toml, its tuned header
-// data/examples/finless_F39T_gains.h): the control-authority sum of README "A finless example"
+// data/examples/finless_F39T_gains.h): the control-authority sum of docs/EXAMPLES.md
 // from the simulator's own flight conditions, and the flights that show what it means.
 #include <gtest/gtest.h>
 

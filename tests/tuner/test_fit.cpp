@@ -54,7 +54,7 @@ TEST(FitTest, RecoversDragAndExhaustVelocityFromSilLog) {
   EXPECT_TRUE(cd.identifiable);
   EXPECT_TRUE(r.converged);
   // An honest sigma: the truth within 2 sigma of the fit (one flight: a normal posterior misses
-  // with odds 1 in 20; the 100-flight study in the README puts 92-97 % there).
+  // with odds 1 in 20; the 100-flight study in docs/VALIDATION.md puts 92-97 % there).
   EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
   EXPECT_LT(std::abs(ve.value - kTrueVe), 2.0 * ve.sigma);
   // The accelerometer's pad offset is fitted as a nuisance parameter within its prior.
@@ -95,7 +95,7 @@ TEST(FitTest, AltitudeOnlyStillRecoversDrag) {
   const FitParameter& ve = r.Get("exhaust_velocity_mps");
   EXPECT_NEAR(cd.value, kTrueCd, 0.02 * kTrueCd);
   // An honest sigma: the truth within 2 sigma of the fit (one flight: a normal posterior misses
-  // with odds 1 in 20; the 100-flight study in the README puts 96-97 % there).
+  // with odds 1 in 20; the 100-flight study in docs/VALIDATION.md puts 96-97 % there).
   EXPECT_LT(std::abs(cd.value - kTrueCd), 2.0 * cd.sigma);
   EXPECT_LT(std::abs(ve.value - kTrueVe), 2.0 * ve.sigma);
   EXPECT_FALSE(r.Get("accel_offset_mps2").fitted);

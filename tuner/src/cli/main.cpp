@@ -269,7 +269,8 @@ int Run(int argc, char** argv) {
   std::string keys_file;
   std::string keys_format = "markdown";
   CLI::App* keys_cmd = app.add_subcommand(
-      "keys", "Print every key an airframe or scenario file may hold (README's key reference)");
+      "keys",
+      "Print every key an airframe or scenario file may hold (docs/FORMATS.md's key reference)");
   keys_cmd->add_option("file", keys_file, "airframe or scenario")
       ->required()
       ->check(CLI::IsMember({"airframe", "scenario"}));

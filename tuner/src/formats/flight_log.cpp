@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kMile = 1609.344;  // m
 constexpr double kKmh = 1.0 / 3.6;  // m/s
-constexpr double kImuClipG = 4.0;   // BNO055 accelerometer range in fusion modes (DESIGN.md 6)
+constexpr double kImuClipG = 4.0;   // BNO055 accelerometer range in fusion modes
 
 struct Line {
   std::size_t number;  // 1-based
@@ -209,7 +209,8 @@ static_assert(IsOwnLogColumn(kColTime) && IsOwnLogColumn(kColState) && IsOwnLogC
               IsOwnLogColumn(kColQuaternion[0]) && IsOwnLogColumn(kColQuaternion[1]) &&
               IsOwnLogColumn(kColQuaternion[2]) && IsOwnLogColumn(kColQuaternion[3]) &&
               !IsOwnLogColumn("time"));
-// The IMU values of the own log lag the world by one 10 ms fusion period (DESIGN.md section 6).
+// The IMU values of the own log lag the world by one 10 ms fusion period (docs/DESIGN.md, "Sensor
+// and actuator figures").
 constexpr double kOwnLogImuLatency = 0.01;
 
 LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,

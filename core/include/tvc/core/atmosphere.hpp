@@ -32,7 +32,8 @@ using units::kG0;                                  // m/s^2
 inline constexpr double kEarthRadius = 6356766.0;  // m, the 1976 standard's r0
 
 // Gravity's magnitude at geometric altitude h above sea level: g0, or with inverse_square the
-// seed's eq. 5.8, g0 (r0 / (r0 + h))^2 (r0 the 1976 standard's Earth radius).
+// design document's eq. 5.8 (docs/DESIGN.md), g0 (r0 / (r0 + h))^2 (r0 the 1976 standard's Earth
+// radius).
 template <class T>
 T Gravity(const T& altitude_msl, bool inverse_square) {
   if (!inverse_square) return T(kG0);

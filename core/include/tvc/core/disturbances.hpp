@@ -1,4 +1,5 @@
-// One flight's concrete disturbances, drawn from a scenario (DESIGN.md section 7).
+// One flight's concrete disturbances, drawn from a scenario (docs/DESIGN.md, "Contracts between
+// firmware, core and tuner": flight i draws only from (seed, i)).
 //
 // Determinism and independence: flight i of a run with seed s draws only from Rng(s, i). Every
 // quantity below has its own sub-stream (Fork of the disturbance stream by a fixed tag), so

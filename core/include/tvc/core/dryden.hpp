@@ -1,8 +1,8 @@
 // Dryden continuous turbulence, MIL-F-8785C / MIL-HDBK-1797, as a time series along the flight
 // path.
 //
-// Components: u along the mean wind, v across it (horizontal), w vertical (DESIGN.md: launch frame
-// z up). Spectra in the MIL-F-8785C form, spatial frequency Omega (rad/m):
+// Components: u along the mean wind, v across it (horizontal), w vertical (docs/DESIGN.md,
+// "Frames": launch frame z up). Spectra in the MIL-F-8785C form, spatial frequency Omega (rad/m):
 //   Phi_u = sigma_u^2 (2 L_u / pi) / (1 + (L_u Omega)^2)
 //   Phi_v = sigma_v^2 (L_v / pi) (1 + 3 (L_v Omega)^2) / (1 + (L_v Omega)^2)^2   (w likewise)
 // whose correlation functions are R_u(xi) = sigma_u^2 exp(-xi / L_u) and

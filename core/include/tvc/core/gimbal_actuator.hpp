@@ -1,7 +1,7 @@
 // The two-axis motor gimbal as the servos and linkage actually move it.
 //
-// Each axis (x: rotation of the motor about body x, y: about body y; DESIGN.md section 3) passes
-// the flight computer's command through, in order:
+// Each axis (x: rotation of the motor about body x, y: about body y; docs/DESIGN.md, "Frames")
+// passes the flight computer's command through, in order:
 //   1. arrival: a command written with Command(gx, gy, t_arrive) reaches the servo driver at
 //      t_arrive (the flight computer's loop timing); until then the previous one stands;
 //   2. refresh: the driver hands the servo a new pulse once per frame, at the frame starts
@@ -22,8 +22,9 @@
 // Step() moves the axes event by event (arrival and frame starts inside the step split it), so the
 // timing is exact at any step length; mean_angles_rad() is the trapezoidal mean of the nozzle angle
 // over the last step, what a rigid-body step holding the gimbal constant should use.
-// Defaults (params.hpp, DESIGN.md section 5): +-5 deg, 90 deg/s, 25 ms, 0.1 deg, 0.05 deg, 100 Hz;
-// GimbalVariation{} (no backlash, unity gain, phase 0) is that nominal gimbal.
+// Defaults (params.hpp; docs/DESIGN.md, "The default airframe and motor"): +-5 deg, 90 deg/s, 25
+// ms, 0.1 deg, 0.05 deg, 100 Hz; GimbalVariation{} (no backlash, unity gain, phase 0) is that
+// nominal gimbal.
 #pragma once
 
 #include <array>

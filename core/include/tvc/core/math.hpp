@@ -1,8 +1,8 @@
 // Small math helpers shared by the core physics, templated on the scalar so that the same code
 // runs with double and with automatic-differentiation types such as ceres::Jet.
 //
-// Conventions (DESIGN.md section 3): quaternions are Hamilton, scalar first; q_WB maps body vectors
-// to the launch frame, v_W = q_WB * v_B.
+// Conventions (docs/DESIGN.md, "Quaternions"): quaternions are Hamilton, scalar first; q_WB maps
+// body vectors to the launch frame, v_W = q_WB * v_B.
 #pragma once
 
 #include <Eigen/Core>

@@ -5,14 +5,15 @@
 // tuner's loaders fill these structs and validate them; the core builds its models from them.
 //
 // Defaults: a member's initialiser is what a file that omits its key gets (the tuner's key schema,
-// tuner/include/tvc/tuner/formats/config_schema.hpp, reads it from here and prints it in README's
-// key reference). A default-constructed Scenario is therefore calm: every disturbance off, every
-// sensor imperfection off. Members of keys a file must give (the airframe's geometry, masses,
-// gimbal limits, recovery) hold the default airframe's figures (data/airframes/default.toml) so a
-// program can build an Airframe without a file; a test checks that they match the file.
+// tuner/include/tvc/tuner/formats/config_schema.hpp, reads it from here and prints it in the key
+// reference of docs/FORMATS.md). A default-constructed Scenario is therefore calm: every
+// disturbance off, every sensor imperfection off. Members of keys a file must give (the airframe's
+// geometry, masses, gimbal limits, recovery) hold the default airframe's figures
+// (data/airframes/default.toml) so a program can build an Airframe without a file; a test checks
+// that they match the file.
 //
-// Conventions (DESIGN.md section 3): SI units unless the name carries a suffix (_deg, _dps, _hz);
-// axial stations (*_m positions) are measured from the nose tip, positive aft.
+// Conventions (docs/DESIGN.md, "Units" and "Frames"): SI units unless the name carries a suffix
+// (_deg, _dps, _hz); axial stations (*_m positions) are measured from the nose tip, positive aft.
 #pragma once
 
 #include <array>
@@ -173,7 +174,8 @@ struct RecoveryParams {
 
 struct SiteParams {
   double elevation_m = 0.0;
-  // Gravity's fall with altitude (seed eq. 5.8, g0 (r0 / (r0 + h))^2, 0.03 % at 1 km); off: g0.
+  // Gravity's fall with altitude (eq. 5.8 of docs/DESIGN.md, g0 (r0 / (r0 + h))^2, 0.03 % at 1 km);
+  // off: g0.
   bool gravity_inverse_square = false;
 };
 

@@ -1,5 +1,5 @@
-// Sensor models: the BNO055 IMU in NDOF fusion mode and a barometric altimeter (DESIGN.md section
-// 6).
+// Sensor models: the BNO055 IMU in NDOF fusion mode and a barometric altimeter (docs/DESIGN.md,
+// "Sensor and actuator figures").
 //
 // IMU. Input is the truth at the body origin: specific force f_B = (F_total - F_gravity) / m in
 // body axes (on the pad, pointing up: (0, 0, +g0)), body rates w_B and the attitude q_WB (Hamilton,

@@ -29,7 +29,7 @@ struct TranslationalModel {
   MassModel mass;
   double reference_area = 0.0;
   double site_elevation_m = 0.0;
-  bool gravity_inverse_square = false;    // seed eq. 5.8; false: constant g0
+  bool gravity_inverse_square = false;    // eq. 5.8, docs/DESIGN.md; false: g0
   const DragCurve* drag_curve = nullptr;  // nullptr or empty: constant C_d
 };
 

@@ -3,7 +3,7 @@
 // The disturbance sampler fills this; BuildVehicle(airframe, variation) applies it. Every default
 // is "no change", so VehicleVariation{} gives the nominal vehicle.
 //
-// Conventions (DESIGN.md section 3): angles in radians; azimuths are measured about the body z
+// Conventions (docs/DESIGN.md, "Frames"): angles in radians; azimuths are measured about the body z
 // axis from body x towards body y (for the thrust line), or clockwise from North in the launch
 // frame (for the rail tilt: the direction the rail top leans toward).
 #pragma once

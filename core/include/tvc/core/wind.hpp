@@ -1,7 +1,7 @@
 // The wind a flight meets: a steady wind with a power-law profile plus Dryden turbulence.
 //
-// Conventions: launch frame W, x East, y North, z Up (DESIGN.md section 3). The wind direction is
-// meteorological: the direction the wind blows FROM, clockwise from North, so a wind "from" 0 (a
+// Conventions: launch frame W, x East, y North, z Up (docs/DESIGN.md, "Frames"). The wind direction
+// is meteorological: the direction the wind blows FROM, clockwise from North, so a wind "from" 0 (a
 // north wind) moves the air toward -y. wind_W() is the velocity of the air in W.
 //
 // Steady profile (power law, e.g. Hellmann / ESDU for open terrain):

@@ -1,8 +1,9 @@
 // Every number the flight software uses: gains, filter cutoffs, vehicle figures, state-machine
 // thresholds, delays and rates, as named members. DefaultConfig() fills the tuned values and the
-// vehicle figures from the generated header (firmware/generated/tvc_gains.h, DESIGN.md section 7)
-// and the flight-logic thresholds from the seed document with DESIGN.md section 4's fixes. The SIL
-// and the tuner build a Config at run time, so the app reads only the Config it is given.
+// vehicle figures from the generated header (firmware/generated/tvc_gains.h; docs/DESIGN.md,
+// "Contracts between firmware, core and tuner") and the flight-logic thresholds from the design
+// document with the fixes of docs/DESIGN.md ("The state machine"). The SIL and the tuner build a
+// Config at run time, so the app reads only the Config it is given.
 //
 // Units: SI unless the name carries a suffix (_hz, _s counts as SI). Stations (*_m positions) are
 // measured from the nose tip, positive aft.
@@ -23,9 +24,10 @@ struct Config {
   // Loop.
   float control_rate_hz = 100.0f;  // FlightComputer::Update is called at this rate
   bool control_enabled = true;     // false: gimbal held centred (the passive reference)
-  bool use_gyro_attitude = true;   // after launch, propagate q_WB from the gyro (seed eq. 3.11)
+  bool use_gyro_attitude = true;   // after launch, q_WB from the gyro (docs/DESIGN.md eq. 3.11)
 
-  // Attitude controller (DESIGN.md section 4, items 1, 2, 5): alpha = -(Kp e + Ki int e + Kd w).
+  // Attitude controller (eq. 3.8-3.12 as docs/DESIGN.md reads them):
+  // alpha = -(Kp e + Ki int e + Kd w).
   float kp_per_s2 = 0.0f;
   float ki_per_s3 = 0.0f;
   float kd_per_s = 0.0f;
@@ -38,7 +40,7 @@ struct Config {
   float thrust_floor_n = 0.0f;      // K = I'/(T l) uses max(T, this): bounded as T falls
   float moment_arm_floor_m = 0.0f;  // and max(l, this)
 
-  // Vehicle figures for the ascent estimator (seed eqs. 3.1 to 3.8).
+  // Vehicle figures for the ascent estimator (eq. 3.1-3.8, docs/DESIGN.md).
   float rocket_mass_kg = 0.0f;  // without motor
   float rocket_cg_m = 0.0f;
   float rocket_inertia_transverse_kgm2 = 0.0f;  // about the rocket's own centre of mass
@@ -79,7 +81,8 @@ struct Config {
                                    // moving average over as many
   uint32_t gyro_bias_samples = 0;  // gyro bias: mean of this many pad IMU samples, then a moving
                                    // average over as many
-  // State machine (seed section 3.2 with DESIGN.md section 4, items 7 to 9).
+  // State machine (the design document's section 3.2 with its fixes: docs/DESIGN.md, "The state
+  // machine").
   float launch_accel_mps2 = 0.0f;     // |linear acceleration| above this ...
   float launch_hold_s = 0.0f;         // ... for this long: launch
   float burnout_thrust_n = 0.0f;      // estimated thrust below this (5 lbf) ...

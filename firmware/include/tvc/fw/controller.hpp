@@ -1,5 +1,5 @@
 // Pitch/yaw attitude controller: PID on the tilt from vertical, converted through the vehicle's
-// dynamic coefficient into two gimbal angles (DESIGN.md section 4, items 1, 2 and 5).
+// dynamic coefficient into two gimbal angles (eq. 3.8-3.12 of docs/DESIGN.md, with their fixes).
 //
 // Error: e_B = the rotation vector (axis * angle) of the swing that takes the vertical to body z,
 // expressed in body x/y. It is 2 sign(w) vec(q_err) of q_err = q_ref* (x) q_WB for the vertical
@@ -8,7 +8,7 @@
 // Law: alpha_i = -(Kp e_i + Ki int(e_i) dt + Kd w_i), Kp [1/s^2], Ki [1/s^3], Kd [1/s]. The
 // integral clamps at |Ki int e| <= integral_limit and stops while its axis is saturated in the
 // direction it would push (conditional integration).
-// Conversion (seed eq. 3.8 read as a bounded conversion): the gimbal torque about the CG is
+// Conversion (eq. 3.8 read as a bounded conversion): the gimbal torque about the CG is
 // tau_B = -l T (sin gimbal_x, sin gimbal_y, 0) (thrust through the pivot, l aft of the CG), so
 // gimbal_i = -asin(clamp(I' alpha_i / (max(T, T_min) max(l, l_min)), -1, 1)), saturated at the
 // gimbal limit per axis. The floors keep K = I'/(T l) bounded as the thrust falls.

@@ -1,4 +1,5 @@
-// Ascent estimator: the seed's eqs. 3.1 to 3.8 with DESIGN.md section 4's fixes (items 3 to 5).
+// Ascent estimator: the design document's eq. 3.1-3.8 with their fixes (docs/DESIGN.md, "Equations
+// 3.1-3.12").
 //
 //   a_W = q_WB (x) f_B (x) q_WB* + (0, 0, -g)         inertial acceleration (3.1; f_B is the
 //                                                     accelerometer's specific force)

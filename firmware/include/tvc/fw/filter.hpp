@@ -1,4 +1,5 @@
-// Second-order Butterworth low-pass as one biquad (the seed's "digital Butterworth filter").
+// Second-order Butterworth low-pass as one biquad (the design document's "digital Butterworth
+// filter", docs/DESIGN.md).
 //
 // Design: the analogue prototype H(s) = wc^2 / (s^2 + sqrt(2) wc s + wc^2) through the bilinear
 // transform pre-warped at the cutoff, K = tan(pi fc / fs):

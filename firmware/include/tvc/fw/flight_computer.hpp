@@ -21,12 +21,12 @@
 // uncertainty during the burn without it, and with |f| - g (or 0) under the parachutes; its speed
 // and height give apogee and the main (state_machine.hpp). Attitude is the fused quaternion on the
 // pad and, with use_gyro_attitude, propagated from the gyro from the start of the launch run-up
-// (q <- q (x) exp(w dt / 2), seed eq. 3.11); the estimator integrates over the run-up and is
-// reset on the pad otherwise, powered (thrust estimated, propellant burnt, the nominal curve used
-// while the accelerometer clips) in the run-up and ASCENT only; the tilt error and body rates
-// pass the controller's Butterworth (Config::cutoff_hz); the controller acts only in ASCENT.
-// The tick's dt is the clock's (a late or skipped tick integrates over the time that passed) up
-// to kMaxDt_s. A log sink that reports a failure gets no rows for a second, then one try.
+// (q <- q (x) exp(w dt / 2), eq. 3.11 of docs/DESIGN.md); the estimator integrates over the run-up
+// and is reset on the pad otherwise, powered (thrust estimated, propellant burnt, the nominal curve
+// used while the accelerometer clips) in the run-up and ASCENT only; the tilt error and body rates
+// pass the controller's Butterworth (Config::cutoff_hz); the controller acts only in ASCENT. The
+// tick's dt is the clock's (a late or skipped tick integrates over the time that passed) up to
+// kMaxDt_s. A log sink that reports a failure gets no rows for a second, then one try.
 #pragma once
 
 #include <cstddef>

@@ -2,10 +2,10 @@
 // where the log goes. The Teensy glue (firmware/teensy) and the SIL harness (core/) fill these
 // plain structs once per control tick; the app never touches a driver.
 //
-// Conventions (DESIGN.md section 3): body frame B, z along the rocket axis tail -> nose; launch
-// frame W, z up. The BNO055 reports in body axes: accel_mps2 is specific force (reads +9.81 on z
-// at rest pointing up), lin_accel_mps2 = accel - gravity as its fusion estimates it, quat_wxyz the
-// fused q_WB (Hamilton, scalar first). Gimbal angles rotate the motor about body x and body y.
+// Conventions (docs/DESIGN.md, "Frames"): body frame B, z along the rocket axis tail -> nose;
+// launch frame W, z up. The BNO055 reports in body axes: accel_mps2 is specific force (reads +9.81
+// on z at rest pointing up), lin_accel_mps2 = accel - gravity as its fusion estimates it, quat_wxyz
+// the fused q_WB (Hamilton, scalar first). Gimbal angles rotate the motor about body x and body y.
 #pragma once
 
 #include <cstddef>

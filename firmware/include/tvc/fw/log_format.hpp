@@ -1,6 +1,6 @@
-// The flight log record (DESIGN.md section 7): CSV, a version line, the column names, one row per
-// control tick. Written without printf (newlib's float printf pulls in malloc): a small
-// fixed-point formatter into caller-provided buffers.
+// The flight log record (docs/DESIGN.md, "Contracts between firmware, core and tuner"): CSV, a
+// version line, the column names, one row per control tick. Written without printf (newlib's float
+// printf pulls in malloc): a small fixed-point formatter into caller-provided buffers.
 //
 //   # tvc-flight-log 1
 //   time_s,state,accel_x_mps2,...,pyro_main

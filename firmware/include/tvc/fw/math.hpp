@@ -1,8 +1,8 @@
 // Small single-precision vector and quaternion helpers for the flight software.
 //
-// Conventions (DESIGN.md section 3): quaternions are Hamilton, scalar first [w, x, y, z]; the
-// attitude q_WB maps body vectors to the launch frame, v_W = q_WB (x) v_B (x) q_WB*, and
-// launch-frame vectors go to the body with q_WB* (x) v_W (x) q_WB. Float throughout: the
+// Conventions (docs/DESIGN.md, "Frames" and "Quaternions"): quaternions are Hamilton, scalar first
+// [w, x, y, z]; the attitude q_WB maps body vectors to the launch frame, v_W = q_WB (x) v_B (x)
+// q_WB*, and launch-frame vectors go to the body with q_WB* (x) v_W (x) q_WB. Float throughout: the
 // Cortex-M7's single-precision FPU is the fast path, and float carries the sensors' resolution.
 #pragma once
 

@@ -1,6 +1,6 @@
-// The flight's six states (seed section 3.2) and their triggers, with DESIGN.md section 4's
-// fixes (items 7 to 9). States only move forward, but for a false launch; each pyro channel fires
-// once, for a set time.
+// The flight's six states (the design document's section 3.2) and their triggers, with the fixes of
+// docs/DESIGN.md ("The state machine"). States only move forward, but for a false launch; each pyro
+// channel fires once, for a set time.
 //
 //   INITIAL -> ASCENT   |linear acceleration| > launch_accel held launch_hold_s
 //   ASCENT  -> CRUISE   estimated thrust < burnout_thrust (5 lbf) held burnout_hold_s, not

@@ -15,7 +15,7 @@
 namespace tvc::units {
 
 inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kG0 = 9.80665;  // standard gravity, m/s^2 (DESIGN.md g0)
+inline constexpr double kG0 = 9.80665;  // standard gravity, m/s^2 (docs/DESIGN.md, "Frames")
 inline constexpr double kDegToRad = kPi / 180.0;
 inline constexpr double kRadToDeg = 180.0 / kPi;
 inline constexpr double kFoot = 0.3048;                 // m, the international foot (exact)

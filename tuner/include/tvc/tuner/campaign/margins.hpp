@@ -27,7 +27,7 @@
 // attitude from the gyro's rectangular integral, theta_k = theta_{k-1} + T w_k; the Butterworth
 // biquad (the firmware's float coefficients) on the tilt error and on the rate; PID
 // alpha_cmd = -(Kp e_f + Ki I + Kd w_f) with I_k = I_{k-1} + T e_f (used before the update);
-// gimbal = alpha_cmd I' / (max(T, T_min) max(l, l_min)) (seed eq. 3.8 as the firmware bounds it).
+// gimbal = alpha_cmd I' / (max(T, T_min) max(l, l_min)) (eq. 3.8 as the firmware bounds it).
 // So, broken at the gimbal command, the loop is
 //   L(z) = g_c R(z) P(z) z^-L F(z) [ (Kp + Ki T z^-1 / (1 - z^-1)) T / (1 - z^-1) + Kd ],
 // g_c = I' / (max(T, T_min) max(l, l_min)), P(z) from the command to the sampled rate.

@@ -31,7 +31,7 @@ struct Objective {
 // Parses an objective name; throws std::runtime_error listing the known names.
 ObjectiveKind ParseObjective(std::string_view name);
 std::string_view ObjectiveName(ObjectiveKind kind);
-// One line per objective, for --help and the README.
+// One line per objective, for --help and docs/commands/tune.md.
 std::string ObjectiveHelp();
 
 // Score of one flight under the objective (before combining).

@@ -1,8 +1,8 @@
 // Airframe and scenario files (TOML) -> the shared parameter structs of tvc/core/params.hpp.
 //
 // Every key of a file maps 1:1 to the struct member of the same name. The keys, their defaults,
-// units, valid values and meanings are one table, config_schema.hpp (README "Airframe file" and
-// "Scenario file" print it: `tvc-tune keys airframe|scenario`). Loading is: parse (toml++), apply
+// units, valid values and meanings are one table, config_schema.hpp (docs/FORMATS.md prints it:
+// `tvc-tune keys airframe|scenario`). Loading is: parse (toml++), apply
 // the `--set section.key=value` overrides to the parsed table, reject unknown keys, read and
 // type-check every key of the schema, then validate the values (the rows' limits, then impossible
 // geometry, masses, limits and bounds across keys; NaN/inf everywhere). Every error is a

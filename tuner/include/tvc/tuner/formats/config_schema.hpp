@@ -9,7 +9,7 @@
 // Rows without a member are read by hand-written code (values derived from other keys, choices,
 // point tables, checks across keys); their `fallback` says in words what an omitted key gets.
 // The same rows give the keys `--set` / `--scenario-set` accept, the unknown-key check, the
-// text keys and the key reference in README.md (`tvc-tune keys --format markdown`).
+// text keys and the key reference in docs/FORMATS.md (`tvc-tune keys --format markdown`).
 //
 // Spread rows (scenario disturbances) also accept `<key>_sigma`.
 #pragma once
@@ -86,8 +86,8 @@ struct ScenarioSchema {
 const AirframeSchema& AirframeKeySchema();
 const ScenarioSchema& ScenarioKeySchema();
 
-// The key references of README.md ("Airframe file", "Scenario file"): a Markdown table of every
-// row, in the table's order. `file` is "airframe" or "scenario"; throws std::invalid_argument
+// The key references of docs/FORMATS.md ("Airframe file", "Scenario file"): a Markdown table of
+// every row, in the table's order. `file` is "airframe" or "scenario"; throws std::invalid_argument
 // otherwise.
 std::string KeysMarkdown(const std::string& file);
 

@@ -1,7 +1,7 @@
 // Flight logs -> LoggedFlight, the one shape `tvc-tune fit` consumes.
 //
 // Three formats, told apart by the first line (a column mapping forces the generic one):
-//  1. The project's own flight log (DESIGN.md section 7, written by the firmware): first line
+//  1. The project's own flight log (docs/FORMATS.md, written by the firmware): first line
 //     "# tvc-flight-log 1", second the column names, one row per control tick. Columns are found by
 //     name. altitude_agl_m = baro_altitude_m minus the pad altitude (the mean over the INITIAL
 //     rows; the first row's when there are none); axial_accel_mps2 = accel_z_mps2 (the IMU's
@@ -62,7 +62,7 @@ struct ChannelFacts {
   // firmware's or AltOS's vertical speed), which adds no information and is not fitted.
   bool measurement = true;
   // The reading shows the world this long before its time stamp (the own log's IMU values are one
-  // 10 ms fusion period old, DESIGN.md section 6).
+  // 10 ms fusion period old, docs/DESIGN.md, "Sensor and actuator figures").
   double latency_s = 0.0;
   std::optional<double> clip_limit;  // |reading| at which the sensor saturates, if known
   std::string time_column;           // the column its time stamps come from

@@ -1,5 +1,5 @@
 // The tuned values and the flight software's configuration, and the generated header that
-// carries both to the firmware build (DESIGN.md section 7).
+// carries both to the firmware build (docs/FORMATS.md, "Generated header").
 //
 // Every figure the header carries is an entry of the one table firmware/include/tvc/fw/
 // config_table.hpp; the reader, the writer, the checks and the tuned variables below expand it.
