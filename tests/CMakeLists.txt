@@ -41,6 +41,19 @@ add_test(NAME cli_end_to_end
 add_test(NAME docs_keys COMMAND ${PROJECT_SOURCE_DIR}/scripts/readme_keys.sh $<TARGET_FILE:tvc-tune>
                                 ${PROJECT_SOURCE_DIR}/docs/FORMATS.md)
 
+# Every link and file reference in README.md, firmware/README.md and docs/, and every docs page
+# and section a code comment cites, resolves inside the repository.
+add_test(NAME docs_links
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_docs_links.sh ${PROJECT_SOURCE_DIR})
+# The check fails, naming file and line, on a tree with broken references (tests/docs_links/broken):
+# a missing page, a missing anchor, a missing file, a missing section cited in a comment, a
+# comment citing a page that does not exist.
+add_test(NAME docs_links_catches_broken
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_docs_links.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/docs_links/broken)
+set_tests_properties(docs_links_catches_broken PROPERTIES PASS_REGULAR_EXPRESSION
+  "README[.]md:4: link [(]docs/MISSING[.]md[)][^\n]*\nREADME[.]md:5: link [(]docs/GUIDE[.]md#no-such-section[)][^\n]*\nREADME[.]md:6: path src/b[.]cpp[^\n]*\nsrc/a[.]cpp:1: cites docs/GUIDE[.]md, \"Installation\"[^\n]*\nsrc/a[.]cpp:2: cites DESIGN[.]md[^\n]*\ncheck_docs_links: 5 reference")
+
 # The committed finless example: its tuned header meets the margins and loses no flight.
 add_test(NAME finless_example
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/finless_example_test.sh $<TARGET_FILE:tvc-tune>
