@@ -184,7 +184,7 @@ AirframeSchema MakeAirframeSchema() {
       A::Number("site.elevation_m", AT(site.elevation_m), "m", Within(-500.0, 9000.0),
                 "launch-site elevation above sea level"),
       A::Flag("site.gravity_inverse_square", AT(site.gravity_inverse_square),
-              "true: g0 (r0 / (r0 + h))^2 (seed eq. 5.8); false: constant g0"),
+              "true: g0 (r0 / (r0 + h))^2 (eq. 5.8, docs/DESIGN.md); false: constant g0"),
       A::Number("tuning.min_gain_margin_db", AT(margin_limits.gain_margin_db), "dB", NonNegative(),
                 "least gain margin every tuned candidate keeps at rail exit, max q and burnout "
                 "(0: not required)"),

@@ -1164,7 +1164,7 @@ std::string Importer::Toml() {
   t += fmt::format("# Imported from {} by tvc-tune import-ork ({}).\n", file_,
                    sim == &none ? "no stored simulation" : "simulation \"" + sim->name + "\"");
   t +=
-      "# Stations from the nose tip, SI units. Keys are documented in README.md (Airframe file).\n";
+      "# Stations from the nose tip, SI units. Keys are documented in docs/FORMATS.md (Airframe file).\n";
   for (const auto& u : result_.unmapped) t += "# not mapped: " + u + "\n";
   for (const auto& n : result_.notes) t += "# note: " + n + "\n";
   t += fmt::format("name = \"{}\"\n\n", name_);
