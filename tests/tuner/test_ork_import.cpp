@@ -349,6 +349,48 @@ TEST(OrkImport, MassPropertiesMatchOpenRocketsAtIgnition) {
   }
 }
 
+// A cluster's motors and tubes sit off the axis: their offsets are in the roll inertia. Against
+// OpenRocket's stored rotational moment of inertia at ignition and after burnout (3 figures):
+// 10 % as for the transverse one (the shells' and fins' inertia approximated alike). The four-motor
+// cluster is 8 % low at ignition (16 % without the offsets): the propellant is still flown on the
+// axis (its 43 g at 14.8 mm would be 6 % of the total).
+TEST(OrkImport, AClustersOffsetsAreInItsRollInertia) {
+  const std::filesystem::path library = kData / "motors" / "RASAero_Motors.eng";
+  for (const auto& [file, sim] :
+       {std::pair{"clustered_motors.ork", 3}, std::pair{"airstart_timing.ork", 1},
+        std::pair{"simple_model_rocket.ork", 3}}) {
+    SCOPED_TRACE(file);
+    ScratchDir dir;
+    ImportOptions o;
+    o.simulation = sim;
+    o.motors = library;
+    o.out = dir.path() / "a.toml";
+    const ImportResult r = ImportOrk(kData / "openrocket" / file, o);
+    dir.Write("a.toml", r.airframe_toml);
+    if (!r.motor_file_text.empty())
+      dir.Write(r.motor_file_path.filename().string(), r.motor_file_text);
+    const Vehicle v = BuildVehicle(LoadAirframe(o.out));
+    const Series s = StoredSeries(kData / "openrocket" / file, sim);
+    const double ia0 = s.at("Rotational moment of inertia", 0);
+    std::size_t end = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.at("Thrust", i) > 0.0) end = i + 1;
+    const double ia1 = s.at("Rotational moment of inertia", end);
+    const double ours1 = v.mass.Properties(v.total_impulse, v.exhaust_velocity).inertia_axial;
+    std::printf("  %s roll inertia: at ignition %.3g vs %.3g, after burnout %.3g vs %.3g kg m^2\n",
+                file, v.liftoff.inertia_axial, ia0, ours1, ia1);
+    EXPECT_NEAR(v.liftoff.inertia_axial, ia0, 0.10 * ia0);
+    EXPECT_NEAR(ours1, ia1, 0.10 * ia1);
+  }
+  // A motor mount off the axis would pitch the rocket with its thrust: refused, naming it.
+  ScratchDir dir;
+  const std::string e = ErrorOf([&] {
+    ImportEdited(dir, InsertAfter("<innertube>", "<radialposition>0.01</radialposition>"),
+                 "offaxis.ork");
+  });
+  EXPECT_TRUE(Contains(e, "a motor mount off the rocket's axis (radial position 0.01 m)")) << e;
+}
+
 TEST(OrkImport, BarrowmanCpMatchesOpenRocketsAtLowMach) {
   // OpenRocket's CP at Mach 0.1 and near-zero angle of attack (its body lift vanishes there and
   // the fins' Prandtl-Glauert factor is 0.995): the same Barrowman sums, to the stored 1 mm.

@@ -32,13 +32,53 @@ constexpr double kMaxStatedCd = 100.0;
 // The XML inside an .ork: OpenRocket's designs with a dozen stored simulations stay under 30 MB.
 constexpr std::size_t kMaxOrkXmlBytes = std::size_t{64} << 20;
 
-// OpenRocket's cluster arrangements (ClusterConfiguration) by their motor counts.
+// OpenRocket's cluster arrangements (ClusterConfiguration): the tubes' centres in units of the
+// cluster separation (twice the tube's outer radius times the cluster scale); null for a name
+// that is none of them.
+const std::vector<std::array<double, 2>>* ClusterPoints(const std::string& name) {
+  const double r3 = std::sqrt(3.0), h2 = std::sqrt(0.5), r5 = 1.0 / (2.0 * std::sin(kPi / 5.0));
+  const auto ring = [](int n, double r, bool centre) {
+    std::vector<std::array<double, 2>> p;
+    if (centre) p.push_back({0.0, 0.0});
+    for (int k = 0; k < n; ++k) {
+      p.push_back({r * std::sin(2.0 * kPi * k / n), r * std::cos(2.0 * kPi * k / n)});
+    }
+    return p;
+  };
+  static const std::map<std::string, std::vector<std::array<double, 2>>> kPoints = {
+      {"single", {{0.0, 0.0}}},
+      {"double", {{-0.5, 0.0}, {0.5, 0.0}}},
+      {"3-row", {{-1.0, 0.0}, {0.0, 0.0}, {1.0, 0.0}}},
+      {"4-row", {{-1.5, 0.0}, {-0.5, 0.0}, {0.5, 0.0}, {1.5, 0.0}}},
+      {"3-ring", {{-0.5, -0.5 / r3}, {0.5, -0.5 / r3}, {0.0, 1.0 / r3}}},
+      {"4-ring", {{-0.5, 0.5}, {0.5, 0.5}, {0.5, -0.5}, {-0.5, -0.5}}},
+      {"5-ring", ring(5, r5, false)},
+      {"6-ring", ring(6, 1.0, false)},
+      {"3-star", ring(3, 1.0, true)},
+      {"4-star", {{0.0, 0.0}, {-h2, h2}, {h2, h2}, {h2, -h2}, {-h2, -h2}}},
+      {"5-star", ring(5, 1.0, true)},
+      {"6-star", ring(6, 1.0, true)}};
+  const auto it = kPoints.find(name.empty() ? "single" : name);
+  return it == kPoints.end() ? nullptr : &it->second;
+}
+
 int ClusterCount(const std::string& name) {
-  static const std::map<std::string, int> kCounts = {
-      {"single", 1}, {"double", 2}, {"3-row", 3},  {"4-row", 4},  {"3-ring", 3}, {"4-ring", 4},
-      {"5-ring", 5}, {"6-ring", 6}, {"3-star", 4}, {"4-star", 5}, {"5-star", 6}, {"6-star", 7}};
-  const auto it = kCounts.find(name.empty() ? "single" : name);
-  return it == kCounts.end() ? 0 : it->second;
+  const auto* p = ClusterPoints(name);
+  return p == nullptr ? 0 : static_cast<int>(p->size());
+}
+
+// The mean square distance from the rocket's axis of a cluster's tube centres (an inner tube's
+// cluster about its own centre, which is on the axis: the arrangements are centred).
+double ClusterOffset2(pugi::xml_node tube) {
+  const auto* points = ClusterPoints(tube.child_value("clusterconfiguration"));
+  if (points == nullptr) return 0.0;
+  const std::string scale_text = tube.child_value("clusterscale");
+  const double scale = scale_text.empty() ? 1.0 : std::strtod(scale_text.c_str(), nullptr);
+  const double sep = 2.0 * std::strtod(tube.child_value("outerradius"), nullptr) * scale;
+  double sum = 0.0;
+  for (const auto& q : *points) sum += q[0] * q[0] + q[1] * q[1];
+  const double d2 = sep * sep * sum / static_cast<double>(points->size());
+  return std::isfinite(d2) ? d2 : 0.0;
 }
 
 std::string F(double v) { return FormatDouble(v); }
@@ -249,6 +289,7 @@ class Importer {
     std::string name;
     double nozzle_x = 0.0;
     int count = 1;                              // motors in its cluster
+    double offset2 = 0.0;                       // their mean square distance from the axis
     std::map<std::string, MountMotor> motors;   // by configuration id
     std::map<std::string, Ignition> ignitions;  // by configuration id
     Ignition default_ignition;
@@ -264,7 +305,8 @@ class Importer {
   const MotorData* FindMotor(const MountMotor& m);
   std::string SpecOf(const MotorData& m) const;
   std::string Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
-                        double& cg_from_nozzle, std::vector<const MotorData*>& found);
+                        double& cg_from_nozzle, double& casing_radius,
+                        std::vector<const MotorData*>& found);
   std::vector<MotorData> library_;
   std::vector<RaspSkipped> library_skipped_;
   bool library_read_ = false;
@@ -495,10 +537,14 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   double child_ri = pri, child_ro = pro;
   if (kind == "innertube") {
     const double ro = Num(c, "outerradius"), t = Num(c, "thickness");
-    // A cluster is that many tubes side by side (their offsets from the axis add to the axial
-    // inertia only, left out).
+    // A cluster is that many tubes side by side, their offsets from the axis in the moments of
+    // inertia (the transverse one averaged over the two axes, as the model is axisymmetric).
     const int tubes = std::max(1, ClusterCount(c.child_value("clusterconfiguration")));
-    for (int k = 0; k < tubes; ++k) instances(Tube(x, len, ro, ro - t, rho));
+    const double d2 = ClusterOffset2(c);
+    MassProps one = Tube(x, len, ro, ro - t, rho);
+    one.ia += one.m * d2;
+    one.it += one.m * d2 / 2.0;
+    for (int k = 0; k < tubes; ++k) instances(one);
     if (c.child("motormount")) MotorMount(c, x, len);
     child_ri = ro - t;
     child_ro = ro;
@@ -788,6 +834,11 @@ void Importer::MotorMount(pugi::xml_node c, double x, double len) {
     if (mount.count == 0)
       Fail(Name(c) + ": cluster \"" + c.child_value("clusterconfiguration") + "\" is not one of " +
            "OpenRocket's arrangements");
+    mount.offset2 = ClusterOffset2(c);
+  }
+  if (Num(c, "radialposition") != 0.0) {
+    Fail(Name(c) + ": a motor mount off the rocket's axis (radial position " +
+         c.child_value("radialposition") + " m): the SIL flies the thrust on the axis");
   }
   for (pugi::xml_node m : mm.children("motor")) {
     MountMotor motor;
@@ -1022,11 +1073,12 @@ std::string Importer::SpecOf(const MotorData& m) const {
 // for motors of one exhaust velocity). The motors' offsets from the axis are left out (they add
 // to the axial moment of inertia only).
 std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
-                                double& cg_from_nozzle, std::vector<const MotorData*>& found) {
+                                double& cg_from_nozzle, double& casing_radius,
+                                std::vector<const MotorData*>& found) {
   struct Part {
     const MotorData* m;
     int n;
-    double t0, nozzle;
+    double t0, nozzle, offset2;
   };
   std::vector<Part> parts;
   std::string name, summary;
@@ -1035,7 +1087,7 @@ std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzl
     if (m == nullptr)
       Fail("motor " + u.motor.maker + " " + u.motor.designation + " of " + u.mount->name +
            " is not in the motor file: every motor of a cluster must be (--motors)");
-    parts.push_back({m, u.mount->count, u.ignition_s, u.mount->nozzle_x});
+    parts.push_back({m, u.mount->count, u.ignition_s, u.mount->nozzle_x, u.mount->offset2});
     found.push_back(m);
     const std::string n = u.mount->count > 1 ? std::to_string(u.mount->count) + "x" : "";
     name += (name.empty() ? "" : "+") + n + m->designation;
@@ -1055,7 +1107,7 @@ std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzl
     const double w = (tau - m.time_s[i - 1]) / (m.time_s[i] - m.time_s[i - 1]);
     return m.thrust_n[i - 1] + w * (m.thrust_n[i] - m.thrust_n[i - 1]);
   };
-  double propellant = 0.0, loaded = 0.0, moment = 0.0, diameter = 0.0;
+  double propellant = 0.0, loaded = 0.0, moment = 0.0, diameter = 0.0, spin = 0.0;
   double fore = std::numeric_limits<double>::infinity();
   nozzle_x = -std::numeric_limits<double>::infinity();
   for (const Part& p : parts) nozzle_x = std::max(nozzle_x, p.nozzle);
@@ -1064,11 +1116,14 @@ std::string Importer::Composite(const std::vector<MotorUse>& uses, double& nozzl
     loaded += p.n * p.m->loaded_kg;
     const double cg = p.nozzle - p.m->cg_from_nozzle_m.value_or(0.5 * p.m->length_m);
     moment += p.n * p.m->loaded_kg * cg;
+    // The casings as thin tubes about the rocket's axis: radius^2 + offset^2 each.
+    spin += p.n * p.m->loaded_kg * (0.25 * p.m->diameter_m * p.m->diameter_m + p.offset2);
     fore = std::min(fore, p.nozzle - p.m->length_m);
     diameter = std::max(diameter, p.m->diameter_m);
   }
   length = nozzle_x - fore;
   cg_from_nozzle = nozzle_x - moment / loaded;
+  casing_radius = std::sqrt(spin / loaded);
   std::string eng = fmt::format(
       "; {}: the motors' thrust curves summed, each from its ignition (tvc-tune import-ork, {})\n"
       "{} {} {} 0 {} {} cluster\n",
@@ -1114,7 +1169,7 @@ std::string Importer::Toml() {
   if (dry_.m <= 0.0) Fail("the design's components add up to no mass");
   const std::vector<MotorUse> uses = UsesOf(sim->config_id);
   double nozzle_x = mounts_.front().nozzle_x, motor_len = 0.1;
-  std::optional<double> motor_cg;
+  std::optional<double> motor_cg, casing_radius;
   std::string motor_file;
   const auto delay_of = [](const MountMotor& m) -> std::optional<double> {
     char* end = nullptr;
@@ -1128,9 +1183,10 @@ std::string Importer::Toml() {
     if (const MotorData* m = FindMotor(uses[0].motor)) motor_file = SpecOf(*m);
     ejection_delay_s_ = delay_of(uses[0].motor);
   } else if (!uses.empty()) {
-    double cg = 0.0;
+    double cg = 0.0, radius = 0.0;
     std::vector<const MotorData*> found;
-    result_.motor_file_text = Composite(uses, nozzle_x, motor_len, cg, found);
+    result_.motor_file_text = Composite(uses, nozzle_x, motor_len, cg, radius, found);
+    casing_radius = radius;
     result_.motor_file_path = opt_.out.parent_path() / (opt_.out.stem().string() + "_motors.eng");
     motor_file = result_.motor_file_path.filename().string();
     motor_cg = cg;
@@ -1163,8 +1219,8 @@ std::string Importer::Toml() {
   std::string t;
   t += fmt::format("# Imported from {} by tvc-tune import-ork ({}).\n", file_,
                    sim == &none ? "no stored simulation" : "simulation \"" + sim->name + "\"");
-  t +=
-      "# Stations from the nose tip, SI units. Keys are documented in docs/FORMATS.md (Airframe file).\n";
+  t += "# Stations from the nose tip, SI units. Keys are documented in docs/FORMATS.md (Airframe "
+       "file).\n";
   for (const auto& u : result_.unmapped) t += "# not mapped: " + u + "\n";
   for (const auto& n : result_.notes) t += "# note: " + n + "\n";
   t += fmt::format("name = \"{}\"\n\n", name_);
@@ -1246,6 +1302,11 @@ std::string Importer::Toml() {
                    F(nozzle_x));
   if (motor_cg) {
     t += fmt::format("cg_from_nozzle_m = {}   # the loaded motors' centre of mass\n", F(*motor_cg));
+  }
+  if (casing_radius) {
+    t += fmt::format(
+        "casing_radius_m = {}   # one casing with the motors' roll inertia (radius and offset)\n",
+        F(*casing_radius));
   }
   t += "\n";
   const double pivot = std::max(nozzle_x - 0.25 * motor_len, dry_.cg + 0.01);
