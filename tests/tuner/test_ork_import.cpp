@@ -3,9 +3,13 @@
 // centre of pressure, the geometry drag estimate, and every stored simulation flown passive on the
 // same motor and launch conditions.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <zip.h>
 
+#include <chrono>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <pugixml.hpp>
@@ -540,7 +544,7 @@ TEST(OrkImport, HostileSizesAreRefusedWithinBoundedMemory) {
   WriteZip(bomb, std::string(std::size_t{80} << 20, ' '));  // 80 MiB of spaces, 80 kB deflated
   EXPECT_LT(std::filesystem::file_size(bomb), std::uintmax_t{1} << 20);
   const std::string e = ErrorOf([&] { ImportOrk(bomb, o); });
-  EXPECT_TRUE(Contains(e, "bomb.ork: rocket.ork inflates to more than 64 MiB")) << e;
+  EXPECT_TRUE(Contains(e, "bomb.ork: rocket.ork inflates to more than 32 MiB")) << e;
 
   for (const char* count : {"1e53", "-3", "2.5", "1000000000"}) {
     SCOPED_TRACE(count);
@@ -566,6 +570,118 @@ TEST(OrkImport, HostileSizesAreRefusedWithinBoundedMemory) {
         "lugs.ork");
   });
   EXPECT_TRUE(Contains(lugs, "instancecount 1e9 is not a whole number in [1, 1000]")) << lugs;
+}
+
+// The peak resident memory (MiB) that `fn` adds and its wall time (s), run in a child process whose
+// peak is reset first (Linux's clear_refs), and the message of the exception it threw.
+struct Cost {
+  double mib = -1.0, seconds = -1.0;
+  std::string error;
+};
+Cost CostOf(const std::function<void()>& fn) {
+  int out[2];
+  if (pipe(out) != 0) return {};
+  const pid_t child = fork();
+  if (child == 0) {
+    close(out[0]);
+    std::ofstream("/proc/self/clear_refs") << "5";
+    const auto status_kib = [](const char* key) {
+      std::ifstream status("/proc/self/status");
+      for (std::string line; std::getline(status, line);)
+        if (line.rfind(key, 0) == 0) return std::stod(line.substr(std::string(key).size()));
+      return -1.0;
+    };
+    const double before = status_kib("VmRSS:");
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string error;
+    try {
+      fn();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double kib = status_kib("VmHWM:") - before;
+    const std::string msg = std::to_string(kib / 1024.0) + " " + std::to_string(s) + " " + error;
+    (void)!write(out[1], msg.data(), msg.size());
+    _exit(0);
+  }
+  close(out[1]);
+  std::string msg;
+  char buf[4096];
+  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) msg.append(buf, static_cast<size_t>(n));
+  close(out[0]);
+  waitpid(child, nullptr, 0);
+  Cost c;
+  std::istringstream in(msg);
+  in >> c.mib >> c.seconds;
+  std::getline(in >> std::ws, c.error);
+  return c;
+}
+
+// Designs too large or too deep are refused before they are read, in bounded memory: a zip bomb,
+// 10^5 components, a tree 40 deep, 2.1 million empty elements, a free-form fin of 2000 points and
+// 1001 stored simulations. Each within 100 MiB (the figures are printed; time is for the record).
+TEST(OrkImport, WideDeepAndLargeDesignsAreRefusedWithinBoundedMemory) {
+  ScratchDir dir;
+  ImportOptions o;
+  o.out = dir.path() / "x.toml";
+  const std::string head = "<?xml version='1.0'?><openrocket><rocket><name>R</name><subcomponents>";
+  const std::string tail = "</subcomponents></rocket></openrocket>";
+  std::string wide = head + "<stage><subcomponents>";
+  for (int i = 0; i < 100000; ++i) wide += "<masscomponent><mass>0.001</mass></masscomponent>";
+  wide += "</subcomponents></stage>" + tail;
+  std::string deep = head;
+  for (int i = 0; i < 40; ++i) deep += "<stage><subcomponents>";
+  for (int i = 0; i < 40; ++i) deep += "</subcomponents></stage>";
+  deep += tail;
+  std::string many = head + "<stage><subcomponents><nosecone>";
+  for (int i = 0; i < 2100000; ++i) many += "<x/>";
+  many += "</nosecone></subcomponents></stage>" + tail;
+  std::string points = ReadOrkXml(kSimple);
+  {
+    std::string fin = "<freeformfinset><name>Many</name><finpoints>";
+    for (int i = 0; i < 2000; ++i) fin += "<point x='" + std::to_string(i * 1e-4) + "' y='0.01'/>";
+    fin += "</finpoints></freeformfinset>";
+    points.insert(points.find("<trapezoidfinset>"), fin);
+  }
+  std::string sims = ReadOrkXml(kSimple);
+  {
+    const size_t a = sims.find("<simulation ");
+    const size_t b = sims.find("</simulation>", a) + 13;
+    std::string one = sims.substr(a, b - a);
+    const size_t d = one.find("<databranch");  // the stored rows: 1001 copies would pass 32 MiB
+    one.erase(d, one.find("</databranch>") + 13 - d);
+    std::string more;
+    for (int i = 0; i < 1001; ++i) more += one;
+    sims.replace(a, b - a, more);
+  }
+  const auto bomb = dir.path() / "bomb.ork";
+  WriteZip(bomb, std::string(std::size_t{80} << 20, ' '));
+  const struct {
+    const char* what;
+    std::function<void()> run;
+    const char* error;
+  } cases[] = {
+      {"zip bomb (80 MiB)", [&] { ImportOrk(bomb, o); }, "inflates to more than 32 MiB"},
+      {"10^5 components", [&] { ImportOrkBytes(wide, "wide.ork", o); },
+       "wide.ork: more than 10000 components"},
+      {"40 deep", [&] { ImportOrkBytes(deep, "deep.ork", o); }, ": nested more than 32 deep"},
+      {"2.1e6 elements", [&] { ImportOrkBytes(many, "many.ork", o); },
+       "many.ork: rocket.ork holds more than 1000000 XML elements"},
+      {"2000 fin points", [&] { ImportOrkBytes(points, "points.ork", o); },
+       "freeformfinset \"Many\": more than 1000 fin points"},
+      {"1001 simulations", [&] { ImportOrkBytes(sims, "sims.ork", o); },
+       "more than 1000 stored simulations"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    const Cost cost = CostOf(c.run);
+    std::printf("  %-18s refused in %.3f s, peak %.1f MiB: %s\n", c.what, cost.seconds, cost.mib,
+                cost.error.c_str());
+    EXPECT_TRUE(Contains(cost.error, c.error)) << cost.error;
+    EXPECT_GT(cost.mib, 0.0);
+    EXPECT_LT(cost.mib, 100.0);
+  }
 }
 
 }  // namespace

@@ -30,7 +30,16 @@ constexpr int kMaxFins = 64;
 // The largest C_d override read (OpenRocket takes any; beyond this it is a slip).
 constexpr double kMaxStatedCd = 100.0;
 // The XML inside an .ork: OpenRocket's designs with a dozen stored simulations stay under 30 MB.
-constexpr std::size_t kMaxOrkXmlBytes = std::size_t{64} << 20;
+constexpr std::size_t kMaxOrkXmlBytes = std::size_t{32} << 20;
+// Bounds on what a design may hold, so that a hostile file costs bounded memory and time: XML
+// elements (checked on the text before it is parsed), components in the rocket's tree and their
+// nesting, parts after instancing, a free-form fin's points and the stored simulations.
+constexpr std::size_t kMaxXmlElements = 1'000'000;
+constexpr int kMaxComponents = 10'000;
+constexpr int kMaxDepth = 32;
+constexpr int kMaxParts = 100'000;
+constexpr std::size_t kMaxFinPoints = 1'000;
+constexpr int kMaxSimulations = 1'000;
 
 // OpenRocket's cluster arrangements (ClusterConfiguration): the tubes' centres in units of the
 // cluster separation (twice the tube's outer radius times the cluster scale); null for a name
@@ -156,7 +165,7 @@ class Importer {
   Importer(std::string file, const ImportOptions& options)
       : file_(std::move(file)), opt_(options) {}
 
-  ImportResult Run(const std::string& xml);
+  ImportResult Run(std::string& xml);  // parsed in place
 
  private:
   [[noreturn]] void Fail(const std::string& what) const {
@@ -248,6 +257,8 @@ class Importer {
   }
   void AssemblyCd(pugi::xml_node assembly, const std::vector<pugi::xml_node>& stages);
   std::optional<double> default_roughness_;  // the nose's finish, aero.surface_roughness_m
+  void CheckTree(pugi::xml_node rocket);
+  int parts_ = 0;              // parts instanced so far (kMaxParts)
   bool cd_inherited_ = false;  // inside a part whose stated C_d covers its subcomponents
   double cd_added_ = 0.0;      // stated C_d of the stage and rocket (aero.cd_added)
   struct Section {
@@ -307,8 +318,7 @@ class Importer {
   std::string Composite(const std::vector<MotorUse>& uses, double& nozzle_x, double& length,
                         double& cg_from_nozzle, double& casing_radius,
                         std::vector<const MotorData*>& found);
-  std::vector<MotorData> library_;
-  std::vector<RaspSkipped> library_skipped_;
+  MotorLibrary library_;
   bool library_read_ = false;
   bool ejection_deploy_ = false;            // a parachute opens at the ejection charge
   std::optional<double> ejection_delay_s_;  // after burnout, for the scenario
@@ -528,6 +538,11 @@ MassProps Importer::Component(pugi::xml_node c, double px, double plen, double p
   const double sep = Num(c, "instanceseparation");
   std::vector<MassProps> own;
   auto instances = [&](MassProps one) {
+    parts_ += count;
+    if (parts_ > kMaxParts)
+      Fail(Name(c) +
+           fmt::format(": more than {} parts in the design, instances counted (the limit)",
+                       kMaxParts));
     for (int i = 0; i < count; ++i) {
       MassProps p = one;
       p.cg += i * sep;
@@ -694,6 +709,8 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   } else {
     f.shape = "freeform";
     for (pugi::xml_node p : c.child("finpoints").children("point")) {
+      if (f.points.size() == kMaxFinPoints)
+        Fail(Name(c) + fmt::format(": more than {} fin points (the limit)", kMaxFinPoints));
       f.points.push_back({p.attribute("x").as_double(), p.attribute("y").as_double()});
     }
     if (f.points.size() < 3) Fail(Name(c) + ": fewer than 3 fin points");
@@ -740,6 +757,25 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
     return;
   }
   fins_.push_back(f);
+}
+
+// The component tree within bounds before any of it is read: at most kMaxComponents components,
+// nested at most kMaxDepth deep (walked without recursion).
+void Importer::CheckTree(pugi::xml_node rocket) {
+  std::vector<std::pair<pugi::xml_node, int>> open = {{rocket, 0}};
+  int components = 0;
+  while (!open.empty()) {
+    const auto [n, depth] = open.back();
+    open.pop_back();
+    for (pugi::xml_node c : n.child("subcomponents").children()) {
+      if (++components > kMaxComponents)
+        Fail(fmt::format("more than {} components (the limit for a design)", kMaxComponents));
+      if (depth + 1 > kMaxDepth)
+        Fail(Name(c) +
+             fmt::format(": nested more than {} deep (the limit for a design)", kMaxDepth));
+      open.push_back({c, depth + 1});
+    }
+  }
 }
 
 // OpenRocket's surface finishes, as roughness heights (its ExternalComponent.Finish).
@@ -882,7 +918,11 @@ std::vector<Importer::MotorUse> Importer::UsesOf(const std::string& config) {
 }
 
 void Importer::Simulations(pugi::xml_node root) {
+  int stored = 0;
   for (pugi::xml_node s : root.child("simulations").children("simulation")) {
+    if (++stored > kMaxSimulations)
+      Fail(
+          fmt::format("more than {} stored simulations (the limit for a design)", kMaxSimulations));
     OrkSimulation sim;
     sim.name = s.child_value("name");
     const pugi::xml_node c = s.child("conditions");
@@ -962,12 +1002,13 @@ const MotorData* Importer::FindMotor(const MountMotor& s) {
       {"gorilla rocket motors", {"gm", "gorilla"}},
       {"contrail rockets", {"cr", "contrail"}},
   };
-  if (!library_read_) {
-    library_ = LoadAllMotors(*opt_.motors, &library_skipped_);
+  if (opt_.library == nullptr && !library_read_) {
+    library_.motors = LoadAllMotors(*opt_.motors, &library_.skipped);
     library_read_ = true;
   }
-  const std::vector<MotorData>& all = library_;
-  const std::vector<RaspSkipped>& skipped = library_skipped_;
+  const MotorLibrary& library = opt_.library != nullptr ? *opt_.library : library_;
+  const std::vector<MotorData>& all = library.motors;
+  const std::vector<RaspSkipped>& skipped = library.skipped;
   const std::string maker = Lower(s.maker);
   const auto maker_ok = [&](const std::string& m) {
     const std::string lm = Lower(m);
@@ -1360,14 +1401,20 @@ std::string Importer::Scenario(const OrkSimulation& s) const {
   return t;
 }
 
-ImportResult Importer::Run(const std::string& xml) {
+ImportResult Importer::Run(std::string& xml) {
+  if (const auto tags = static_cast<std::size_t>(std::count(xml.begin(), xml.end(), '<'));
+      tags > 2 * kMaxXmlElements) {
+    Fail(fmt::format("rocket.ork holds more than {} XML elements (the limit for a design)",
+                     kMaxXmlElements));
+  }
   pugi::xml_document doc;
-  const pugi::xml_parse_result ok = doc.load_buffer(xml.data(), xml.size());
+  const pugi::xml_parse_result ok = doc.load_buffer_inplace(xml.data(), xml.size());
   if (!ok) Fail(std::string("rocket.ork is not well-formed XML: ") + ok.description());
   const pugi::xml_node root = doc.child("openrocket");
   if (!root) Fail("no <openrocket> document (not an OpenRocket design)");
   const pugi::xml_node rocket = root.child("rocket");
   if (!rocket) Fail("no <rocket> in the design");
+  CheckTree(rocket);
   name_ = rocket.child_value("name");
   for (pugi::xml_node mc : rocket.children("motorconfiguration")) {
     if (std::string(mc.attribute("default").value()) == "true") {
@@ -1428,9 +1475,17 @@ ImportResult Importer::Run(const std::string& xml) {
 
 }  // namespace
 
-std::string ReadOrkXml(const std::filesystem::path& ork) {
-  const std::string bytes = ReadFile(ork);
-  if (bytes.rfind("<?xml", 0) == 0 || bytes.rfind("<openrocket", 0) == 0) return bytes;
+namespace {
+
+std::string OrkXml(const std::string& bytes, const std::string& file) {
+  const std::filesystem::path ork(file);
+  if (bytes.rfind("<?xml", 0) == 0 || bytes.rfind("<openrocket", 0) == 0) {
+    if (bytes.size() > kMaxOrkXmlBytes) {
+      throw std::runtime_error(fmt::format("{}: larger than {} MiB (the limit for a design)", file,
+                                           kMaxOrkXmlBytes >> 20));
+    }
+    return bytes;
+  }
   if (bytes.size() < 4 || bytes.compare(0, 2, "PK") != 0) {
     throw std::runtime_error(ork.string() +
                              ": neither a zip archive nor XML (not an OpenRocket .ork file)");
@@ -1487,9 +1542,21 @@ std::string ReadOrkXml(const std::filesystem::path& ork) {
   return xml;
 }
 
+}  // namespace
+
+std::string ReadOrkXml(const std::filesystem::path& ork) {
+  return OrkXml(ReadFile(ork), ork.string());
+}
+
 ImportResult ImportOrk(const std::filesystem::path& ork, const ImportOptions& options) {
-  const std::string xml = ReadOrkXml(ork);
+  std::string xml = ReadOrkXml(ork);
   return Importer(ork.string(), options).Run(xml);
+}
+
+ImportResult ImportOrkBytes(const std::string& bytes, const std::string& name,
+                            const ImportOptions& options) {
+  std::string xml = OrkXml(bytes, name);
+  return Importer(name, options).Run(xml);
 }
 
 }  // namespace tvc::tuner

@@ -27,6 +27,9 @@
 #include <string>
 #include <vector>
 
+#include "tvc/core/params.hpp"
+#include "tvc/core/rasp.hpp"
+
 namespace tvc::tuner {
 
 struct OrkSimulation {
@@ -47,10 +50,18 @@ struct OrkSimulation {
   std::optional<double> apogee_m, time_to_apogee_s, max_speed_mps, rod_exit_speed_mps;
 };
 
+// A multi-motor file, read: the motors and the entries it skipped (LoadAllMotors).
+struct MotorLibrary {
+  std::vector<MotorData> motors;
+  std::vector<RaspSkipped> skipped;
+};
+
 struct ImportOptions {
   int simulation = 1;  // which stored simulation's motor and launch rod to write (from 1)
   std::optional<std::filesystem::path> motors;  // motor file to look the motor up in
   std::filesystem::path out;                    // where the airframe will be written
+  // `motors` already read, for a caller that imports many designs (null: read when needed).
+  const MotorLibrary* library = nullptr;
 };
 
 struct ImportResult {
@@ -69,6 +80,10 @@ struct ImportResult {
 
 // Throws std::runtime_error("<file>: ...") on a file that is not an OpenRocket design.
 ImportResult ImportOrk(const std::filesystem::path& ork, const ImportOptions& options);
+
+// The same from the file's bytes in memory; `name` stands for the file in messages.
+ImportResult ImportOrkBytes(const std::string& bytes, const std::string& name,
+                            const ImportOptions& options);
 
 // The XML document inside an .ork (unzipped; a plain XML file is returned as it is).
 std::string ReadOrkXml(const std::filesystem::path& ork);
