@@ -17,6 +17,7 @@
 #include "tvc/fw/config.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/config_schema.hpp"
+#include "tvc/tuner/formats/enum_names.hpp"
 #include "tvc/tuner/formats/motor_file.hpp"
 
 namespace tvc::tuner {
@@ -590,18 +591,13 @@ void ReadFaults(const Reader& r, FaultScenario& f) {
   }
 }
 
-NoseShape ParseNoseShape(const Reader& r, const std::string& text) {
-  if (text == "ogive") return NoseShape::kOgive;
-  if (text == "conical") return NoseShape::kConical;
-  if (text == "parabolic") return NoseShape::kParabolic;
-  if (text == "von_karman") return NoseShape::kVonKarman;
-  if (text == "ellipsoid") return NoseShape::kEllipsoid;
-  if (text == "power") return NoseShape::kPower;
-  if (text == "parabolic_series") return NoseShape::kParabolicSeries;
-  if (text == "haack") return NoseShape::kHaack;
-  r.Fail("nose.shape", "unknown shape \"" + text +
-                           "\" (ogive, conical, parabolic, von_karman, ellipsoid, power, "
-                           "parabolic_series, haack)");
+// The value a choice key names, from its enum_names.hpp table; an unknown name fails listing the
+// table's ("unknown fin shape \"x\" (trapezoidal, elliptical, freeform)").
+template <class E, std::size_t N>
+E ParseChoice(const Reader& r, const std::string& key, const std::string& text,
+              const std::array<EnumName<E>, N>& table, const std::string& what) {
+  if (const auto v = ParseEnum(table, text)) return *v;
+  r.Fail(key, "unknown " + what + " \"" + text + "\" (" + NameList(table) + ")");
 }
 
 // A C_d(Mach) table as CSV: "Mach,C_d" per line (comma, semicolon, tab or space separated), an
@@ -703,7 +699,9 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
                ")");
   }
 
-  if (auto shape = r.OptString("nose.shape")) a.nose.shape = ParseNoseShape(r, *shape);
+  if (auto shape = r.OptString("nose.shape")) {
+    a.nose.shape = ParseChoice(r, "nose.shape", *shape, kNoseShapeNames, "shape");
+  }
   if (a.nose.length_m >= length) {
     r.Fail("nose.length_m", "nose (" + Num(a.nose.length_m) + " m) is not shorter than the body (" +
                                 Num(length) + " m)");
@@ -745,28 +743,11 @@ Airframe LoadAirframe(const std::filesystem::path& path, const std::vector<std::
     }
     fins.count = static_cast<int>(*count);
     if (auto shape = r.OptString(f + ".shape")) {
-      if (*shape == "trapezoidal") {
-        fins.shape = FinShape::kTrapezoidal;
-      } else if (*shape == "elliptical") {
-        fins.shape = FinShape::kElliptical;
-      } else if (*shape == "freeform") {
-        fins.shape = FinShape::kFreeform;
-      } else {
-        r.Fail(f + ".shape",
-               "unknown fin shape \"" + *shape + "\" (trapezoidal, elliptical, freeform)");
-      }
+      fins.shape = ParseChoice(r, f + ".shape", *shape, kFinShapeNames, "fin shape");
     }
     if (auto cs = r.OptString(f + ".cross_section")) {
-      if (*cs == "square") {
-        fins.cross_section = FinCrossSection::kSquare;
-      } else if (*cs == "rounded") {
-        fins.cross_section = FinCrossSection::kRounded;
-      } else if (*cs == "airfoil") {
-        fins.cross_section = FinCrossSection::kAirfoil;
-      } else {
-        r.Fail(f + ".cross_section",
-               "unknown cross-section \"" + *cs + "\" (square, rounded, airfoil)");
-      }
+      fins.cross_section =
+          ParseChoice(r, f + ".cross_section", *cs, kFinCrossSectionNames, "cross-section");
     }
     r.ReadRows(schema.fins, fins, f);
     fins.surface_roughness_m = r.OptNumber(f + ".surface_roughness_m");

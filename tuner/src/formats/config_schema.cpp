@@ -6,6 +6,7 @@
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/vehicle_variation.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/enum_names.hpp"
 
 namespace tvc::tuner {
 
@@ -108,9 +109,8 @@ AirframeSchema MakeAirframeSchema() {
                   Positive(), "pitch/yaw moment of inertia about its own centre of mass"),
       A::Required("mass.inertia_axial_kgm2", AT(mass.inertia_axial_kgm2), "kg m^2", Positive(),
                   "roll moment of inertia, at most twice the transverse one"),
-      A::Hand("nose.shape", K::kString, "", "ogive", NoLimits(),
-              "ogive (tangent), conical, parabolic (paraboloid), von_karman, ellipsoid, power, "
-              "parabolic_series, haack"),
+      A::Hand("nose.shape", K::kString, "", std::string(Name(NoseParams{}.shape)), NoLimits(),
+              NameList(kNoseShapeNames, true)),
       A::Required("nose.length_m", AT(nose.length_m), "m", Positive(), "shorter than the body"),
       A::Hand("nose.shape_parameter", K::kNumber, "", "power 0.5, parabolic_series 1, haack 0",
               Within(0.0, 1.0),
@@ -210,8 +210,8 @@ AirframeSchema MakeAirframeSchema() {
   s.fins = {
       F::Hand("fins.count", K::kInteger, "", "required", NoLimits(),
               "0 (finless), or 1 to 8 (1 or 2: their lift averaged over roll)"),
-      F::Hand("fins.shape", K::kString, "", "trapezoidal", NoLimits(),
-              "trapezoidal, elliptical, freeform"),
+      F::Hand("fins.shape", K::kString, "", std::string(Name(FinParams{}.shape)), NoLimits(),
+              NameList(kFinShapeNames)),
       F::Hand("fins.position_m", K::kNumber, "m", with_fins, NoLimits(),
               "root leading edge station; the root ends inside the body"),
       F::Hand("fins.root_chord_m", K::kNumber, "m", with_fins, Positive(),
@@ -224,8 +224,8 @@ AirframeSchema MakeAirframeSchema() {
               "freeform: [[x, y], ...] from the root leading edge (0, 0) round to the root "
               "trailing edge (x aft, y outward)"),
       F::Number("fins.thickness_m", AT(thickness_m), "m", Positive(), "for the drag estimate"),
-      F::Hand("fins.cross_section", K::kString, "", "rounded", NoLimits(),
-              "square, rounded, airfoil: for the drag estimate"),
+      F::Hand("fins.cross_section", K::kString, "", std::string(Name(FinParams{}.cross_section)),
+              NoLimits(), NameList(kFinCrossSectionNames) + ": for the drag estimate"),
       F::Hand("fins.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
               NonNegative(), "the set's finish, for the drag estimate"),
       F::Hand("fins.cd", K::kNumber, "", "estimated", NonNegative(),
