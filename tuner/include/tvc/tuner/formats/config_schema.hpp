@@ -2,10 +2,11 @@
 // keys a file may hold, what each means, its unit, what a file that omits it gets and which values
 // are valid.
 //
-// The loader (config_files.cpp) reads every row that has a member (`number`, `flag`, `spread`,
-// `bounds`) generically: absent -> the member keeps the value a default-constructed struct gives
-// it (params.hpp's initialisers are the file defaults; a row's default column prints them), given
-// -> type-checked, then checked against `limits`, with a message naming the file, line and key.
+// The loaders (airframe_loader.cpp, scenario_loader.cpp, through config_reader.hpp) read every row
+// that has a member (`number`, `flag`, `spread`, `bounds`) generically: absent -> the member keeps
+// the value a default-constructed struct gives it (params.hpp's initialisers are the file
+// defaults; a row's default column prints them), given -> type-checked, then checked against
+// `limits`, with a message naming the file, line and key.
 // Rows without a member are read by hand-written code (values derived from other keys, choices,
 // point tables, checks across keys); their `fallback` says in words what an omitted key gets.
 // The same rows give the keys `--set` / `--scenario-set` accept, the unknown-key check, the
