@@ -35,6 +35,9 @@ void ExpectSameMembers(const std::vector<KeyRow<O>>& rows, O a, O b, const std::
     if (row.number) {
       EXPECT_EQ(row.number(a), row.number(b)) << what << ": " << row.key;
     }
+    if (row.optional_number) {
+      EXPECT_EQ(row.optional_number(a), row.optional_number(b)) << what << ": " << row.key;
+    }
     if (row.flag) {
       EXPECT_EQ(row.flag(a), row.flag(b)) << what << ": " << row.key;
     }
@@ -104,7 +107,7 @@ void ExpectEveryLimitRefused(const std::vector<KeyRow<O>>& rows, const std::stri
                              bool scenario) {
   int checked = 0;
   for (const auto& row : rows) {
-    if (!row.number || !row.limits.Bounded()) continue;
+    if (!(row.number || row.optional_number) || !row.limits.Bounded()) continue;
     const double v = Outside(row.limits);
     const std::string set = row.key + "=" + FormatDouble(v);
     const std::string e = ErrorOf([&] {

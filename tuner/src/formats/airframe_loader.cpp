@@ -166,12 +166,6 @@ class AirframeLoader {
       FinParams fins;
       FinChoices(f, fins);
       r_.ReadRows(schema_.fins, fins, f);
-      fins.surface_roughness_m = r_.OptNumber(f + ".surface_roughness_m");
-      if (fins.surface_roughness_m) {
-        r_.NonNegative(f + ".surface_roughness_m", *fins.surface_roughness_m);
-      }
-      fins.cd = r_.OptNumber(f + ".cd");
-      if (fins.cd) r_.NonNegative(f + ".cd", *fins.cd);
       FinGeometry(f, fins);
       a_.fin_sets.push_back(fins);
     }
@@ -257,8 +251,6 @@ class AirframeLoader {
     for (const std::string& b : r_.Entries("rail_buttons")) {
       ProtuberanceParams q = Protuberance(b, ProtuberanceParams::Kind::kRailButton, 2);
       r_.ReadRows(schema_.rail_buttons, q, b);
-      q.cd = r_.OptNumber(b + ".cd");
-      if (q.cd) r_.NonNegative(b + ".cd", *q.cd);
       if (q.position_m + (q.count - 1) * q.separation_m > length_) {
         r_.Fail(b + ".separation_m", "the last button lies past the aft end");
       }
@@ -280,12 +272,6 @@ class AirframeLoader {
     for (const std::string& l : r_.Entries("launch_lugs")) {
       ProtuberanceParams q = Protuberance(l, ProtuberanceParams::Kind::kLaunchLug, 1);
       r_.ReadRows(schema_.launch_lugs, q, l);
-      q.cd = r_.OptNumber(l + ".cd");
-      if (q.cd) r_.NonNegative(l + ".cd", *q.cd);
-      q.surface_roughness_m = r_.OptNumber(l + ".surface_roughness_m");
-      if (q.surface_roughness_m) {
-        r_.NonNegative(l + ".surface_roughness_m", *q.surface_roughness_m);
-      }
       if (q.inner_diameter_m >= q.outer_diameter_m) {
         r_.Fail(l + ".inner_diameter_m", "the bore must be narrower than the tube");
       }
@@ -308,12 +294,6 @@ class AirframeLoader {
                 "must lie in (from_m, body length " + Num(length_) + " m], got " + Num(sec.to_m));
       }
       section_end = sec.to_m;
-      sec.surface_roughness_m = r_.OptNumber(b + ".surface_roughness_m");
-      if (sec.surface_roughness_m) {
-        r_.NonNegative(b + ".surface_roughness_m", *sec.surface_roughness_m);
-      }
-      sec.cd = r_.OptNumber(b + ".cd");
-      if (sec.cd) r_.NonNegative(b + ".cd", *sec.cd);
       a_.body_sections.push_back(sec);
     }
   }
@@ -323,9 +303,6 @@ class AirframeLoader {
   // curve; aero.cd with a curve rescales it so its first point is aero.cd (the older rule, kept):
   // give at most one of the two.
   void Drag() {
-    a_.aero.reference_area_m2 = r_.OptNumber("aero.reference_area_m2");
-    if (a_.aero.reference_area_m2)
-      r_.Positive("aero.reference_area_m2", *a_.aero.reference_area_m2);
     DragKeysExclusive();
     const std::string curve_key = DragCurve();
     DragCurveValid(curve_key);
@@ -394,10 +371,8 @@ class AirframeLoader {
     }
   }
 
-  // The normal-force slope, when given, is positive; the centre of pressure lies inside the body.
+  // The centre of pressure, when given, lies inside the body.
   void Aerodynamics() {
-    a_.aero.cn_alpha_per_rad = r_.OptNumber("aero.cn_alpha_per_rad");
-    if (a_.aero.cn_alpha_per_rad) r_.Positive("aero.cn_alpha_per_rad", *a_.aero.cn_alpha_per_rad);
     a_.aero.cp_m = r_.OptNumber("aero.cp_m");
     if (a_.aero.cp_m) WithinBody("aero.cp_m", *a_.aero.cp_m);
   }

@@ -125,6 +125,10 @@ void Reader::Read(const KeyRow<O>& row, O& owner, const std::string& key) const 
     double& v = row.number(owner);
     v = row.Required() ? Number(key) : NumberOr(key, v);
     Check(key, v, row.limits, row.unit);
+  } else if (row.optional_number) {
+    std::optional<double>& v = row.optional_number(owner);
+    if (const auto given = OptNumber(key)) v = given;
+    if (v) Check(key, *v, row.limits, row.unit);
   } else if (row.flag) {
     bool& b = row.flag(owner);
     b = OptBool(key).value_or(b);

@@ -47,6 +47,14 @@ struct Rows {
     r.fallback = "required";
     return r;
   }
+  // A number a file may omit: the member stays empty and `fallback` says what is used instead.
+  static R Optional(std::string key, std::optional<double>& (*at)(O&), std::string unit,
+                    std::string fallback, Limits lim, std::string doc) {
+    R r{std::move(key), KeyType::kNumber, std::move(unit), std::move(fallback), lim,
+        std::move(doc)};
+    r.optional_number = at;
+    return r;
+  }
   static R Flag(std::string key, bool& (*at)(O&), std::string doc) {
     R r{std::move(key), KeyType::kBool, "", "", NoLimits(), std::move(doc)};
     r.flag = at;
@@ -135,10 +143,10 @@ AirframeSchema MakeAirframeSchema() {
       A::Number("aero.cd_added", AT(aero.cd_added), "", NonNegative(),
                 "added to the geometry estimate at every Mach (a stated C_d of the whole rocket "
                 "that leaves its parts' drag in place); not with cd or a curve"),
-      A::Hand("aero.reference_area_m2", K::kNumber, "m^2", "the nose-base cross-section",
-              Positive(), "area the coefficients refer to"),
-      A::Hand("aero.cn_alpha_per_rad", K::kNumber, "1/rad", "Barrowman", Positive(),
-              "normal-force slope (Barrowman over nose, transitions and fin sets)"),
+      A::Optional("aero.reference_area_m2", AT(aero.reference_area_m2), "m^2",
+                  "the nose-base cross-section", Positive(), "area the coefficients refer to"),
+      A::Optional("aero.cn_alpha_per_rad", AT(aero.cn_alpha_per_rad), "1/rad", "Barrowman",
+                  Positive(), "normal-force slope (Barrowman over nose, transitions and fin sets)"),
       A::Hand("aero.cp_m", K::kNumber, "m", "Barrowman", NoLimits(),
               "centre of pressure, a station inside the body"),
       A::Number("aero.pitch_damping", AT(aero.pitch_damping), "1/rad", NoLimits(),
@@ -226,11 +234,12 @@ AirframeSchema MakeAirframeSchema() {
       F::Number("fins.thickness_m", AT(thickness_m), "m", Positive(), "for the drag estimate"),
       F::Hand("fins.cross_section", K::kString, "", std::string(Name(FinParams{}.cross_section)),
               NoLimits(), NameList(kFinCrossSectionNames) + ": for the drag estimate"),
-      F::Hand("fins.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
-              NonNegative(), "the set's finish, for the drag estimate"),
-      F::Hand("fins.cd", K::kNumber, "", "estimated", NonNegative(),
-              "a stated C_d of the whole set on the reference area, in place of its estimated "
-              "friction and edge drag (lift unchanged)"),
+      F::Optional("fins.surface_roughness_m", AT(surface_roughness_m), "m",
+                  "aero.surface_roughness_m", NonNegative(),
+                  "the set's finish, for the drag estimate"),
+      F::Optional("fins.cd", AT(cd), "", "estimated", NonNegative(),
+                  "a stated C_d of the whole set on the reference area, in place of its estimated "
+                  "friction and edge drag (lift unchanged)"),
   };
 
   using P = Rows<ProtuberanceParams>;
@@ -246,8 +255,8 @@ AirframeSchema MakeAirframeSchema() {
       P::Required("rail_buttons.height_m", AT(height_m), "m", Positive(), "height above the body"),
       P::Hand("rail_buttons.inner_height_m", K::kNumber, "m", "0", NoLimits(),
               "waist height (the notch), in [0, height_m]"),
-      P::Hand("rail_buttons.cd", K::kNumber, "", "estimated", NonNegative(),
-              "a stated C_d of each button on the reference area, in place of the estimate"),
+      P::Optional("rail_buttons.cd", AT(cd), "", "estimated", NonNegative(),
+                  "a stated C_d of each button on the reference area, in place of the estimate"),
   };
   s.launch_lugs = {
       P::Hand("launch_lugs.count", K::kInteger, "", "1", NoLimits(), "1 to 16"),
@@ -258,10 +267,11 @@ AirframeSchema MakeAirframeSchema() {
                   "tube outer diameter"),
       P::Required("launch_lugs.inner_diameter_m", AT(inner_diameter_m), "m", NonNegative(),
                   "bore, narrower than the tube"),
-      P::Hand("launch_lugs.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
-              NonNegative(), "the bore's finish, for the drag estimate"),
-      P::Hand("launch_lugs.cd", K::kNumber, "", "estimated", NonNegative(),
-              "a stated C_d of each lug on the reference area, in place of the estimate"),
+      P::Optional("launch_lugs.surface_roughness_m", AT(surface_roughness_m), "m",
+                  "aero.surface_roughness_m", NonNegative(),
+                  "the bore's finish, for the drag estimate"),
+      P::Optional("launch_lugs.cd", AT(cd), "", "estimated", NonNegative(),
+                  "a stated C_d of each lug on the reference area, in place of the estimate"),
   };
   using B = Rows<BodySectionParams>;
   s.body_sections = {
@@ -269,11 +279,12 @@ AirframeSchema MakeAirframeSchema() {
                   "fore end of a stretch of the body profile, at or aft of the previous one's end"),
       B::Required("body_sections.to_m", AT(to_m), "m", Positive(),
                   "its aft end, at most the body length"),
-      B::Hand("body_sections.surface_roughness_m", K::kNumber, "m", "aero.surface_roughness_m",
-              NonNegative(), "its finish, for the drag estimate"),
-      B::Hand("body_sections.cd", K::kNumber, "", "estimated", NonNegative(),
-              "a stated C_d on the reference area in place of the stretch's estimated friction, "
-              "pressure and base drag (OpenRocket's component C_d override)"),
+      B::Optional("body_sections.surface_roughness_m", AT(surface_roughness_m), "m",
+                  "aero.surface_roughness_m", NonNegative(), "its finish, for the drag estimate"),
+      B::Optional(
+          "body_sections.cd", AT(cd), "", "estimated", NonNegative(),
+          "a stated C_d on the reference area in place of the stretch's estimated friction, "
+          "pressure and base drag (OpenRocket's component C_d override)"),
   };
   return s;
 }
@@ -383,11 +394,12 @@ ScenarioSchema MakeScenarioSchema() {
                Within(0.0, 30.0, "degrees from vertical"), "rail tilt from vertical"),
       S::Drawn("rail.tilt_direction_deg", AT(rail.tilt_direction_deg), "deg", NoLimits(),
                "direction of the tilt, clockwise from North"),
-      S::Hand("recovery.ejection_delay_s", K::kNumber, "s", "none (the flight computer deploys)",
-              Within(0.0, 60.0, "a delay in s"),
-              "the motor's ejection charge opens the drogue this long after burnout, whatever the "
-              "flight computer does (OpenRocket's deployment at the ejection charge; for passive "
-              "comparison flights)"),
+      S::Optional(
+          "recovery.ejection_delay_s", AT(recovery.ejection_delay_s), "s",
+          "none (the flight computer deploys)", Within(0.0, 60.0),
+          "the motor's ejection charge opens the drogue this long after burnout, whatever the "
+          "flight computer does (OpenRocket's deployment at the ejection charge; for passive "
+          "comparison flights)"),
       S::Drawn("airframe.mass", AT(airframe.mass), "", Within(-0.5, 0.5, relative),
                "relative change of the airframe's mass"),
       S::Drawn("airframe.inertia", AT(airframe.inertia), "", Within(-0.5, 0.5, relative),

@@ -70,13 +70,6 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
   r.ReadRows(ScenarioKeySchema().top, sc);
 
   ReadFaults(r, sc.faults);
-  sc.recovery.ejection_delay_s = r.OptNumber("recovery.ejection_delay_s");
-  if (sc.recovery.ejection_delay_s) {
-    const double d = *sc.recovery.ejection_delay_s;
-    if (!(d >= 0.0 && d <= 60.0)) {
-      r.Fail("recovery.ejection_delay_s", "must lie in [0, 60] s, got " + Num(d));
-    }
-  }
 
   if (r.Has("tuning")) {
     TuningBounds b;

@@ -3,9 +3,10 @@
 // are valid.
 //
 // The loaders (airframe_loader.cpp, scenario_loader.cpp, through config_reader.hpp) read every row
-// that has a member (`number`, `flag`, `spread`, `bounds`) generically: absent -> the member keeps
-// the value a default-constructed struct gives it (params.hpp's initialisers are the file
-// defaults; a row's default column prints them), given -> type-checked, then checked against
+// that has a member (`number`, `optional_number`, `flag`, `spread`, `bounds`) generically: absent
+// -> the member keeps the value a default-constructed struct gives it (params.hpp's initialisers
+// are the file defaults; a row's default column prints them; an optional number stays empty and
+// its `fallback` says what is used instead), given -> type-checked, then checked against
 // `limits`, with a message naming the file, line and key.
 // Rows without a member are read by hand-written code (values derived from other keys, choices,
 // point tables, checks across keys); their `fallback` says in words what an omitted key gets.
@@ -18,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,12 +63,13 @@ struct KeyRow {
   Limits limits;
   std::string doc;
   double& (*number)(Owner&) = nullptr;
+  std::optional<double>& (*optional_number)(Owner&) = nullptr;
   bool& (*flag)(Owner&) = nullptr;
   Spread& (*spread)(Owner&) = nullptr;
   std::array<double, 2>& (*bounds)(Owner&) = nullptr;
 
   bool Required() const { return fallback == "required"; }
-  bool Generic() const { return number || flag || spread || bounds; }
+  bool Generic() const { return number || optional_number || flag || spread || bounds; }
 };
 
 struct AirframeSchema {
