@@ -87,37 +87,29 @@ void Importer::Body(pugi::xml_node stage) {
       const std::string shape = c.child_value("shape");
       const double param = Num(c, "shapeparameter", 1.0);
       if (Flag(c, "isflipped")) Unmapped(Name(c) + ": a flipped nose cone (modelled unflipped)");
+      // OpenRocket's shape names to ours; its parameter kept for the parameterised families.
+      static const std::map<std::string, NoseShape> kShapes = {
+          {"ogive", NoseShape::kOgive},
+          {"conical", NoseShape::kConical},
+          {"ellipsoid", NoseShape::kEllipsoid},
+          {"power", NoseShape::kPower},
+          {"parabolic", NoseShape::kParabolicSeries},
+          {"haack", NoseShape::kHaack}};
       NoseShape ns = NoseShape::kOgive;
-      if (shape == "ogive") {
-        nose_shape_ = "ogive";
-        if (std::abs(param - 1.0) > 1e-9) {
-          Unmapped(Name(c) + ": secant ogive (parameter " + F(param) +
-                   "), modelled as the tangent ogive");
-        }
-      } else if (shape == "conical") {
-        nose_shape_ = "conical";
-        ns = NoseShape::kConical;
-      } else if (shape == "ellipsoid") {
-        nose_shape_ = "ellipsoid";
-        ns = NoseShape::kEllipsoid;
-      } else if (shape == "power") {
-        nose_shape_ = "power";
-        ns = NoseShape::kPower;
-        nose_param_ = param;
-        nose_param_given_ = true;
-      } else if (shape == "parabolic") {
-        nose_shape_ = "parabolic_series";
-        ns = NoseShape::kParabolicSeries;
-        nose_param_ = param;
-        nose_param_given_ = true;
-      } else if (shape == "haack") {
-        nose_shape_ = "haack";
-        ns = NoseShape::kHaack;
-        nose_param_ = param;
-        nose_param_given_ = true;
+      if (const auto it = kShapes.find(shape); it != kShapes.end()) {
+        ns = it->second;
       } else {
         Unmapped(Name(c) + ": nose shape \"" + shape + "\", modelled as a tangent ogive");
       }
+      if (ns == NoseShape::kOgive && shape == "ogive" && std::abs(param - 1.0) > 1e-9) {
+        Unmapped(Name(c) + ": secant ogive (parameter " + F(param) +
+                 "), modelled as the tangent ogive");
+      }
+      if (ns == NoseShape::kPower || ns == NoseShape::kParabolicSeries || ns == NoseShape::kHaack) {
+        nose_param_ = param;
+        nose_param_given_ = true;
+      }
+      nose_shape_ = ns;
       // The shell by slices: wall thickness t normal to the surface (solid when filled).
       const double fineness = nose_len_ / (2.0 * nose_r_);
       const int n = 200;
@@ -376,11 +368,13 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   f.roughness = Roughness(c);
   f.cd = StatedCd(c);
   const std::string cs = c.child_value("crosssection");
-  f.cross_section = cs == "square" ? "square" : cs == "airfoil" ? "airfoil" : "rounded";
+  f.cross_section = cs == "square"    ? FinCrossSection::kSquare
+                    : cs == "airfoil" ? FinCrossSection::kAirfoil
+                                      : FinCrossSection::kRounded;
   std::vector<std::array<double, 2>> poly;
   double root = 0.0;
   if (kind == "trapezoidfinset") {
-    f.shape = "trapezoidal";
+    f.shape = FinShape::kTrapezoidal;
     f.root = Num(c, "rootchord");
     f.tip = Num(c, "tipchord");
     f.span = Num(c, "height");
@@ -388,7 +382,7 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
     root = f.root;
     poly = {{0, 0}, {f.sweep, f.span}, {f.sweep + f.tip, f.span}, {f.root, 0}};
   } else if (kind == "ellipticalfinset") {
-    f.shape = "elliptical";
+    f.shape = FinShape::kElliptical;
     f.root = Num(c, "rootchord");
     f.span = Num(c, "height");
     root = f.root;
@@ -397,7 +391,7 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
       poly.push_back({0.5 * f.root * (1 - std::cos(th)), f.span * std::sin(th)});
     }
   } else {
-    f.shape = "freeform";
+    f.shape = FinShape::kFreeform;
     for (pugi::xml_node p : c.child("finpoints").children("point")) {
       if (f.points.size() == kMaxFinPoints)
         Fail(Name(c) + fmt::format(": more than {} fin points (the limit)", kMaxFinPoints));

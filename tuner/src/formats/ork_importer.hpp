@@ -150,7 +150,7 @@ class Importer {
 
   // Body profile.
   std::string name_;
-  std::string nose_shape_ = "ogive";
+  NoseShape nose_shape_ = NoseShape::kOgive;
   double nose_param_ = 1.0;
   bool nose_param_given_ = false;
   double nose_len_ = 0.0, nose_r_ = 0.0;
@@ -179,10 +179,11 @@ class Importer {
   };
   std::vector<Section> sections_;
   struct FinSet {
-    std::string name, shape;
+    std::string name;
+    FinShape shape;
     int count;
     double x, root, tip, span, sweep, thickness;
-    std::string cross_section;
+    FinCrossSection cross_section;
     std::vector<std::array<double, 2>> points;
     double roughness = 0.0;
     std::optional<double> cd;

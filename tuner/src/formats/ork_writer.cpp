@@ -12,6 +12,7 @@
 #include "ork_importer.hpp"
 #include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/math.hpp"
+#include "tvc/tuner/formats/enum_names.hpp"
 #include "tvc/tuner/formats/motor_file.hpp"
 
 namespace tvc::tuner::ork {
@@ -105,7 +106,7 @@ std::string Importer::Toml() {
       "[mass]            # rocket without motor, from the components' materials and overrides\n"
       "mass_kg = {}\ncg_m = {}\ninertia_transverse_kgm2 = {}\ninertia_axial_kgm2 = {}\n\n",
       F(dry_.m), F(dry_.cg), F(dry_.it), F(dry_.ia));
-  t += fmt::format("[nose]\nshape = \"{}\"\nlength_m = {}\n", nose_shape_, F(nose_len_));
+  t += fmt::format("[nose]\nshape = \"{}\"\nlength_m = {}\n", tuner::Name(nose_shape_), F(nose_len_));
   if (nose_param_given_) t += fmt::format("shape_parameter = {}\n", F(nose_param_));
   t += "\n";
   for (const Tr& tr : transitions_) {
@@ -116,8 +117,8 @@ std::string Importer::Toml() {
   if (fins_.empty()) t += "[fins]\ncount = 0\n\n";
   for (const FinSet& f : fins_) {
     t += fmt::format("[[fins]]             # \"{}\"\ncount = {}\nshape = \"{}\"\nposition_m = {}\n",
-                     f.name, f.count, f.shape, F(f.x));
-    if (f.shape == "freeform") {
+                     f.name, f.count, tuner::Name(f.shape), F(f.x));
+    if (f.shape == FinShape::kFreeform) {
       t += "points = [";
       for (std::size_t i = 0; i < f.points.size(); ++i) {
         t += fmt::format("{}[{}, {}]", i ? ", " : "", F(f.points[i][0]), F(f.points[i][1]));
@@ -125,11 +126,12 @@ std::string Importer::Toml() {
       t += "]\n";
     } else {
       t += fmt::format("root_chord_m = {}\nspan_m = {}\n", F(f.root), F(f.span));
-      if (f.shape == "trapezoidal") {
+      if (f.shape == FinShape::kTrapezoidal) {
         t += fmt::format("tip_chord_m = {}\nsweep_m = {}\n", F(f.tip), F(f.sweep));
       }
     }
-    t += fmt::format("thickness_m = {}\ncross_section = \"{}\"\n", F(f.thickness), f.cross_section);
+    t += fmt::format("thickness_m = {}\ncross_section = \"{}\"\n", F(f.thickness),
+                     tuner::Name(f.cross_section));
     if (f.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(f.roughness));
     if (f.cd) t += fmt::format("cd = {}   # stated in the design\n", F(*f.cd));
     t += "\n";
