@@ -9,6 +9,7 @@
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/report/report.hpp"
 
 namespace tvc::tuner {
 

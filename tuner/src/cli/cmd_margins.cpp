@@ -11,60 +11,9 @@
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/report/report.hpp"
 
 namespace tvc::tuner {
-
-namespace {
-
-Json ConditionJson(const FlightCondition& c) {
-  Json j = Json::object();
-  j["name"] = c.name;
-  j["t_s"] = c.t_s;
-  j["speed_mps"] = c.speed_mps;
-  j["thrust_n"] = c.thrust_n;
-  j["drag_n"] = c.drag_n;
-  j["mass_kg"] = c.mass_kg;
-  j["cg_m"] = c.cg_m;
-  j["inertia_kgm2"] = c.inertia_kgm2;
-  j["dynamic_pressure_pa"] = c.dynamic_pressure_pa;
-  j["aero_stiffness_per_s2"] = c.aero_stiffness_per_s2;
-  j["aero_damping_per_s"] = c.aero_damping_per_s;
-  j["control_per_s2"] = c.control_per_s2;
-  j["moment_arm_m"] = c.moment_arm_m;
-  return j;
-}
-
-}  // namespace
-
-Json MarginsJson(const MarginReport& report, const MarginLimits& limits) {
-  Json out = Json::object();
-  Json lim = Json::object();
-  lim["min_gain_margin_db"] = limits.gain_margin_db;
-  lim["min_phase_margin_deg"] = limits.phase_margin_deg;
-  lim["min_delay_margin_ticks"] = limits.delay_margin_ticks;
-  out["limits"] = std::move(lim);
-  out["meets_limits"] = report.meets(limits);
-  out["lowest_demanded_hz"] = report.timing.lowest_demanded_hz;
-  Json conds = Json::array();
-  for (size_t i = 0; i < report.conditions.size(); ++i) {
-    const Margins& m = report.margins[i];
-    Json j = ConditionJson(report.conditions[i]);
-    j["stable"] = m.stable;
-    j["spectral_radius"] = m.spectral_radius;
-    j["gain_margin_db"] = m.gain_margin_db;
-    j["gain_margin_low_db"] = m.gain_margin_low_db;
-    j["phase_margin_deg"] = m.phase_margin_deg;
-    j["delay_margin_ms"] = 1e3 * m.delay_margin_s;
-    j["delay_margin_ticks"] = m.delay_margin_s * report.timing.control_rate_hz;
-    j["crossover_hz"] = m.crossover_hz;
-    j["phase_crossover_hz"] = m.phase_crossover_hz;
-    j["rate_limit_amplitude_deg"] = m.rate_limit_amplitude_deg;
-    j["crossovers_left_out"] = m.left_out;
-    conds.push_back(std::move(j));
-  }
-  out["conditions"] = std::move(conds);
-  return out;
-}
 
 int RunMargins(const MarginsArgs& args) {
   const World world = LoadWorld(args.world);

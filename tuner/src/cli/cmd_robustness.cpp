@@ -13,6 +13,7 @@
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/report/report.hpp"
 
 namespace tvc::tuner {
 

@@ -12,6 +12,7 @@
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/report/report.hpp"
 #include "tvc/tuner/tune/first_gains.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
 

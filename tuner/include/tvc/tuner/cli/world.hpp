@@ -1,5 +1,6 @@
 // What the simulating commands (sim, evaluate, tune) share: loading the airframe, scenario and
-// gains header named on the command line, and turning flights into report JSON and CSV.
+// gains header named on the command line, the header-mismatch warnings, the SIL options. The
+// reports they write are report/report.hpp's.
 #pragma once
 
 #include <optional>
@@ -68,24 +69,5 @@ SilOptions MakeSilOptions(const WorldArgs& args, StopAt stop);
 // A physics step the simulator takes: finite, in (0, 0.01] s, dividing the 0.01 s control tick
 // (0.01 / step a whole number from 1 to 1000, within 1e-9).
 bool IsValidStep(double step_s);
-
-// Adds a flight's figures (apogee_m, tilt_rms_deg, events, ...) to the object `j`.
-void AddMetricsJson(Json& j, const FlightMetrics& m);
-Json StatJson(const Stat& s);
-Json EvaluationJson(const Evaluation& e);
-// The landing dispersion (mean, 1/2/3-sigma ellipses, distance from the pad); null if none landed.
-Json LandingJson(const LandingDispersion& d);
-// Direction of (x East, y North) from the pad, clockwise from North, 0-360 deg.
-double BearingDeg(double x_east_m, double y_north_m);
-// Per fault kind and group: flights, drogue and main outcomes, losses of control, pad pyros.
-Json FaultStatisticsJson(const FaultStatistics& s);
-Json GainsJson(const Gains& g);
-// The limits, whether they are met and each condition's figures and margins.
-Json MarginsJson(const MarginReport& report, const MarginLimits& limits);
-
-// The truth trajectory as CSV (one row per control tick).
-std::string TruthCsv(const std::vector<TruthRow>& rows);
-// One row per flight of a Monte Carlo run.
-std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights);
 
 }  // namespace tvc::tuner

@@ -1,0 +1,37 @@
+// The reports the commands write: a flight's figures, a Monte Carlo evaluation, the landing
+// dispersion, fault statistics, gains and stability margins as JSON; the truth trajectory and a
+// run's flights as CSV. Field names and units are the output contract (docs/FORMATS.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tvc/core/params.hpp"
+#include "tvc/core/sil.hpp"
+#include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/campaign/montecarlo.hpp"
+#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/json_writer.hpp"
+
+namespace tvc::tuner {
+
+// Adds a flight's figures (apogee_m, tilt_rms_deg, events, ...) to the object `j`.
+void AddMetricsJson(Json& j, const FlightMetrics& m);
+Json StatJson(const Stat& s);
+Json EvaluationJson(const Evaluation& e);
+// The landing dispersion (mean, 1/2/3-sigma ellipses, distance from the pad); null if none landed.
+Json LandingJson(const LandingDispersion& d);
+// Direction of (x East, y North) from the pad, clockwise from North, 0-360 deg.
+double BearingDeg(double x_east_m, double y_north_m);
+// Per fault kind and group: flights, drogue and main outcomes, losses of control, pad pyros.
+Json FaultStatisticsJson(const FaultStatistics& s);
+Json GainsJson(const Gains& g);
+// The limits, whether they are met and each condition's figures and margins.
+Json MarginsJson(const MarginReport& report, const MarginLimits& limits);
+
+// The truth trajectory as CSV (one row per control tick).
+std::string TruthCsv(const std::vector<TruthRow>& rows);
+// One row per flight of a Monte Carlo run.
+std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights);
+
+}  // namespace tvc::tuner
