@@ -53,10 +53,11 @@
 // prior model's time to climb 5 m), then refined by a fit of t_ign alone on the first 1.5 s of
 // the flight. Without fit_time_offset it then stays fixed; with it, it is fitted with the rest.
 //
-// Stages of FitFlight (fit.cpp): Prepare (the model, the priors, the window, every channel's
-// samples with its noise level, weighed by the log's ChannelFacts: measurement or estimate,
-// latency, clip limit), SolveStages (which parameters each solve frees is a mask named by
-// parameter) and Report (residuals, covariance, parameters, apogees).
+// Stages of FitFlight (fit.cpp): Prepare (prepare.cpp: the model, the priors, the window, every
+// channel's samples with its noise level (noise.cpp), weighed by the log's ChannelFacts:
+// measurement or estimate, latency, clip limit), SolveStages (solve.cpp: which parameters each
+// solve frees is a mask named by parameter) and Report (report.cpp: residuals, covariance,
+// parameters, apogees), all on the point-mass flight of flight_model.hpp (in tuner/src/fit/).
 //
 // Uncertainty: ceres::Covariance (dense SVD) at the solution, over the fitted parameters, priors
 // included. Rule: a parameter is "not identifiable" when the covariance is rank deficient or its
@@ -86,7 +87,7 @@ struct FitOptions {
   // the flight-path direction is the better axis for a stable or controlled rocket.
   bool use_attitude = false;
   // TVC logs (own format): the thrust axis is the flight computer's held vertical until its
-  // burnout, then the flight path (see fit.cpp).
+  // burnout, then the flight path (see prepare.cpp).
   bool tvc_held_axis = true;
   // Latency of the axial accelerometer, s (its samples compared with the model that much earlier,
   // between rows where need be); < 0: automatic, one 10 ms
