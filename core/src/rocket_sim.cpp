@@ -10,6 +10,7 @@
 #include "tvc/core/force_laws.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/rigid_body.hpp"
+#include "tvc/core/rk4.hpp"
 
 namespace tvc {
 namespace {
@@ -252,21 +253,9 @@ void RocketSim::Step(const SimInputs& in) {
   const State x0 = Pack();
   std::size_t& hint = hint_;
   // Classical RK4 over [t0, t1], in pieces split at the forcing's kinks inside the step.
-  while (next_kink_ < kinks_.size() && kinks_[next_kink_] <= t0 + kKinkTolerance) ++next_kink_;
-  State x1 = x0;
-  for (double a = t0;;) {
-    double b = t1;
-    if (next_kink_ < kinks_.size() && kinks_[next_kink_] < t1 - kKinkTolerance)
-      b = kinks_[next_kink_++];
-    const double h = b - a;
-    const State k1 = Derivative(a, x1, c, hint);
-    const State k2 = Derivative(a + 0.5 * h, x1 + (0.5 * h) * k1, c, hint);
-    const State k3 = Derivative(a + 0.5 * h, x1 + (0.5 * h) * k2, c, hint);
-    const State k4 = Derivative(b, x1 + h * k3, c, hint);
-    x1 += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    if (b == t1) break;
-    a = b;
-  }
+  const State x1 = Rk4AcrossKinks(
+      [&](double t, const State& x) { return Derivative(t, x, c, hint); }, t0, t1, x0, kinks_,
+      next_kink_, kKinkTolerance, Rk4LastStage::kAtPieceEnd, [](State&) {});
 
   const Eigen::Vector3d p0 = p_;
   const Eigen::Vector3d v0 = v_;

@@ -22,6 +22,7 @@
 #include "tvc/core/barrowman.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/rigid_body.hpp"
+#include "tvc/core/rk4.hpp"
 #include "tvc/core/rocket_sim.hpp"
 
 namespace tvc {

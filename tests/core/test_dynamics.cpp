@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core_test_util.hpp"
-#include "tvc/core/rigid_body.hpp"
+#include "tvc/core/rk4.hpp"
 #include "tvc/core/rocket_sim.hpp"
 #include "tvc/core/translational.hpp"
 

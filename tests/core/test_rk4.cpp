@@ -1,11 +1,14 @@
 // Integrator and rigid-body kinematics: conservation, the intermediate-axis flip, fourth order,
-// quaternion kinematics.
+// quaternion kinematics, the step split at the forcing's kinks.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include "tvc/core/math.hpp"
 #include "tvc/core/rigid_body.hpp"
+#include "tvc/core/rk4.hpp"
 
 namespace tvc {
 namespace {
@@ -96,6 +99,79 @@ TEST(Quaternion, ConstantRateRotatesByClosedFormAngle) {
   const Eigen::Quaterniond q(x1[0], x1[1], x1[2], x1[3]);
   const Eigen::Quaterniond expected(Eigen::AngleAxisd(w.norm() * 10.0, w.normalized()));
   EXPECT_LT(q.angularDistance(expected), 1e-9);
+}
+
+// dx/dt = |t - 0.3| + |t - 1.6|: a forcing of t alone with kinks at 0.3 and 1.6, which RK4
+// integrates exactly (Simpson's rule) on each piece between them.
+using Scalar = Eigen::Matrix<double, 1, 1>;
+Scalar KinkedRate(double t, const Scalar&) { return Scalar(std::abs(t - 0.3) + std::abs(t - 1.6)); }
+double KinkedExact(double t) {  // the integral of KinkedRate from 0 to t
+  auto ramp = [](double u, double k) {
+    return u < k ? k * u - 0.5 * u * u : 0.5 * k * k + 0.5 * (u - k) * (u - k);
+  };
+  return ramp(t, 0.3) + ramp(t, 1.6);
+}
+
+TEST(Rk4AcrossKinks, SplitsTheStepAtTheKinksInsideIt) {
+  const std::vector<double> kinks = {0.3, 1.6};
+  std::size_t cursor = 0;
+  int pieces = 0;
+  auto count = [&](Scalar&) { ++pieces; };
+  Scalar x = Scalar::Zero();
+  // One step over both kinks: three pieces, each exact.
+  x = Rk4AcrossKinks(KinkedRate, 0.0, 2.0, x, kinks, cursor, 1e-9, Rk4LastStage::kAtPieceEnd,
+                     count);
+  EXPECT_EQ(pieces, 3);
+  EXPECT_NEAR(x[0], KinkedExact(2.0), 1e-14);
+  // Unsplit, the same step is Simpson's rule across the kinks: off by about 0.2.
+  const Scalar whole = Rk4Step(KinkedRate, 0.0, Scalar(Scalar::Zero()), 2.0);
+  EXPECT_GT(std::abs(whole[0] - KinkedExact(2.0)), 0.1);
+}
+
+TEST(Rk4AcrossKinks, KinksOnTheStepsEndsAreNotSplitAndTheCursorFollowsTime) {
+  const std::vector<double> kinks = {0.3, 1.6};
+  std::size_t cursor = 0;
+  int pieces = 0;
+  auto count = [&](Scalar&) { ++pieces; };
+  // Steps of 0.1 s from 0 to 2 s: the kinks fall on step ends (within the tolerance), so no step
+  // is split, and every step is exact.
+  Scalar x = Scalar::Zero();
+  for (int i = 0; i < 20; ++i)
+    x = Rk4AcrossKinks(KinkedRate, i * 0.1, (i + 1) * 0.1, x, kinks, cursor, 1e-9,
+                       Rk4LastStage::kAtStartPlusLength, count);
+  EXPECT_EQ(pieces, 20);
+  EXPECT_EQ(cursor, kinks.size());
+  EXPECT_NEAR(x[0], KinkedExact(2.0), 1e-13);
+  // A cursor past the step (time went back) is corrected: the step over 0.3 is split there.
+  pieces = 0;
+  const Scalar y = Rk4AcrossKinks(KinkedRate, 0.2, 0.5, Scalar(Scalar::Zero()), kinks, cursor, 1e-9,
+                                  Rk4LastStage::kAtPieceEnd, count);
+  EXPECT_EQ(pieces, 2);
+  EXPECT_EQ(cursor, 1u);
+  EXPECT_NEAR(y[0], KinkedExact(0.5) - KinkedExact(0.2), 1e-14);
+}
+
+TEST(Rk4AcrossKinks, TheLastStageIsAtThePiecesEndAsAsked) {
+  const std::vector<double> kinks = {0.3};
+  std::vector<double> times;
+  auto rate = [&](double t, const Scalar& x) {
+    times.push_back(t);
+    return KinkedRate(t, x);
+  };
+  std::size_t cursor = 0;
+  const double t0 = 0.1;
+  Rk4AcrossKinks(rate, t0, 0.7, Scalar(Scalar::Zero()), kinks, cursor, 1e-9,
+                 Rk4LastStage::kAtPieceEnd, [](Scalar&) {});
+  ASSERT_EQ(times.size(), 8u);
+  EXPECT_EQ(times[3], 0.3);  // the kink itself
+  EXPECT_EQ(times[7], 0.7);
+  times.clear();
+  cursor = 0;
+  Rk4AcrossKinks(rate, t0, 0.7, Scalar(Scalar::Zero()), kinks, cursor, 1e-9,
+                 Rk4LastStage::kAtStartPlusLength, [](Scalar&) {});
+  ASSERT_EQ(times.size(), 8u);
+  EXPECT_EQ(times[3], t0 + (0.3 - t0));
+  EXPECT_EQ(times[7], 0.3 + (0.7 - 0.3));
 }
 
 }  // namespace

@@ -21,7 +21,7 @@
 #include "core_test_util.hpp"
 #include "tvc/core/atmosphere.hpp"
 #include "tvc/core/math.hpp"
-#include "tvc/core/rigid_body.hpp"
+#include "tvc/core/rk4.hpp"
 #include "tvc/core/rocket_sim.hpp"
 
 namespace tvc {

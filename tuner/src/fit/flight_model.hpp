@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "tvc/core/math.hpp"
-#include "tvc/core/rigid_body.hpp"
+#include "tvc/core/rk4.hpp"
 #include "tvc/core/translational.hpp"
 #include "tvc/tuner/fit/fit.hpp"
 
@@ -120,56 +120,51 @@ class PointMassFlight {
 
   // Integrates h_total seconds from time t0 in node k's interval (beyond the last node the axis
   // is held at the last node's): RK4 steps of at most max_step, each split at the forcing's kinks
-  // inside it as the 6-DoF model splits its steps.
+  // inside it as the 6-DoF model splits its steps (rk4.hpp), the pad and the rail's end checked
+  // after every piece.
   void AdvanceFrom(std::size_t k, double t0, double h_total) {
     const int n = std::max(1, static_cast<int>(std::ceil(h_total / d_.max_step - 1e-9)));
     const double h = h_total / n;
+    auto f = [&](double t, const State& x) {
+      const Vec3<T> p = x.template head<3>();
+      const Vec3<T> v = x.template tail<3>();
+      Eigen::Vector3d axis_i;
+      const Eigen::Vector3d* axis_ptr = nullptr;
+      if (!d_.axis_W.empty()) {
+        axis_i = InterpolatedAxis(k, t);
+        axis_ptr = &axis_i;
+      }
+      State dx;
+      dx.template head<3>() = v;
+      dx.template tail<3>() = Accel(t, p, v, axis_ptr, nullptr);
+      return dx;
+    };
+    auto rail_stops = [&](State& x) { ApplyRailStops(x); };
+    State x;
+    x << p_, v_;
     for (int i = 0; i < n; ++i) {
       const double a = t0 + i * h;
       const double b = i + 1 == n ? t0 + h_total : t0 + (i + 1) * h;
-      double from = a;
-      for (auto it = std::upper_bound(kinks_.begin(), kinks_.end(), a + kNodeMerge);
-           it != kinks_.end() && *it < b - kNodeMerge; ++it) {
-        Piece(k, from, *it - from);
-        from = *it;
-      }
-      Piece(k, from, b - from);
+      x = Rk4AcrossKinks(f, a, b, x, kinks_, next_kink_, kNodeMerge,
+                         Rk4LastStage::kAtStartPlusLength, rail_stops);
     }
+    p_ = x.template head<3>();
+    v_ = x.template tail<3>();
   }
 
  private:
-  // One RK4 step of h seconds from ts.
-  void Piece(std::size_t k, double ts, double h) {
-    {
-      auto f = [&](double t, const State& x) {
-        const Vec3<T> p = x.template head<3>();
-        const Vec3<T> v = x.template tail<3>();
-        Eigen::Vector3d axis_i;
-        const Eigen::Vector3d* axis_ptr = nullptr;
-        if (!d_.axis_W.empty()) {
-          axis_i = InterpolatedAxis(k, t);
-          axis_ptr = &axis_i;
-        }
-        State dx;
-        dx.template head<3>() = v;
-        dx.template tail<3>() = Accel(t, p, v, axis_ptr, nullptr);
-        return dx;
-      };
-      State x;
-      x << p_, v_;
-      x = Rk4Step(f, ts, x, h);
-      p_ = x.template head<3>();
-      v_ = x.template tail<3>();
-      if (!off_rail_) {
-        const double s = Val(d_.rail_axis_W.cast<T>().dot(p_));
-        const double vs = Val(d_.rail_axis_W.cast<T>().dot(v_));
-        if (s <= 0.0 && vs <= 0.0) {
-          p_.setZero();
-          v_.setZero();
-        } else if (s >= d_.rail_length) {
-          off_rail_ = true;
-        }
-      }
+  // On the rail, after a piece: the pad holds a rocket that has come back to it (at rest there),
+  // and the rail releases it at its end.
+  void ApplyRailStops(State& x) {
+    if (off_rail_) return;
+    const Vec3<T> p = x.template head<3>();
+    const Vec3<T> v = x.template tail<3>();
+    const double s = Val(d_.rail_axis_W.cast<T>().dot(p));
+    const double vs = Val(d_.rail_axis_W.cast<T>().dot(v));
+    if (s <= 0.0 && vs <= 0.0) {
+      x.setZero();
+    } else if (s >= d_.rail_length) {
+      off_rail_ = true;
     }
   }
 
@@ -185,6 +180,7 @@ class PointMassFlight {
   const FitData& d_;
   TranslationalParams<T> prm_;
   std::vector<double> kinks_;  // of the forcing at prm_'s values (force_laws.hpp)
+  std::size_t next_kink_ = 0;  // the integration's cursor into kinks_ (rk4.hpp)
   Vec3<T> p_ = Vec3<T>::Zero();
   Vec3<T> v_ = Vec3<T>::Zero();
   bool off_rail_ = false;

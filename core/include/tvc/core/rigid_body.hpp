@@ -44,14 +44,4 @@ Eigen::Matrix<T, 4, 1> QuaternionRate(const Eigen::Matrix<T, 4, 1>& q_wxyz,
   return d;
 }
 
-// One classical fourth-order Runge-Kutta step of dx/dt = f(t, x).
-template <class State, class F>
-State Rk4Step(F&& f, double t, const State& x, double h) {
-  const State k1 = f(t, x);
-  const State k2 = f(t + 0.5 * h, State(x + (0.5 * h) * k1));
-  const State k3 = f(t + 0.5 * h, State(x + (0.5 * h) * k2));
-  const State k4 = f(t + h, State(x + h * k3));
-  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-}
-
 }  // namespace tvc

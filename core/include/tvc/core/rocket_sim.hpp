@@ -150,8 +150,9 @@ class RocketSim {
   mutable std::size_t hint_ = 0;
   // Simulation times where the forcing has a kink: the thrust curve's points (piecewise linear in
   // time) and the moment the propellant runs out (the mass stops falling). A step that holds one
-  // is integrated in pieces split there: RK4 across a kink is only second order, and the fit,
-  // which compares a logged flight with the model to 1e-4, would see that error.
+  // is integrated in pieces split there (rk4.hpp, the fit's point mass likewise): RK4 across a
+  // kink is only second order, and the fit, which compares a logged flight with the model to
+  // 1e-4, would see that error.
   std::vector<double> kinks_;
   std::size_t next_kink_ = 0;
   // Thrust and mass properties depend on the time alone: RK4's two midpoint stages share them,

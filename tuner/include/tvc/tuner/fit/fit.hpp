@@ -4,9 +4,9 @@
 // Model: the core's translational dynamics (translational.hpp: thrust curve, mass history from
 // m_p(t) = m_p - s I(t - t_ign) / v_e, ISA density, axial drag; force_laws.hpp, the laws the
 // 6-DoF model calls) integrated with RK4 from node to node (steps of at most max_step_s, every step
-// split at the forcing's kinks as the 6-DoF model splits its steps), the nodes being every
-// sample's time (a lagging sensor's less its latency), from rest on the pad, the pad holding the
-// rocket until the net force points up the rail and the rail keeping the motion along its axis
+// split at the forcing's kinks by the 6-DoF model's own Rk4AcrossKinks, rk4.hpp), the nodes being
+// every sample's time (a lagging sensor's less its latency), from rest on the pad, the pad holding
+// the rocket until the net force points up the rail and the rail keeping the motion along its axis
 // for its length. A log whose first altitude sample comes after the guessed ignition starts in
 // flight: the model starts at that altitude with a fitted speed along the rail axis (parameter
 // v_0, a nuisance; prior from a quadratic through the first 0.3 s of altitude samples). Channels
