@@ -4,9 +4,9 @@
 // Model: the core's translational dynamics (translational.hpp: thrust curve, mass history from
 // m_p(t) = m_p - s I(t - t_ign) / v_e, ISA density, axial drag; force_laws.hpp, the laws the
 // 6-DoF model calls) integrated with RK4 from node to node (steps of at most max_step_s, every step
-// split at the forcing's kinks as the 6-DoF model splits its steps), the nodes being every
-// sample's time (a lagging sensor's less its latency), from rest on the pad, the pad holding the
-// rocket until the net force points up the rail and the rail keeping the motion along its axis
+// split at the forcing's kinks by the 6-DoF model's own Rk4AcrossKinks, rk4.hpp), the nodes being
+// every sample's time (a lagging sensor's less its latency), from rest on the pad, the pad holding
+// the rocket until the net force points up the rail and the rail keeping the motion along its axis
 // for its length. A log whose first altitude sample comes after the guessed ignition starts in
 // flight: the model starts at that altitude with a fitted speed along the rail axis (parameter
 // v_0, a nuisance; prior from a quadratic through the first 0.3 s of altitude samples). Channels
@@ -53,10 +53,11 @@
 // prior model's time to climb 5 m), then refined by a fit of t_ign alone on the first 1.5 s of
 // the flight. Without fit_time_offset it then stays fixed; with it, it is fitted with the rest.
 //
-// Stages of FitFlight (fit.cpp): Prepare (the model, the priors, the window, every channel's
-// samples with its noise level, weighed by the log's ChannelFacts: measurement or estimate,
-// latency, clip limit), SolveStages (which parameters each solve frees is a mask named by
-// parameter) and Report (residuals, covariance, parameters, apogees).
+// Stages of FitFlight (fit.cpp): Prepare (prepare.cpp: the model, the priors, the window, every
+// channel's samples with its noise level (noise.cpp), weighed by the log's ChannelFacts:
+// measurement or estimate, latency, clip limit), SolveStages (solve.cpp: which parameters each
+// solve frees is a mask named by parameter) and Report (report.cpp: residuals, covariance,
+// parameters, apogees), all on the point-mass flight of flight_model.hpp (in tuner/src/fit/).
 //
 // Uncertainty: ceres::Covariance (dense SVD) at the solution, over the fitted parameters, priors
 // included. Rule: a parameter is "not identifiable" when the covariance is rank deficient or its
@@ -86,7 +87,7 @@ struct FitOptions {
   // the flight-path direction is the better axis for a stable or controlled rocket.
   bool use_attitude = false;
   // TVC logs (own format): the thrust axis is the flight computer's held vertical until its
-  // burnout, then the flight path (see fit.cpp).
+  // burnout, then the flight path (see prepare.cpp).
   bool tvc_held_axis = true;
   // Latency of the axial accelerometer, s (its samples compared with the model that much earlier,
   // between rows where need be); < 0: automatic, one 10 ms
