@@ -210,3 +210,34 @@ TEST(FitTest, RejectsLogWithoutAscent) {
 
 }  // namespace
 }  // namespace tvc::tuner
+
+namespace tvc::tuner {
+namespace {
+
+// A model the solver cannot evaluate is explained in the log's and the model's terms, not the
+// solver's alone. An airframe of 1e-12 kg flown against a real rocket's log: its flight stays
+// finite, its derivatives do not, and the message points at the airframe's figures.
+TEST(FitTest, AModelThatCannotBeEvaluatedIsExplained) {
+  const LoggedFlight log = SilLog(1);
+  struct Case {
+    const char* set;
+    const char* says;
+  } cases[] = {
+      {"mass.mass_kg=1e-12",
+       "fit: the model's sensitivities are not finite at C_d 0.45, exhaust velocity 1789 m/s: "
+       "the airframe flies far from the logged flight (its mass, motor and C_d"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.set);
+    std::string e;
+    try {
+      FitFlight(LoadAirframe(kAirframe, {c.set}), log);
+    } catch (const std::runtime_error& x) {
+      e = x.what();
+    }
+    EXPECT_NE(e.find(c.says), std::string::npos) << e;
+  }
+}
+
+}  // namespace
+}  // namespace tvc::tuner

@@ -2,6 +2,7 @@
 #include "solve.hpp"
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -152,6 +153,55 @@ std::array<double*, kParamCount> BuildProblem(Problem& pb, ceres::Problem& probl
   return blocks;
 }
 
+// Why the model could not be evaluated, in the log's and the model's terms rather than the
+// solver's: too few samples for the free parameters, a parameter driven outside any rocket's
+// range, or the first log time at which the point-mass flight is no longer finite.
+std::string Diagnose(const Problem& pb) {
+  const FitData& d = pb.data;
+  const std::size_t free = pb.free.count();
+  if (d.obs.size() < 2 * free) {
+    return fmt::format(
+        "only {} logged samples in the fit window for {} free parameters (a log "
+        "cut short, or a window that misses the flight?)",
+        d.obs.size(), free);
+  }
+  const TranslationalParams<double> prm = ParamsOf(pb.x);
+  if (!(prm.cd > 0.01 && prm.cd < 20.0)) {
+    return fmt::format(
+        "C_d reached {:.4g}, outside any rocket's (0.01, 20): the log's "
+        "speed and altitude disagree with the motor's thrust (the wrong motor, "
+        "or altitude in feet read as metres?)",
+        prm.cd);
+  }
+  if (!(prm.exhaust_velocity > 100.0 && prm.exhaust_velocity < 10000.0)) {
+    return fmt::format(
+        "the exhaust velocity reached {:.4g} m/s, outside any motor's (100, "
+        "10000): the log's climb disagrees with the motor's impulse and mass (the "
+        "wrong motor or rocket mass?)",
+        prm.exhaust_velocity);
+  }
+  // The model's own values along the log: the first that is not finite, and its time.
+  TrajectoryResidual f(&d, false);
+  std::vector<double> r(d.obs.size());
+  std::array<const double*, kParamCount> xp{};
+  for (std::size_t i = 0; i < kParamCount; ++i) xp[i] = &pb.x[i];
+  const bool finite_flight = f(xp.data(), r.data());
+  for (std::size_t j = 0; j < r.size(); ++j) {
+    if (!finite_flight || !std::isfinite(r[j])) {
+      const double at = finite_flight ? d.t[static_cast<std::size_t>(d.obs[j].node)] : d.t.back();
+      return fmt::format(
+          "the model's flight is not finite {} t = {:.3f} s of the log (C_d {:.4g}, "
+          "exhaust velocity {:.4g} m/s, ignition at {:.3f} s)",
+          finite_flight ? "at" : "by", at, prm.cd, prm.exhaust_velocity, prm.ignition_time);
+    }
+  }
+  return fmt::format(
+      "the model's sensitivities are not finite at C_d {:.4g}, exhaust velocity "
+      "{:.4g} m/s: the airframe flies far from the logged flight (its mass, "
+      "motor and C_d against the log's)",
+      prm.cd, prm.exhaust_velocity);
+}
+
 SolveOutcome Solve(Problem& pb, int max_iterations, bool robust = true) {
   // Nothing of the flight in the window (e.g. a time column in milliseconds read as seconds):
   // a clear error instead of the solver's abort on a residual block without residuals.
@@ -167,8 +217,9 @@ SolveOutcome Solve(Problem& pb, int max_iterations, bool robust = true) {
   out.iterations = static_cast<int>(summary.iterations.size());
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.message = summary.message;
-  if (summary.termination_type == ceres::FAILURE)
-    throw std::runtime_error("fit: the solver failed: " + summary.message);
+  if (summary.termination_type == ceres::FAILURE) {
+    throw std::runtime_error("fit: " + Diagnose(pb) + " (the solver: " + summary.message + ")");
+  }
   return out;
 }
 
@@ -179,7 +230,9 @@ std::vector<double> RawResiduals(const Problem& pb) {
   std::vector<double> r(pb.data.obs.size());
   std::array<const double*, kParamCount> xp{};
   for (std::size_t i = 0; i < kParamCount; ++i) xp[i] = &pb.x[i];
-  if (!f(xp.data(), r.data())) throw std::runtime_error("fit: the model diverged");
+  if (!f(xp.data(), r.data())) {
+    throw std::runtime_error("fit: " + Diagnose(pb));
+  }
   for (std::size_t j = 0; j < r.size(); ++j) r[j] /= pb.data.obs[j].weight;
   return r;
 }
