@@ -680,7 +680,9 @@ TEST(OrkImport, WideDeepAndLargeDesignsAreRefusedWithinBoundedMemory) {
                 cost.error.c_str());
     EXPECT_TRUE(Contains(cost.error, c.error)) << cost.error;
     EXPECT_GT(cost.mib, 0.0);
+#if !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer's shadow and quarantine add their own
     EXPECT_LT(cost.mib, 100.0);
+#endif
   }
 }
 
