@@ -122,6 +122,14 @@ TEST(OwnFlightLog, BadInputNamesFileAndLine) {
   EXPECT_TRUE(Contains(e, "x.csv:1: unknown log format")) << e;
 }
 
+// A log's cost is bounded: 2 million lines at most (blank ones count), refused naming the file.
+TEST(OwnFlightLog, ALogOfTooManyLinesIsRefused) {
+  const std::string e = ErrorOf([] { ParseFlightLog(std::string(2'000'001, '\n'), "long.csv"); });
+  EXPECT_NE(e.find("long.csv: more than 2000000 lines (the limit for a flight log"),
+            std::string::npos)
+      << e;
+}
+
 TEST(AltosLog, ReadsTheFixture) {
   const LoggedFlight f = ReadFlightLog(kFixtures / "altos_telemetrum.csv");
   EXPECT_EQ(f.format, LogFormat::kAltos);

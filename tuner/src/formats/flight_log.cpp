@@ -23,7 +23,11 @@ struct Line {
   std::string_view text;
 };
 
-std::vector<Line> SplitLines(std::string_view text) {
+// A log's lines, at most kMaxLogLines of them (blank and comment lines count: a file of line ends
+// alone would otherwise cost a record each).
+constexpr std::size_t kMaxLogLines = 2'000'000;
+
+std::vector<Line> SplitLines(std::string_view text, const std::string& source) {
   std::vector<Line> lines;
   std::size_t number = 1;
   std::size_t start = 0;
@@ -31,6 +35,10 @@ std::vector<Line> SplitLines(std::string_view text) {
   while (start <= text.size()) {
     auto end = text.find_first_of("\r\n", start);
     if (end == std::string_view::npos) end = text.size();
+    if (lines.size() == kMaxLogLines) {
+      throw std::runtime_error(source + ": more than " + std::to_string(kMaxLogLines) +
+                               " lines (the limit for a flight log: 5.5 hours at 100 Hz)");
+    }
     lines.push_back({number, text.substr(start, end - start)});
     ++number;
     if (end == text.size()) break;
@@ -590,7 +598,7 @@ ColumnMapping ParseColumnMapping(std::string_view spec) {
 LoggedFlight ParseFlightLog(std::string_view text, std::string_view source_view,
                             const std::optional<std::string>& mapping) {
   const std::string source(source_view);
-  const std::vector<Line> lines = SplitLines(text);
+  const std::vector<Line> lines = SplitLines(text, source);
   const std::size_t first = FirstNonBlank(lines, source);
   const std::string_view head = Trim(lines[first].text);
   if (mapping) {
