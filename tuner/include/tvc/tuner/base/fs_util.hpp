@@ -29,7 +29,7 @@ namespace tvc::tuner {
 
 // Size limits of the inputs (a text file past them is not what it claims to be, e.g. /dev/zero).
 inline constexpr std::size_t kMaxConfigBytes = std::size_t{4} << 20;  // TOML, .eng, gains header
-inline constexpr std::size_t kMaxLogBytes = std::size_t{256} << 20;   // flight logs
+inline constexpr std::size_t kMaxLogBytes = std::size_t{64} << 20;    // flight logs
 
 // The whole file as bytes, at most `max_bytes` of them. Throws std::runtime_error
 // "<path>: cannot read: <reason>" or "<path>: larger than <limit> (<what>)".
