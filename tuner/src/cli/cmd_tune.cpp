@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/commands.hpp"
@@ -15,6 +13,7 @@
 #include "tvc/tuner/report/report.hpp"
 #include "tvc/tuner/tune/first_gains.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
+#include "tvc/tuner/tune/verdict.hpp"
 
 namespace tvc::tuner {
 
@@ -91,49 +90,19 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   const TuneResult r = Tune(world.airframe, world.scenario, start, o, &interrupted, progress);
   if (tty) std::fputs("\n", stderr);
 
-  // Validation verdict: the winner must not fail more often, nor score worse, than the start.
-  // A stop request at any moment (the search, the validation flights) counts as an interruption.
-  const bool was_interrupted = r.interrupted || interrupted.load();
-  std::string refusal;
-  if (was_interrupted) {
-    refusal = "the run was interrupted";
-  } else if (!r.best_feasible) {
-    refusal = "no candidate met the margin limits (see tvc-tune margins)";
-  } else if (!std::isfinite(r.best_validation)) {
-    refusal = "the winner's validation score is not finite";
-  } else if (r.start_feasible &&
-             r.best_validation_eval.failures > r.start_validation_eval.failures) {
-    // (A start that misses the margins is no bar: it cannot be the answer.)
-    refusal = fmt::format("the winner failed {} validation flights, the starting gains {}",
-                          r.best_validation_eval.failures, r.start_validation_eval.failures);
-  } else if (r.start_feasible && r.best_validation > r.start_validation) {
-    refusal =
-        fmt::format("the winner's validation score {:.4f} is worse than the starting gains' {:.4f}",
-                    r.best_validation, r.start_validation);
-  }
-
-  Provenance p;
-  p.airframe = std::filesystem::path(world.airframe_path).filename().string();
-  p.airframe_hash = world.airframe.content_hash;
-  p.scenario = std::filesystem::path(world.scenario_path).filename().string();
-  p.scenario_hash = world.scenario.content_hash;
-  p.objective = std::string(ObjectiveName(o.objective.kind));
-  p.seed = o.seed;
-  p.training_flights = o.flights;
-  p.validation_flights = o.validation_flights;
-  p.training_score = r.best_training;
-  p.validation_score = r.best_validation;
-  p.start_validation_score = r.start_validation;
-  p.validation_failures = r.best_validation_eval.failures;
+  // The verdict and the provenance (tune/verdict.hpp); a stop request at any moment (the search,
+  // the validation flights) counts as an interruption.
+  TuneInputs inputs;
+  inputs.airframe_path = world.airframe_path;
+  inputs.scenario_path = world.scenario_path;
+  inputs.start_header = start_path;
+  inputs.start_from = start_from;
+  const TuneVerdict verdict =
+      JudgeTuning(world.airframe, world.scenario, o, r, inputs, interrupted.load());
+  const bool was_interrupted = verdict.interrupted;
+  const std::string& refusal = verdict.refusal;
+  const Provenance& p = verdict.provenance;
   const MarginLimits& lim = o.margin_limits;
-  if (start_from != start_path) p.notes.push_back("start: gains " + start_from);
-  p.notes.push_back(
-      fmt::format("stability margins of these gains (nominal flight; limits GM >= {:g} dB both "
-                  "ways, PM >= {:g} "
-                  "deg, DM >= {:g} ticks: {}):",
-                  lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
-                  r.best_margins.meets(lim) ? "met" : "NOT met"));
-  for (const std::string& line : MarginLines(r.best_margins)) p.notes.push_back("  " + line);
   const std::string header_text = FormatGainsHeader(MakeGainsHeader(world.airframe, r.best, p));
 
   Json report = Json::object();
