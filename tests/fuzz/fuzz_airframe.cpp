@@ -5,6 +5,7 @@
 
 #include "fuzz_util.hpp"
 #include "tvc/core/vehicle.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 

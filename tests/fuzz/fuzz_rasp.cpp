@@ -6,6 +6,7 @@
 
 #include "fuzz_util.hpp"
 #include "tvc/core/rasp.hpp"
+#include "tvc/tuner/formats/firmware_curve.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

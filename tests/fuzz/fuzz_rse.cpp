@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fuzz_util.hpp"
+#include "tvc/tuner/formats/firmware_curve.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/motor_file.hpp"
 

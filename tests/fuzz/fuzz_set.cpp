@@ -7,6 +7,7 @@
 
 #include "fuzz_util.hpp"
 #include "tvc/core/disturbances.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 

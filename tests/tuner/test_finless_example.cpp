@@ -14,6 +14,7 @@
 #include "tvc/core/wind.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"

@@ -9,7 +9,9 @@
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/estimator.hpp"
 #include "tvc/fw/filter.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
+#include "tvc/tuner/formats/firmware_curve.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
 

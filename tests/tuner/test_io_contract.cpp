@@ -18,6 +18,7 @@
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"

@@ -12,10 +12,11 @@
 #include "tvc/core/math.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/cli/world.hpp"
-#include "tvc/tuner/report/report.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
+#include "tvc/tuner/report/report.hpp"
 
 namespace tvc::tuner {
 namespace {

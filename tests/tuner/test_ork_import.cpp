@@ -21,6 +21,7 @@
 #include "tvc/core/drag_estimate.hpp"
 #include "tvc/core/vehicle.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/ork_import.hpp"

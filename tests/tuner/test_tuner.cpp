@@ -11,6 +11,7 @@
 #include "io_test_util.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/campaign/objective.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"

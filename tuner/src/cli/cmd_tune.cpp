@@ -8,6 +8,7 @@
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/report/report.hpp"

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "tvc/tuner/campaign/margins.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/tune/infeasible.hpp"
 
 namespace tvc::tuner {

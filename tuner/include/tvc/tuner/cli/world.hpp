@@ -14,6 +14,7 @@
 #include "tvc/tuner/campaign/margins.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
 #include "tvc/tuner/cli/commands.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/gains_header.hpp"
 #include "tvc/tuner/formats/json_writer.hpp"

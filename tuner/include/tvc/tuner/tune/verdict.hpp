@@ -11,7 +11,7 @@
 #include <string>
 
 #include "tvc/core/params.hpp"
-#include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
 
 namespace tvc::tuner {
