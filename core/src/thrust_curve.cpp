@@ -8,6 +8,14 @@
 
 namespace tvc {
 
+double TrapezoidImpulse(const std::vector<double>& time_s, const std::vector<double>& thrust_n) {
+  const std::size_t n = std::min(time_s.size(), thrust_n.size());
+  double impulse = 0.0;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    impulse += 0.5 * (time_s[i + 1] - time_s[i]) * (thrust_n[i] + thrust_n[i + 1]);
+  return impulse;
+}
+
 ThrustCurve::ThrustCurve(const std::vector<double>& time_s, const std::vector<double>& thrust_n,
                          double scale) {
   if (time_s.size() < 2 || time_s.size() != thrust_n.size()) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tvc/core/math.hpp"
+#include "tvc/core/thrust_curve.hpp"
 
 namespace tvc {
 namespace {
@@ -15,12 +16,6 @@ void Require(bool ok, const Airframe& a, const std::string& what) {
   if (!ok) {
     throw std::runtime_error((a.source.empty() ? std::string("airframe") : a.source) + ": " + what);
   }
-}
-
-double TrapezoidImpulse(const std::vector<double>& t, const std::vector<double>& f) {
-  double sum = 0.0;
-  for (std::size_t i = 0; i + 1 < t.size(); ++i) sum += 0.5 * (t[i + 1] - t[i]) * (f[i] + f[i + 1]);
-  return sum;
 }
 
 }  // namespace

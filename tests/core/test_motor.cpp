@@ -76,6 +76,16 @@ TEST(Rasp, RejectsBadInput) {
 namespace tvc {
 namespace {
 
+// The one trapezoid impulse: the running impulse of ThrustCurve, bit for bit; a vector longer
+// than the other contributes only its common points.
+TEST(ThrustCurve, TrapezoidImpulseIsTheTotalImpulse) {
+  const MotorData m = test::LoadDefaultMotor();
+  const ThrustCurve curve(m.time_s, m.thrust_n);
+  EXPECT_EQ(TrapezoidImpulse(m.time_s, m.thrust_n), curve.total_impulse());
+  EXPECT_EQ(TrapezoidImpulse({0.0, 1.0, 2.0}, {0.0, 4.0}), 2.0);
+  EXPECT_EQ(TrapezoidImpulse({0.0}, {1.0}), 0.0);
+}
+
 TEST(ThrustShape, WarpKeepsTheImpulseAndStretchesTheBurn) {
   const MotorData m = test::LoadDefaultMotor();
   const ThrustCurve nominal(m.time_s, m.thrust_n);

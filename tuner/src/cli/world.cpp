@@ -56,14 +56,6 @@ bool SameArray(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
-// Total impulse of a piecewise-linear curve (trapezoids).
-double Impulse(const std::vector<double>& t, const std::vector<double>& f) {
-  double sum = 0.0;
-  for (size_t k = 1; k < t.size() && k < f.size(); ++k)
-    sum += 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]);
-  return sum;
-}
-
 }  // namespace
 
 std::vector<std::string> HeaderMismatchWarnings(const GainsHeader& header,
@@ -120,7 +112,7 @@ std::vector<std::string> HeaderMismatchWarnings(const GainsHeader& header,
              !SameArray(ht, t) || !SameArray(hf, f)) {
     motor_diffs.push_back(fmt::format(
         "thrust curve {:.1f} N s over {:.2f} s in the header, {:.1f} N s over {:.2f} s flown",
-        Impulse(ht, hf), ht.empty() ? 0.0 : ht.back(), Impulse(t, f), t.back()));
+        TrapezoidImpulse(ht, hf), ht.empty() ? 0.0 : ht.back(), TrapezoidImpulse(t, f), t.back()));
   }
   if (header.HasArray("kDragCurveMach") && header.HasArray("kDragCurveRatio") &&
       (!SameArray(header.Array("kDragCurveMach"), expected.Array("kDragCurveMach")) ||

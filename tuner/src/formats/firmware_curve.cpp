@@ -7,20 +7,10 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "tvc/core/thrust_curve.hpp"
 #include "tvc/fw/config.hpp"
 
 namespace tvc::tuner {
-
-namespace {
-
-double TrapezoidImpulse(const std::vector<double>& t, const std::vector<double>& f) {
-  double impulse = 0.0;
-  for (std::size_t i = 0; i + 1 < t.size(); ++i)
-    impulse += 0.5 * (t[i + 1] - t[i]) * (f[i] + f[i + 1]);
-  return impulse;
-}
-
-}  // namespace
 
 FirmwareThrustCurve SimplifyThrustCurve(const std::vector<double>& time_s,
                                         const std::vector<double>& thrust_n, int max_points) {

@@ -14,6 +14,12 @@
 
 namespace tvc {
 
+// The impulse of the piecewise-linear curve through (time_s, thrust_n): the trapezoids summed in
+// the order of the points, 0.5 dt (F_i + F_i+1) each, the arithmetic of ThrustCurve's running
+// impulse (so TrapezoidImpulse(c.time(), c.thrust()) == c.total_impulse(), bit for bit). Points
+// past the end of the shorter vector are left out; fewer than 2 points give 0.
+double TrapezoidImpulse(const std::vector<double>& time_s, const std::vector<double>& thrust_n);
+
 class ThrustCurve {
  public:
   ThrustCurve() = default;
