@@ -57,8 +57,6 @@ void RocketSim::SetFreeFlightState(const RigidState& s) {
   }
 }
 
-void RocketSim::SetInitialRates(const Eigen::Vector3d& w_B) { w_ = w_B; }
-
 RigidState RocketSim::state() const { return {p_, v_, q_, w_}; }
 
 RocketSim::State RocketSim::Pack() const {

@@ -85,7 +85,6 @@ class RocketSim {
   void SetInitialAttitude(const Eigen::Quaterniond& q_WB);
   // ... or anywhere in free flight (marks liftoff and rail exit at the current time).
   void SetFreeFlightState(const RigidState& state);
-  void SetInitialRates(const Eigen::Vector3d& w_B);
 
   double time() const { return t_; }
   double step() const { return h_; }
