@@ -9,6 +9,7 @@
 #include "tvc/core/atmosphere.hpp"
 #include "tvc/core/force_laws.hpp"
 #include "tvc/core/math.hpp"
+#include "tvc/core/physics_step.hpp"
 #include "tvc/core/rigid_body.hpp"
 #include "tvc/core/rk4.hpp"
 
@@ -23,8 +24,7 @@ constexpr double kKinkTolerance = 1e-9;
 }  // namespace
 
 RocketSim::RocketSim(const Vehicle& vehicle, double step_s) : veh_(vehicle), h_(step_s) {
-  const double ratio = 0.01 / step_s;
-  if (!(step_s > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+  if (!IsValidPhysicsStep(step_s)) {
     throw std::runtime_error("simulation step must divide the 0.01 s control tick");
   }
   q_ = veh_.initial_attitude;

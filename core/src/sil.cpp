@@ -9,6 +9,7 @@
 #include "tvc/core/faults.hpp"
 #include "tvc/core/gimbal_actuator.hpp"
 #include "tvc/core/math.hpp"
+#include "tvc/core/physics_step.hpp"
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/vehicle.hpp"
 #include "tvc/core/wind.hpp"
@@ -142,8 +143,8 @@ struct FlightLoop {
         tick_s(1.0 / static_cast<double>(config_in.control_rate_hz)),
         pad_time_s(PadTime(config_in, d, o)) {
     fc.SetArmed(true);  // the SIL flies armed; a reset keeps it (the saved flight)
-    substeps = static_cast<int>(std::lround(tick_s / sim.step()));
-    if (substeps < 1 || std::abs(substeps * sim.step() - tick_s) > 1e-9)
+    substeps = PhysicsStepsPerTick(sim.step(), tick_s);
+    if (substeps < 1)
       throw std::runtime_error("SIL: the physics step must divide the control tick");
     if (!(o.extra_delay_s >= 0.0 && o.extra_delay_s <= 1.0) || !std::isfinite(o.command_gain))
       throw std::runtime_error("SIL: extra_delay_s must lie in [0, 1] s, command_gain be finite");

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "io_test_util.hpp"
+#include "tvc/core/physics_step.hpp"
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
@@ -152,9 +153,14 @@ TEST(Excerpt, CutsLongTextAndHidesControlCharacters) {
 }
 
 TEST(PhysicsStep, OnlyStepsThatDivideTheControlTick) {
-  for (const double ok : {0.01, 0.005, 0.0025, 0.002, 0.001, 1e-5}) EXPECT_TRUE(IsValidStep(ok));
+  for (const double ok : {0.01, 0.005, 0.0025, 0.002, 0.001, 1e-5})
+    EXPECT_TRUE(tvc::IsValidPhysicsStep(ok));
   for (const double bad : {std::nan(""), 1e30, 0.0, -0.01, 0.003, 0.02, HUGE_VAL, 1e-6})
-    EXPECT_FALSE(IsValidStep(bad)) << bad;
+    EXPECT_FALSE(tvc::IsValidPhysicsStep(bad)) << bad;
+  EXPECT_EQ(tvc::PhysicsStepsPerTick(0.002, 0.01), 5);
+  EXPECT_EQ(tvc::PhysicsStepsPerTick(0.01, 0.02), 2);  // a 50 Hz flight computer
+  EXPECT_EQ(tvc::PhysicsStepsPerTick(0.003, 0.01), 0);
+  EXPECT_EQ(tvc::PhysicsStepsPerTick(0.01, 0.005), 0);
   WorldArgs w;
   w.step_s = std::nan("");
   EXPECT_NE(ErrorOf([&] { MakeSilOptions(w, StopAt::kApogee); }).find("--step nan"),

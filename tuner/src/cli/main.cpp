@@ -13,6 +13,7 @@
 #include <exception>
 #include <string>
 
+#include "tvc/core/physics_step.hpp"
 #include "tvc/tuner/base/distributed.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/base/revision.hpp"
@@ -52,7 +53,7 @@ const CLI::Validator kThreadsCheck(
 const CLI::Validator kStepCheck(
     [](std::string& text) -> std::string {
       double v = 0.0;
-      if (!tvc::tuner::ParseDouble(text, v) || !tvc::tuner::IsValidStep(v))
+      if (!tvc::tuner::ParseDouble(text, v) || !tvc::IsValidPhysicsStep(v))
         return "the physics step must be a finite number of seconds in (0, 0.01] that divides "
                "the 0.01 s control tick (0.01, 0.005, ..., 1e-05), got '" +
                tvc::tuner::Excerpt(text) + "'";

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "tvc/core/math.hpp"
+#include "tvc/core/physics_step.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
@@ -189,16 +190,10 @@ StopAt ParseStop(const std::string& stop) {
   throw std::runtime_error("--stop: expected apogee or landing, got '" + stop + "'");
 }
 
-bool IsValidStep(double step_s) {
-  if (!std::isfinite(step_s) || !(step_s > 0.0) || step_s > 0.01) return false;
-  const double ratio = 0.01 / step_s;
-  return ratio <= 1000.0 && std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio;
-}
-
 SilOptions MakeSilOptions(const WorldArgs& args, StopAt stop) {
   SilOptions o;
   if (args.step_s != 0.0) {
-    if (!IsValidStep(args.step_s))
+    if (!IsValidPhysicsStep(args.step_s))
       throw std::runtime_error("--step " + FormatDouble(args.step_s) +
                                ": the physics step must lie in (0, 0.01] s and divide the 0.01 s "
                                "control tick");

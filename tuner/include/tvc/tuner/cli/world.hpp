@@ -63,11 +63,8 @@ Json FlightReport(std::string_view command, const World& world, const FlownHeade
 
 // "apogee" | "landing" -> StopAt; throws for anything else.
 StopAt ParseStop(const std::string& stop);
-// Throws std::runtime_error for a --step that IsValidStep refuses.
+// Throws std::runtime_error for a --step that IsValidPhysicsStep (core's physics_step.hpp)
+// refuses.
 SilOptions MakeSilOptions(const WorldArgs& args, StopAt stop);
-
-// A physics step the simulator takes: finite, in (0, 0.01] s, dividing the 0.01 s control tick
-// (0.01 / step a whole number from 1 to 1000, within 1e-9).
-bool IsValidStep(double step_s);
 
 }  // namespace tvc::tuner
