@@ -204,11 +204,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   double tauy = (rpz * ftx - rpx * ftz) + (rcz * fnx - 0.0 * 0.0);
   const double tauz = (rpx * fty - rpy * ftx) + (0.0 * fny - 0.0 * fnx);
   const double wx = x[10], wy = x[11], wz = x[12];
-  const double sum_cna_x2 =
-      veh_.damping_s2 - 2.0 * cg * veh_.damping_s1 + cg * cg * veh_.damping_s0;
-  const double d = veh_.reference_diameter;
-  const double damping =
-      -0.5 * rho * speed * area * sum_cna_x2 + 0.25 * rho * speed * area * d * d * veh_.extra_cmq;
+  const double damping = PitchDamping(veh_, rho, speed, cg);
   taux += damping * wx;
   tauy += damping * wy;
 

@@ -233,7 +233,6 @@ std::vector<FlightCondition> NominalConditions(const Airframe& airframe, const f
   const double tick = 1.0 / static_cast<double>(config.control_rate_hz);
   const int substeps = std::max(1, static_cast<int>(std::lround(tick / sim.step())));
   const double area = vehicle.reference_area;
-  const double d = vehicle.reference_diameter;
   std::vector<FlightCondition> out;
   const double t_end = vehicle.ignition_time_s + vehicle.burn_time;
   while (sim.time() <= t_end && sim.phase() != FlightPhase::kLanded) {
@@ -258,10 +257,7 @@ std::vector<FlightCondition> NominalConditions(const Airframe& airframe, const f
     c.normal_force_per_rad = vehicle.cn_alpha * c.dynamic_pressure_pa * area;
     c.aero_stiffness_per_s2 = c.normal_force_per_rad * (vehicle.cp_m - mp.cg_m) / c.inertia_kgm2;
     const double cg = mp.cg_m;
-    const double sum_cna_x2 =
-        vehicle.damping_s2 - 2.0 * cg * vehicle.damping_s1 + cg * cg * vehicle.damping_s0;
-    const double damping = -0.5 * c.density_kgm3 * c.speed_mps * area * sum_cna_x2 +
-                           0.25 * c.density_kgm3 * c.speed_mps * area * d * d * vehicle.extra_cmq;
+    const double damping = PitchDamping(vehicle, c.density_kgm3, c.speed_mps, cg);
     c.aero_damping_per_s = -damping / c.inertia_kgm2;
     c.moment_arm_m = vehicle.pivot_m - cg;
     c.control_per_s2 = thrust * c.moment_arm_m / c.inertia_kgm2;

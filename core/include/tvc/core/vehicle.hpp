@@ -64,6 +64,18 @@ struct Vehicle {
 
 // The thrust table under the shape variation of VehicleVariation (burn_time_scale, shape_warp):
 // the same number of points, mapped by the warp, with the table's trapezoidal impulse kept.
+// The pitch/yaw damping law (aero.hpp) for this vehicle: the moment per unit body rate, N m s/rad
+// (negative: against the rate), at air density rho_kgm3 and air speed speed_mps with the CG at
+// cg_m, -(rho V A / 2) sum(CNa_i (x_i - x_cg)^2) + (rho V A d^2 / 4) C_mq. One definition for the
+// 6-DoF model (rocket_sim.cpp) and the margins' linear model (campaign/margins.cpp).
+inline double PitchDamping(const Vehicle& v, double rho_kgm3, double speed_mps, double cg_m) {
+  const double sum_cna_x2 = v.damping_s2 - 2.0 * cg_m * v.damping_s1 + cg_m * cg_m * v.damping_s0;
+  const double area = v.reference_area;
+  const double d = v.reference_diameter;
+  return -0.5 * rho_kgm3 * speed_mps * area * sum_cna_x2 +
+         0.25 * rho_kgm3 * speed_mps * area * d * d * v.extra_cmq;
+}
+
 void WarpThrustCurve(const std::vector<double>& time_s, const std::vector<double>& thrust_n,
                      double burn_time_scale, double shape_warp, std::vector<double>& out_time_s,
                      std::vector<double>& out_thrust_n);
