@@ -94,7 +94,7 @@ struct FlightLoop {
   double tick_s;
   double pad_time_s;
   int substeps;
-  // SilOptions::extra_delay_s: the nozzle angles of the last steps, a ring buffer.
+  // SilOptions::margin.extra_delay_s: the nozzle angles of the last steps, a ring buffer.
   std::vector<std::array<double, 2>> delay_line;
   size_t delay_next = 0;
   bool drogue = false;
@@ -146,14 +146,15 @@ struct FlightLoop {
     substeps = PhysicsStepsPerTick(sim.step(), tick_s);
     if (substeps < 1)
       throw std::runtime_error("SIL: the physics step must divide the control tick");
-    if (!(o.extra_delay_s >= 0.0 && o.extra_delay_s <= 1.0) || !std::isfinite(o.command_gain))
+    if (!(o.margin.extra_delay_s >= 0.0 && o.margin.extra_delay_s <= 1.0) ||
+        !std::isfinite(o.margin.command_gain))
       throw std::runtime_error("SIL: extra_delay_s must lie in [0, 1] s, command_gain be finite");
-    const long delay_steps = std::lround(o.extra_delay_s / sim.step());
+    const long delay_steps = std::lround(o.margin.extra_delay_s / sim.step());
     if (delay_steps > 0) delay_line.assign(static_cast<size_t>(delay_steps), gimbal.angles_rad());
   }
 
   // The nozzle angles the airframe sees this step: the physics step holds the gimbal constant,
-  // at its mean over the step (after SilOptions::extra_delay_s).
+  // at its mean over the step (after SilOptions::margin.extra_delay_s).
   std::array<double, 2> AppliedGimbal() {
     const std::array<double, 2> now = gimbal.mean_angles_rad();
     if (delay_line.empty()) return now;
@@ -184,8 +185,8 @@ struct FlightLoop {
     const ImuReading imu_r = imu.Sample(truth, t_read);
     const BaroReading baro_r = baro.Sample(t_read, height, airspeed);
     const long tick = fc_tick++;
-    if (tick == opt.reset_at_tick) {
-      down_until_tick = tick + std::lround(opt.reset_down_s / tick_s);
+    if (tick == opt.test.reset_at_tick) {
+      down_until_tick = tick + std::lround(opt.test.reset_down_s / tick_s);
       held.pyro_drogue = held.pyro_main = false;  // the gates drop with the processor
       reset_event = true;
     }
@@ -207,11 +208,11 @@ struct FlightLoop {
   }
 
   // The servos take the command (through a stuck or slow servo's fault), multiplied by
-  // SilOptions::command_gain.
+  // SilOptions::margin.command_gain.
   void Command(const fw::Outputs& out, double t, double t_arrive = -1e300) {
     double x = out.gimbal_x_rad, y = out.gimbal_y_rad;
     faults.Servo(t, tick_s, x, y);
-    gimbal.Command(opt.command_gain * x, opt.command_gain * y, t_arrive);
+    gimbal.Command(opt.margin.command_gain * x, opt.margin.command_gain * y, t_arrive);
   }
 
   void Judge(const fw::Outputs& out, double t) {
@@ -306,8 +307,8 @@ struct FlightLoop {
     // A free start sits on the pad at its start attitude, so the IMU's fusion has converged on
     // it by the time the flight begins.
     Eigen::Quaterniond q_start = sim.q_WB();
-    if (opt.free_start) {
-      const SilOptions::FreeStart& fs = *opt.free_start;
+    if (opt.test.free_start) {
+      const SilTestHooks::FreeStart& fs = *opt.test.free_start;
       q_start = TiltedAttitude(fs.tilt_rad, fs.tilt_azimuth_rad) *
                 Eigen::Quaterniond(Eigen::AngleAxisd(fs.roll_rad, Eigen::Vector3d::UnitZ()));
       sim.SetInitialAttitude(q_start);
@@ -325,10 +326,10 @@ struct FlightLoop {
       Judge(out, t_pad);
       Command(out, t_pad);
     }
-    if (opt.free_start) {
+    if (opt.test.free_start) {
       RigidState s;
       s.q_WB = q_start;
-      s.v_W = s.q_WB * Eigen::Vector3d(0.0, 0.0, opt.free_start->speed_mps);
+      s.v_W = s.q_WB * Eigen::Vector3d(0.0, 0.0, opt.test.free_start->speed_mps);
       s.p_W = Eigen::Vector3d(0.0, 0.0, 20.0);
       sim.SetFreeFlightState(s);
     }
@@ -497,7 +498,7 @@ double PadTime(const fw::Config& config, const Disturbances& d, const SilOptions
 FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
                     const Disturbances& disturbances, const SilOptions& options) {
   Vehicle vehicle = BuildVehicle(airframe, disturbances.vehicle);
-  if (options.free_start) vehicle.ignition_time_s = -options.free_start->motor_time_s;
+  if (options.test.free_start) vehicle.ignition_time_s = -options.test.free_start->motor_time_s;
   FlightRecord record;
   if (options.record_truth) record.truth.reserve(static_cast<size_t>(options.max_time_s * 100.0));
   // The vibration figures hold at the nominal motor's average thrust.
@@ -507,7 +508,7 @@ FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
     d.vibration.reference_thrust_n = nominal.total_impulse() / nominal.burn_time();
   }
   const FaultWindow& reset = d.faults[FaultKind::kFcReset];
-  if (reset.active && options.reset_at_tick < 0) {
+  if (reset.active && options.test.reset_at_tick < 0) {
     // fc_reset: the reset tick drawn uniformly over the flight, pad included, as `tvc-tune sim
     // --reset-trials` draws it. The flight is flown once without the reset to learn its length
     // (the same draws: identical up to the reset).
@@ -522,7 +523,7 @@ FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
     const long ticks = std::max<long>(
         1, std::lround((PadTime(config, d, options) + first.metrics.flight_time_s) / tick));
     SilOptions o = options;
-    o.reset_at_tick = std::min<long>(
+    o.test.reset_at_tick = std::min<long>(
         ticks - 1,
         static_cast<long>(std::floor(reset.reset_fraction * static_cast<double>(ticks))));
     FlightLoop loop(airframe, config, d, o, vehicle, record);

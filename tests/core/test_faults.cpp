@@ -197,7 +197,7 @@ TEST(Faults, AResetInFlightResetsOnceAndStillDeploysOnTime) {
   Disturbances d = SampleDisturbances(s, 17, 0);
   d.faults = SampleFaults(fs, 17, 0);
   SilOptions given = o;
-  given.reset_at_tick = 5;
+  given.test.reset_at_tick = 5;
   const FlightMetrics m = FlySil(a, fw::DefaultConfig(), d, given).metrics;
   EXPECT_EQ(CountEvents(m, "RESET"), 1);
   EXPECT_LT(EventTime(m, "RESET"), 0.0);  // on the pad

@@ -72,7 +72,8 @@ TEST(Sil, ControllerRecoversFromFiveDegreesOfTiltAtAnyRoll) {
     SilOptions o;
     o.stop = StopAt::kApogee;
     o.record_truth = true;
-    o.free_start = SilOptions::FreeStart{30.0, 5.0 * kDegToRad, 0.3, roll_deg * kDegToRad, 0.5};
+    o.test.free_start =
+        SilTestHooks::FreeStart{30.0, 5.0 * kDegToRad, 0.3, roll_deg * kDegToRad, 0.5};
     const FlightRecord r = FlySil(a, fw::DefaultConfig(), SampleDisturbances(Nominal(), 3, 1), o);
     ASSERT_TRUE(r.metrics.finite) << roll_deg;
     // Within 3 s (the closed loop's settling time at wn = 5 rad/s is about 1 s), and it stays

@@ -1,4 +1,4 @@
-// A reset of the flight computer in flight (SilOptions::reset_at_tick): it resumes from the
+// A reset of the flight computer in flight (SilOptions::test.reset_at_tick): it resumes from the
 // flight it saved, fires no pyro early and still deploys; a reset on the pad stays safe.
 #include <gtest/gtest.h>
 
@@ -40,7 +40,7 @@ TEST(SilReset, AResetAnywhereResumesWithoutAnEarlyPyroAndStillDeploys) {
                          ref_drogue->t_s + 3.0,
                          Find(ref.metrics, "PYRO_MAIN")->t_s + 2.0};
   for (double t : at_s) {
-    o.reset_at_tick = pad + std::lround(t * 100.0);
+    o.test.reset_at_tick = pad + std::lround(t * 100.0);
     o.record_log = true;
     const FlightRecord r = FlySil(a, c, d, o);
     const FlightMetrics& m = r.metrics;
@@ -75,7 +75,7 @@ TEST(SilReset, TheVerticalFilterRestartsOnANoisyBarometer) {
   SilOptions o;
   const long pad = std::lround(PadTime(c, d, o) * 100.0);
   for (double t : {8.0, 11.0, 14.0, 16.0}) {
-    o.reset_at_tick = pad + std::lround(t * 100.0);
+    o.test.reset_at_tick = pad + std::lround(t * 100.0);
     const FlightMetrics m = FlySil(a, c, d, o).metrics;
     ASSERT_NE(Find(m, "RESET"), nullptr) << t;
     EXPECT_FALSE(m.pyro_fault) << "reset at " << t << " s";

@@ -235,8 +235,8 @@ bool SilLost(const Airframe& a, const fw::Config& config, double delay_s, double
   o.stop = StopAt::kApogee;
   o.end_once_judged = true;
   o.step_s = 0.001;
-  o.extra_delay_s = delay_s;
-  o.command_gain = gain;
+  o.margin.extra_delay_s = delay_s;
+  o.margin.command_gain = gain;
   const FlightMetrics m = FlySil(a, config, set.draws[0], o).metrics;
   return m.failed() || m.gimbal_saturated_time_s >= 0.1;
 }

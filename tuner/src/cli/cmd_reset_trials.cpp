@@ -62,7 +62,7 @@ int RunResetTrials(const SimArgs& args) {
     if (ref.metrics.pyro_fault) ++ref_failed;  // the flight fails without a reset too
     const double pad_s = PadTime(config, draw, o);
     const long ticks = std::lround((pad_s + ref.metrics.flight_time_s) * 100.0);
-    o.reset_at_tick = std::uniform_int_distribution<long>(0, ticks - 1)(rng);
+    o.test.reset_at_tick = std::uniform_int_distribution<long>(0, ticks - 1)(rng);
     const FlightRecord r = FlySil(world.airframe, config, draw, o);
     const FlightMetrics& m = r.metrics;
     ++by_state[static_cast<size_t>(StateAtReset(m))];
@@ -87,7 +87,7 @@ int RunResetTrials(const SimArgs& args) {
       "{} | {} | {} flights, each with a reset of the flight computer at a random tick "
       "(down {:.2f} s), seed {}\n",
       world.airframe.name, world.scenario.nominal ? "nominal" : world.scenario.name,
-      args.reset_trials, options.reset_down_s, args.world.seed);
+      args.reset_trials, options.test.reset_down_s, args.world.seed);
   fmt::print("  reset hit:");
   for (int s = 0; s < kStates; ++s)
     fmt::print(" {} {}", fw::StateName(static_cast<fw::FlightState>(s)),

@@ -2,7 +2,7 @@
 // change at a time (servo rate and lag, servo refresh, loop latency, inertia, thrust,
 // vibration), so a team sees where one header is more fragile than the other. Each change is
 // applied on top of the scenario's own draws (servo rate x0.5 halves every flight's drawn rate);
-// "latency" is a pure delay added to the loop (SilOptions::extra_delay_s).
+// "latency" is a pure delay added to the loop (SilOptions::margin.extra_delay_s).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -42,8 +42,9 @@ std::vector<PlantChange> Changes() {
            for (Disturbances& d : s.draws) d.gimbal.update_hz = hz;
          }});
   for (double ms : {10.0, 20.0})
-    out.push_back({"latency", fmt::format("+{:g} ms", ms),
-                   [ms](Airframe&, FlightSet&, SilOptions& o) { o.extra_delay_s = 1e-3 * ms; }});
+    out.push_back(
+        {"latency", fmt::format("+{:g} ms", ms),
+         [ms](Airframe&, FlightSet&, SilOptions& o) { o.margin.extra_delay_s = 1e-3 * ms; }});
   for (double f : {0.7, 1.3})
     out.push_back({"inertia", fmt::format("{:+.0f} %", 100.0 * (f - 1.0)),
                    [f](Airframe&, FlightSet& s, SilOptions&) {

@@ -41,7 +41,7 @@ FaultSensor FaultSensorOf(FaultKind kind);
 struct FaultSpec {
   double probability = 0.0;  // per flight
   // fc_reset has no onset or duration of its own: the reset falls at a tick drawn uniformly
-  // over the flight (pad included) and is down for SilOptions::reset_down_s.
+  // over the flight (pad included) and is down for SilOptions::test.reset_down_s.
   std::array<double, 2> onset_s{1.0, 20.0};
   std::array<double, 2> duration_s{0.5, 5.0};
 };

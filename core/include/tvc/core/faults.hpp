@@ -24,8 +24,8 @@
 //   fc_reset       the flight computer resets once, at a control tick drawn uniformly over the
 //                  flight, pad included (FaultWindow::reset_fraction of its ticks; the flight
 //                  is flown once without the reset to learn its length, as `sim --reset-trials`
-//                  does), is down SilOptions::reset_down_s and resumes from its saved flight
-//                  (SilOptions::reset_at_tick); its onset and duration are not used
+//                  does), is down SilOptions::test.reset_down_s and resumes from its saved flight
+//                  (SilOptions::test.reset_at_tick); its onset and duration are not used
 //   loop_overrun   each control tick is skipped with probability loop_overrun_fraction: the
 //                  flight computer does not run, its outputs are held
 //   sd_failure     the log sink fails: every write is lost and the sink reports the failure

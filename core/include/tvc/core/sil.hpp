@@ -51,6 +51,36 @@ struct TruthRow {
   int state;  // the flight computer's state (tvc::fw::FlightState as int)
 };
 
+// Stability-margin hooks (tvc-tune margins and robustness, tests/tuner/test_margins.cpp): the
+// airframe sees the nozzle angle of extra_delay_s ago (rounded to whole physics steps: a pure
+// delay added to the loop), and the flight computer's gimbal commands reach the actuator
+// multiplied by command_gain (a loop-gain change). 0 and 1: the flight as flown.
+struct SilMarginHooks {
+  double extra_delay_s = 0.0;
+  double command_gain = 1.0;
+};
+
+// Test hooks (and the fc_reset fault's and `tvc-tune sim --reset-trials`' reset).
+struct SilTestHooks {
+  // Start in free flight (off the rail) at this speed along the body axis, tilted from vertical
+  // by this angle toward this azimuth, with the motor already burning this long.
+  struct FreeStart {
+    double speed_mps = 30.0;
+    double tilt_rad = 0.0;
+    double tilt_azimuth_rad = 0.0;
+    double roll_rad = 0.0;
+    double motor_time_s = 0.5;
+  };
+  std::optional<FreeStart> free_start;
+  // Reset the flight computer at this control tick (counted from its first tick on the pad; -1:
+  // never). It is down for reset_down_s (no Update: the servos hold their last command, the pyro
+  // gates are off), then built again from the same Config and resumes from the flight it saved
+  // (an in-memory FlightStore standing in for the Teensy's SNVS registers). The flight log goes
+  // on in the same text after a '#' line; the event list gets a "RESET".
+  long reset_at_tick = -1;
+  double reset_down_s = 0.4;
+};
+
 struct SilOptions {
   double step_s = RocketSim::kDefaultStep;  // physics step; divides the 10 ms control tick
   // The flight computer runs this long on the pad before the igniter fires, to calibrate (times
@@ -77,33 +107,12 @@ struct SilOptions {
   // this after it.
   double drogue_early_s = 1.5;
   double drogue_late_s = 2.0;
-  // Stability-margin hooks (tvc-tune margins, tests/tuner/test_margins.cpp): the airframe sees
-  // the nozzle angle of extra_delay_s ago (rounded to whole physics steps: a pure delay added to
-  // the loop), and the flight computer's gimbal commands reach the actuator multiplied by
-  // command_gain (a loop-gain change). 0 and 1: the flight as flown.
-  double extra_delay_s = 0.0;
-  double command_gain = 1.0;
-  // Test hooks: start in free flight (off the rail) at this speed along the body axis, tilted
-  // from vertical by this angle toward this azimuth, with the motor already burning this long.
-  struct FreeStart {
-    double speed_mps = 30.0;
-    double tilt_rad = 0.0;
-    double tilt_azimuth_rad = 0.0;
-    double roll_rad = 0.0;
-    double motor_time_s = 0.5;
-  };
-  std::optional<FreeStart> free_start;
-  // Test hook: reset the flight computer at this control tick (counted from its first tick on
-  // the pad; -1: never). It is down for reset_down_s (no Update: the servos hold their last
-  // command, the pyro gates are off), then built again from the same Config and resumes from
-  // the flight it saved (an in-memory FlightStore standing in for the Teensy's SNVS registers).
-  // The flight log goes on in the same text after a '#' line; the event list gets a "RESET".
-  long reset_at_tick = -1;
-  double reset_down_s = 0.4;
   // Processor in the loop: when set, each control tick's inputs go to this flight software (the
   // cross-built image on an emulated core, tuner/src/campaign/pil.cpp) instead of the built-in
   // FlightComputer, and its outputs drive the gimbal and the pyros.
   std::function<fw::Outputs(const fw::Inputs&)> flight_software;
+  SilMarginHooks margin;  // 0 and 1: the flight as flown
+  SilTestHooks test;      // none: a flight from the pad, no reset but the fc_reset fault's
 };
 
 // How a deployment went, judged against the truth (SilOptions' windows): on time, before its
