@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "deployment_judge.hpp"
+#include "sil_metrics.hpp"
 #include "tvc/core/faults.hpp"
 #include "tvc/core/gimbal_actuator.hpp"
 #include "tvc/core/math.hpp"
@@ -69,7 +71,8 @@ bool Finite(const RocketSim& sim) {
          sim.q_WB().coeffs().allFinite();
 }
 
-// Everything one flight keeps while it runs.
+// Everything one flight keeps while it runs: the world, the flight computer, the parachutes
+// and the flight's log, with the metrics it accumulates and the deployment judge beside them.
 struct FlightLoop {
   const SilOptions& opt;
   const Vehicle& vehicle;
@@ -87,38 +90,24 @@ struct FlightLoop {
   std::string log_text;
   StringSink sink;
   FaultInjector faults;
-  bool use_sink;  // a log to record, or an SD failure to inject
-  double main_altitude_m;
+  bool use_sink;         // a log to record, or an SD failure to inject
   double ejection_at_s;  // the motor's ejection charge (sim time), or -1
 
   double tick_s;
   double pad_time_s;
   int substeps;
+  SilMetrics metrics;
+  DeploymentJudge judge;
   // SilOptions::margin.extra_delay_s: the nozzle angles of the last steps, a ring buffer.
   std::vector<std::array<double, 2>> delay_line;
   size_t delay_next = 0;
-  bool drogue = false;
+  bool drogue = false;  // the parachutes out
   bool main = false;
   fw::FlightState last_state = fw::FlightState::kInitial;
-  bool last_pyro_drogue = false;
-  bool last_pyro_main = false;
-  double drogue_fire_t = -1.0;
-  double main_fire_t = -1.0;
-  double main_fire_height_m = 0.0;
-  bool pyro_on_pad = false;
-  bool apogee_seen = false;
   long fc_tick = 0;           // the flight computer's control ticks so far (pad included)
   long down_until_tick = -1;  // reset: no Update before this tick
   bool reset_event = false;
   fw::Outputs held{};
-  double last_cmd[2] = {0.0, 0.0};
-  bool have_last_cmd = false;
-  // Powered-ascent sums.
-  double tilt_sq = 0.0;
-  double tilt_max = 0.0;
-  double rate_sq = 0.0;
-  long powered_ticks = 0;
-  long saturated_ticks = 0;
 
   FlightLoop(const Airframe& a, const fw::Config& config_in, const Disturbances& d,
              const SilOptions& o, const Vehicle& v, FlightRecord& r)
@@ -137,19 +126,20 @@ struct FlightLoop {
         sink(log_text, o.record_log),
         faults(d.faults),
         use_sink(o.record_log || d.faults[FaultKind::kSdFailure].active),
-        main_altitude_m(a.recovery.main_altitude_m),
         ejection_at_s(d.ejection_delay_s ? v.ignition_time_s + v.burn_time + *d.ejection_delay_s
                                          : -1.0),
         tick_s(1.0 / static_cast<double>(config_in.control_rate_hz)),
-        pad_time_s(PadTime(config_in, d, o)) {
+        pad_time_s(PadTime(config_in, d, o)),
+        substeps(PhysicsStepsPerTick(sim.step(), tick_s)),
+        metrics(tick_s, v.ignition_time_s + v.burn_time, o.loss_of_control_tilt_deg),
+        judge(o.drogue_early_s, o.drogue_late_s, a.recovery.main_altitude_m) {
     fc.SetArmed(true);  // the SIL flies armed; a reset keeps it (the saved flight)
-    substeps = PhysicsStepsPerTick(sim.step(), tick_s);
     if (substeps < 1)
       throw std::runtime_error("SIL: the physics step must divide the control tick");
-    if (!(o.margin.extra_delay_s >= 0.0 && o.margin.extra_delay_s <= 1.0) ||
-        !std::isfinite(o.margin.command_gain))
+    const SilMarginHooks& mh = o.margin;
+    if (!(mh.extra_delay_s >= 0.0 && mh.extra_delay_s <= 1.0) || !std::isfinite(mh.command_gain))
       throw std::runtime_error("SIL: extra_delay_s must lie in [0, 1] s, command_gain be finite");
-    const long delay_steps = std::lround(o.margin.extra_delay_s / sim.step());
+    const long delay_steps = std::lround(mh.extra_delay_s / sim.step());
     if (delay_steps > 0) delay_line.assign(static_cast<size_t>(delay_steps), gimbal.angles_rad());
   }
 
@@ -175,6 +165,22 @@ struct FlightLoop {
   // The loop's start delay of the next control tick: uniform [0, loop_jitter_s].
   double LoopDelay() { return loop_jitter_s > 0.0 ? loop_rng.Uniform(0.0, loop_jitter_s) : 0.0; }
 
+  // SilTestHooks::reset_at_tick: the flight computer goes down at `tick` and is built again
+  // (from the saved flight) when it comes back. False while it is down.
+  bool Up(long tick) {
+    if (tick == opt.test.reset_at_tick) {
+      down_until_tick = tick + std::lround(opt.test.reset_down_s / tick_s);
+      held.pyro_drogue = held.pyro_main = false;  // the gates drop with the processor
+      reset_event = true;
+    }
+    if (tick < down_until_tick) return false;  // the sensors run on; nobody reads them
+    if (tick == down_until_tick) {
+      fc = fw::FlightComputer(config, &store);
+      sink.skip_header = true;
+    }
+    return true;
+  }
+
   // One control tick due at flight-computer time t_fc, starting `delay` late (it reads the sensors
   // then, and its command leaves then); `truth` is the world at t_fc; t is the flight time (from
   // the igniter command) the faults are timed by. The faults act between the models and the
@@ -184,17 +190,7 @@ struct FlightLoop {
     const double t_read = t_fc + delay;
     const ImuReading imu_r = imu.Sample(truth, t_read);
     const BaroReading baro_r = baro.Sample(t_read, height, airspeed);
-    const long tick = fc_tick++;
-    if (tick == opt.test.reset_at_tick) {
-      down_until_tick = tick + std::lround(opt.test.reset_down_s / tick_s);
-      held.pyro_drogue = held.pyro_main = false;  // the gates drop with the processor
-      reset_event = true;
-    }
-    if (tick < down_until_tick) return held;  // the sensors run on; nobody reads them
-    if (tick == down_until_tick) {
-      fc = fw::FlightComputer(config, &store);
-      sink.skip_header = true;
-    }
+    if (!Up(fc_tick++)) return held;
     fw::Inputs in{};
     in.time_us = static_cast<uint32_t>(std::llround(t_read * 1e6));
     in.imu = ToFirmware(imu_r);
@@ -215,7 +211,9 @@ struct FlightLoop {
     gimbal.Command(opt.margin.command_gain * x, opt.margin.command_gain * y, t_arrive);
   }
 
-  void Judge(const fw::Outputs& out, double t) {
+  // The tick's events (a reset, a state change, a pyro firing), the pyros to the judge, and the
+  // parachutes out once their pyro fires off the pad.
+  void Observe(const fw::Outputs& out, double t) {
     if (reset_event) {
       AddEvent("RESET", t);
       reset_event = false;
@@ -225,21 +223,10 @@ struct FlightLoop {
       last_state = out.state;
     }
     const bool on_pad = sim.phase() == FlightPhase::kPad;
-    if (out.pyro_drogue && !last_pyro_drogue) {
-      AddEvent("PYRO_DROGUE", t);
-      if (drogue_fire_t < 0.0) drogue_fire_t = t;
-      if (on_pad) pyro_on_pad = true;
-    }
-    if (out.pyro_main && !last_pyro_main) {
-      AddEvent("PYRO_MAIN", t);
-      if (main_fire_t < 0.0) {
-        main_fire_t = t;
-        main_fire_height_m = sim.p_W().z();
-      }
-      if (on_pad) pyro_on_pad = true;
-    }
-    last_pyro_drogue = out.pyro_drogue;
-    last_pyro_main = out.pyro_main;
+    const DeploymentJudge::Fired fired =
+        judge.See(out.pyro_drogue, out.pyro_main, t, sim.p_W().z(), on_pad);
+    if (fired.drogue) AddEvent("PYRO_DROGUE", t);
+    if (fired.main) AddEvent("PYRO_MAIN", t);
     if (!on_pad) {
       if (out.pyro_drogue) drogue = true;
       if (out.pyro_main) main = true;
@@ -273,217 +260,133 @@ struct FlightLoop {
     record.truth.push_back(row);
   }
 
-  void Accumulate(double t, const fw::Outputs& out) {
-    const FlightEvents& ev = sim.events();
-    const double burnout = vehicle.ignition_time_s + vehicle.burn_time;
-    const bool powered = ev.rail_exit_time >= 0.0 && t >= ev.rail_exit_time && t <= burnout &&
-                         sim.phase() == FlightPhase::kFreeFlight;
-    const double cmd[2] = {out.gimbal_x_rad, out.gimbal_y_rad};
-    if (powered) {
-      const double tilt_deg = sim.tilt() * kRadToDeg;
-      tilt_sq += tilt_deg * tilt_deg;
-      tilt_max = std::max(tilt_max, tilt_deg);
-      if (gimbal.saturated()) ++saturated_ticks;
-      if (have_last_cmd) {
-        for (int i = 0; i < 2; ++i) {
-          const double rate = (cmd[i] - last_cmd[i]) / tick_s * kRadToDeg;
-          rate_sq += rate * rate;
-        }
-      }
-      ++powered_ticks;
-      if (tilt_deg > opt.loss_of_control_tilt_deg) record.metrics.loss_of_control = true;
-    }
-    last_cmd[0] = cmd[0];
-    last_cmd[1] = cmd[1];
-    have_last_cmd = true;
-    if (!apogee_seen && ev.apogee_time >= 0.0) {
-      apogee_seen = true;
-      record.metrics.drift_at_apogee_m = sim.p_W().head<2>().norm();
-    }
+  // The attitude the flight starts at: the pad's, or a free start's (SilTestHooks::free_start),
+  // which sits on the pad at it, so that the IMU's fusion has converged on it when it begins.
+  Eigen::Quaterniond StartAttitude() {
+    if (!opt.test.free_start) return sim.q_WB();
+    const SilTestHooks::FreeStart& fs = *opt.test.free_start;
+    const Eigen::Quaterniond q_start =
+        TiltedAttitude(fs.tilt_rad, fs.tilt_azimuth_rad) *
+        Eigen::Quaterniond(Eigen::AngleAxisd(fs.roll_rad, Eigen::Vector3d::UnitZ()));
+    sim.SetInitialAttitude(q_start);
+    return q_start;
   }
 
-  void Run() {
-    FlightMetrics& m = record.metrics;
-    // A free start sits on the pad at its start attitude, so the IMU's fusion has converged on
-    // it by the time the flight begins.
-    Eigen::Quaterniond q_start = sim.q_WB();
-    if (opt.test.free_start) {
-      const SilTestHooks::FreeStart& fs = *opt.test.free_start;
-      q_start = TiltedAttitude(fs.tilt_rad, fs.tilt_azimuth_rad) *
-                Eigen::Quaterniond(Eigen::AngleAxisd(fs.roll_rad, Eigen::Vector3d::UnitZ()));
-      sim.SetInitialAttitude(q_start);
-    }
-    // Pad: the flight computer calibrates while the rocket sits still (no physics to step).
+  long PadTicks() const { return std::lround(pad_time_s / tick_s); }
+
+  // The pad: the flight computer calibrates while the rocket sits still (no physics to step).
+  void RunPad() {
     const Eigen::Quaterniond q_pad = sim.q_WB();
     const ImuTruth pad_truth{0.0, q_pad.conjugate() * Eigen::Vector3d(0.0, 0.0, kG0),
                              Eigen::Vector3d::Zero(), q_pad};
-    const long pad_ticks = std::lround(pad_time_s / tick_s);
+    const long pad_ticks = PadTicks();
     for (long k = 0; k < pad_ticks; ++k) {
       ImuTruth truth = pad_truth;
       truth.t = static_cast<double>(k) * tick_s;
       const double t_pad = static_cast<double>(k - pad_ticks) * tick_s;
       const fw::Outputs out = ControlTick(truth.t, LoopDelay(), t_pad, truth, 0.0, 0.0);
-      Judge(out, t_pad);
+      Observe(out, t_pad);
       Command(out, t_pad);
     }
-    if (opt.test.free_start) {
-      RigidState s;
-      s.q_WB = q_start;
-      s.v_W = s.q_WB * Eigen::Vector3d(0.0, 0.0, opt.test.free_start->speed_mps);
-      s.p_W = Eigen::Vector3d(0.0, 0.0, 20.0);
-      sim.SetFreeFlightState(s);
-    }
+  }
 
-    const double t_fc0 = static_cast<double>(pad_ticks) * tick_s;
-    bool finite = true;
+  // A free start leaves the pad in free flight at its speed along the body axis.
+  void StartFree(const Eigen::Quaterniond& q_start) {
+    RigidState s;
+    s.q_WB = q_start;
+    s.v_W = s.q_WB * Eigen::Vector3d(0.0, 0.0, opt.test.free_start->speed_mps);
+    s.p_W = Eigen::Vector3d(0.0, 0.0, 20.0);
+    sim.SetFreeFlightState(s);
+  }
+
+  // One control tick of the flight at flight time t (t_fc0: the flight computer's clock at the
+  // igniter command).
+  void FlightTick(double t_fc0, double t) {
+    const ImuTruth truth{t_fc0 + t, sim.specific_force_B(), sim.w_B(), sim.q_WB(), sim.thrust()};
+    const double airspeed = AirSpeed();
+    const double delay = LoopDelay();
+    const fw::Outputs out = ControlTick(t_fc0 + t, delay, t, truth, sim.p_W().z(), airspeed);
+    Observe(out, t);
+    if (ejection_at_s >= 0.0 && t >= ejection_at_s && !drogue) {
+      drogue = true;  // the plant's own event: the flight computer's pyro stays as judged
+      AddEvent("EJECTION", t);
+    }
+    Command(out, t, t + delay);
+    metrics.AddTick(t, sim, gimbal.saturated(), {out.gimbal_x_rad, out.gimbal_y_rad});
+    Record(t, out);
+  }
+
+  // On the ground after touchdown at t: the flight computer runs on (still rocket, no physics to
+  // step) until it declares GROUND or the landing time runs out.
+  void RunGround(double t_fc0, double t) {
+    const ImuTruth still{0.0, sim.q_WB().conjugate() * Eigen::Vector3d(0.0, 0.0, kG0),
+                         Eigen::Vector3d::Zero(), sim.q_WB()};
+    const long ground_ticks = std::lround(opt.landed_time_s / tick_s);
+    for (long k = 1; k <= ground_ticks && last_state != fw::FlightState::kGround; ++k) {
+      const double tk = t + static_cast<double>(k) * tick_s;
+      ImuTruth at_rest = still;
+      at_rest.t = t_fc0 + tk;
+      const fw::Outputs o = ControlTick(t_fc0 + tk, LoopDelay(), tk, at_rest, 0.0, 0.0);
+      Observe(o, tk);
+    }
+  }
+
+  // Whether a flight not yet landed ends at flight time t.
+  bool Ends(double t) const {
+    const FlightEvents& ev = sim.events();
+    if (opt.stop == StopAt::kApogee && ev.apogee_time >= 0.0 &&
+        (t >= ev.apogee_time + opt.apogee_grace_s || (opt.end_once_judged && judge.drogue_fired())))
+      return true;
+    return t >= opt.max_time_s;
+  }
+
+  // The physics to the next control tick, the actuator, wind and turbulence stepping with it.
+  void StepPhysics() {
+    for (int s = 0; s < substeps; ++s) {
+      const double ts = sim.time();
+      wind.Step(sim.step(), std::max(sim.p_W().z(), 0.0), AirSpeed());
+      gimbal.Step(sim.step(), ts);
+      const std::array<double, 2> applied = AppliedGimbal();
+      SimInputs in;
+      in.gimbal_x_rad = applied[0];
+      in.gimbal_y_rad = applied[1];
+      in.wind_W = wind.wind_W();
+      in.drogue = drogue;
+      in.main = main;
+      sim.Step(in);
+      if (sim.phase() == FlightPhase::kLanded) break;
+    }
+  }
+
+  // The flight from the igniter command to its end; false when a state stopped being finite.
+  bool RunFlight(double t_fc0) {
     while (true) {
       const double t = sim.time();
-      const ImuTruth truth{t_fc0 + t, sim.specific_force_B(), sim.w_B(), sim.q_WB(), sim.thrust()};
-      const double airspeed = AirSpeed();
-      const double delay = LoopDelay();
-      const fw::Outputs out = ControlTick(t_fc0 + t, delay, t, truth, sim.p_W().z(), airspeed);
-      Judge(out, t);
-      if (ejection_at_s >= 0.0 && t >= ejection_at_s && !drogue) {
-        drogue = true;  // the plant's own event: the flight computer's pyro stays as judged
-        AddEvent("EJECTION", t);
-      }
-      Command(out, t, t + delay);
-      Accumulate(t, out);
-      Record(t, out);
-
+      FlightTick(t_fc0, t);
       if (sim.phase() == FlightPhase::kLanded) {
-        // On the ground: the flight computer runs on (still rocket, no physics to step) until
-        // it declares GROUND or the landing time runs out.
-        const ImuTruth still{0.0, sim.q_WB().conjugate() * Eigen::Vector3d(0.0, 0.0, kG0),
-                             Eigen::Vector3d::Zero(), sim.q_WB()};
-        const long ground_ticks = std::lround(opt.landed_time_s / tick_s);
-        for (long k = 1; k <= ground_ticks && last_state != fw::FlightState::kGround; ++k) {
-          const double tk = t + static_cast<double>(k) * tick_s;
-          ImuTruth at_rest = still;
-          at_rest.t = t_fc0 + tk;
-          const fw::Outputs o = ControlTick(t_fc0 + tk, LoopDelay(), tk, at_rest, 0.0, 0.0);
-          Judge(o, tk);
-        }
-        break;
+        RunGround(t_fc0, t);
+        return true;
       }
-      if (opt.stop == StopAt::kApogee && sim.events().apogee_time >= 0.0 &&
-          (t >= sim.events().apogee_time + opt.apogee_grace_s ||
-           (opt.end_once_judged && drogue_fire_t >= 0.0)))
-        break;
-      if (t >= opt.max_time_s) break;
+      if (Ends(t)) return true;
+      StepPhysics();
+      if (!Finite(sim)) return false;
+    }
+  }
 
-      for (int s = 0; s < substeps; ++s) {
-        const double ts = sim.time();
-        wind.Step(sim.step(), std::max(sim.p_W().z(), 0.0), AirSpeed());
-        gimbal.Step(sim.step(), ts);
-        const std::array<double, 2> applied = AppliedGimbal();
-        SimInputs in;
-        in.gimbal_x_rad = applied[0];
-        in.gimbal_y_rad = applied[1];
-        in.wind_W = wind.wind_W();
-        in.drogue = drogue;
-        in.main = main;
-        sim.Step(in);
-        if (sim.phase() == FlightPhase::kLanded) break;
-      }
-      if (!Finite(sim)) {
-        finite = false;
-        break;
-      }
-    }
-
-    const FlightEvents& ev = sim.events();
-    m.finite = finite;
-    m.apogee_m = ev.apogee_m;
-    m.t_apogee_s = ev.apogee_time;
-    m.max_speed_mps = ev.max_speed;
-    m.burnout_speed_mps = ev.burnout_speed;
-    m.rail_exit_speed_mps = ev.rail_exit_speed;
-    m.max_mach = ev.max_mach;
-    m.max_dynamic_pressure_pa = ev.max_dynamic_pressure;
-    m.static_margin_liftoff_cal = vehicle.static_margin_liftoff_cal;
-    m.static_margin_burnout_cal = vehicle.static_margin_burnout_cal;
-    if (powered_ticks > 0) {
-      m.tilt_rms_deg = std::sqrt(tilt_sq / static_cast<double>(powered_ticks));
-      m.tilt_max_deg = tilt_max;
-      m.gimbal_saturated_fraction =
-          static_cast<double>(saturated_ticks) / static_cast<double>(powered_ticks);
-      m.gimbal_saturated_time_s = static_cast<double>(saturated_ticks) * tick_s;
-      m.gimbal_rate_rms_dps = std::sqrt(rate_sq / (2.0 * static_cast<double>(powered_ticks)));
-    }
-    m.landed = sim.phase() == FlightPhase::kLanded;
-    m.no_liftoff = ev.rail_exit_time < 0.0;
-    m.landing_speed_mps = ev.landing_speed;
-    if (m.landed) {
-      // The simulator stops the landed rocket at the interpolated touchdown point.
-      m.landing_x_m = sim.p_W().x();
-      m.landing_y_m = sim.p_W().y();
-    }
-    m.flight_time_s = sim.time();
-    if (!finite) {
-      m.tilt_rms_deg = m.tilt_max_deg = std::nan("");
-    }
-
-    // Pyro judgement: drogue near the true apogee, main after the drogue (and, flown to the
-    // ground, at all), never on the pad.
-    const double flown = sim.time();
-    Deployment drogue_d = Deployment::kNotJudged;
-    if (ev.apogee_time >= 0.0) {
-      if (drogue_fire_t >= 0.0) {
-        drogue_d = drogue_fire_t < ev.apogee_time - opt.drogue_early_s  ? Deployment::kEarly
-                   : drogue_fire_t > ev.apogee_time + opt.drogue_late_s ? Deployment::kLate
-                                                                        : Deployment::kOnTime;
-      } else if (m.landed) {
-        drogue_d = Deployment::kMissed;
-      } else if (flown > ev.apogee_time + opt.drogue_late_s) {
-        drogue_d = Deployment::kLate;  // not fired in its window; whether at all was not flown
-      }
-    } else if (drogue_fire_t >= 0.0) {
-      drogue_d = Deployment::kEarly;  // fired while the rocket was still going up
-    } else if (m.landed) {
-      drogue_d = Deployment::kMissed;
-    }
-    Deployment main_d = Deployment::kNotJudged;
-    if (main_fire_t >= 0.0) {
-      main_d = drogue_fire_t < 0.0 || main_fire_t < drogue_fire_t ? Deployment::kEarly
-               : main_fire_height_m < 0.5 * main_altitude_m && ev.apogee_m > main_altitude_m
-                   ? Deployment::kLate
-                   : Deployment::kOnTime;
-    } else if (m.landed) {
-      main_d = Deployment::kMissed;
-    }
-    m.drogue = drogue_d;
-    m.main = main_d;
-    m.pyro_on_pad = pyro_on_pad;
+  void Run() {
+    const Eigen::Quaterniond q_start = StartAttitude();
+    RunPad();
+    if (opt.test.free_start) StartFree(q_start);
+    const bool finite = RunFlight(static_cast<double>(PadTicks()) * tick_s);
+    FlightMetrics& m = record.metrics;
+    metrics.Finish(sim, vehicle, finite, m);
+    judge.Grade(sim.events(), sim.time(), opt.stop, m);
     m.faults = faults.draw().mask();
-    bool fault = pyro_on_pad;
-    if (drogue_d == Deployment::kEarly || drogue_d == Deployment::kLate ||
-        drogue_d == Deployment::kMissed)
-      fault = true;
-    if (main_d == Deployment::kEarly) fault = true;
-    if (opt.stop == StopAt::kLanding && m.landed && main_fire_t < 0.0) fault = true;
-    m.pyro_fault = fault;
     if (opt.record_log) record.log = std::move(log_text);
   }
 };
 
 }  // namespace
-
-const char* DeploymentName(Deployment d) {
-  switch (d) {
-    case Deployment::kNotJudged:
-      return "not_judged";
-    case Deployment::kOnTime:
-      return "on_time";
-    case Deployment::kEarly:
-      return "early";
-    case Deployment::kLate:
-      return "late";
-    case Deployment::kMissed:
-      return "missed";
-  }
-  return "unknown";
-}
 
 double PadTime(const fw::Config& config, const Disturbances& d, const SilOptions& options) {
   if (options.pad_time_s > 0.0) return options.pad_time_s;
@@ -494,6 +397,32 @@ double PadTime(const fw::Config& config, const Disturbances& d, const SilOptions
   const double gyro = static_cast<double>(config.gyro_bias_samples) * tick;
   return std::ceil((std::max(baro, gyro) + 0.5) / tick) * tick;
 }
+
+namespace {
+
+// fc_reset: the reset tick drawn uniformly over the flight, pad included, as `tvc-tune sim
+// --reset-trials` draws it. The flight is flown once without the reset to learn its length (the
+// same draws: identical up to the reset). `d` is the flight's draw as flown, `disturbances` as
+// given.
+long DrawnResetTick(const Airframe& airframe, const fw::Config& config,
+                    const Disturbances& disturbances, const Disturbances& d,
+                    const SilOptions& options) {
+  if (options.flight_software)
+    throw std::runtime_error("SIL: fc_reset needs the built-in flight computer");
+  SilOptions ref = options;
+  ref.record_log = ref.record_truth = false;
+  Disturbances without = disturbances;
+  without.faults[FaultKind::kFcReset].active = false;
+  const FlightRecord first = FlySil(airframe, config, without, ref);
+  const double tick = 1.0 / static_cast<double>(config.control_rate_hz);
+  const long ticks = std::max<long>(
+      1, std::lround((PadTime(config, d, options) + first.metrics.flight_time_s) / tick));
+  const double fraction = d.faults[FaultKind::kFcReset].reset_fraction;
+  return std::min<long>(ticks - 1,
+                        static_cast<long>(std::floor(fraction * static_cast<double>(ticks))));
+}
+
+}  // namespace
 
 FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
                     const Disturbances& disturbances, const SilOptions& options) {
@@ -507,30 +436,14 @@ FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
   if (nominal.burn_time() > 0.0 && nominal.total_impulse() > 0.0) {
     d.vibration.reference_thrust_n = nominal.total_impulse() / nominal.burn_time();
   }
-  const FaultWindow& reset = d.faults[FaultKind::kFcReset];
-  if (reset.active && options.test.reset_at_tick < 0) {
-    // fc_reset: the reset tick drawn uniformly over the flight, pad included, as `tvc-tune sim
-    // --reset-trials` draws it. The flight is flown once without the reset to learn its length
-    // (the same draws: identical up to the reset).
-    if (options.flight_software)
-      throw std::runtime_error("SIL: fc_reset needs the built-in flight computer");
-    SilOptions ref = options;
-    ref.record_log = ref.record_truth = false;
-    Disturbances without = disturbances;
-    without.faults[FaultKind::kFcReset].active = false;
-    const FlightRecord first = FlySil(airframe, config, without, ref);
-    const double tick = 1.0 / static_cast<double>(config.control_rate_hz);
-    const long ticks = std::max<long>(
-        1, std::lround((PadTime(config, d, options) + first.metrics.flight_time_s) / tick));
-    SilOptions o = options;
-    o.test.reset_at_tick = std::min<long>(
-        ticks - 1,
-        static_cast<long>(std::floor(reset.reset_fraction * static_cast<double>(ticks))));
-    FlightLoop loop(airframe, config, d, o, vehicle, record);
-    loop.Run();
-    return record;
+  const SilOptions* flown = &options;
+  SilOptions with_reset;
+  if (d.faults[FaultKind::kFcReset].active && options.test.reset_at_tick < 0) {
+    with_reset = options;
+    with_reset.test.reset_at_tick = DrawnResetTick(airframe, config, disturbances, d, options);
+    flown = &with_reset;
   }
-  FlightLoop loop(airframe, config, d, options, vehicle, record);
+  FlightLoop loop(airframe, config, d, *flown, vehicle, record);
   loop.Run();
   return record;
 }
