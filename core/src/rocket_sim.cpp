@@ -9,6 +9,7 @@
 #include "tvc/core/atmosphere.hpp"
 #include "tvc/core/force_laws.hpp"
 #include "tvc/core/math.hpp"
+#include "tvc/core/physics_step.hpp"
 #include "tvc/core/rigid_body.hpp"
 #include "tvc/core/rk4.hpp"
 
@@ -23,8 +24,7 @@ constexpr double kKinkTolerance = 1e-9;
 }  // namespace
 
 RocketSim::RocketSim(const Vehicle& vehicle, double step_s) : veh_(vehicle), h_(step_s) {
-  const double ratio = 0.01 / step_s;
-  if (!(step_s > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+  if (!IsValidPhysicsStep(step_s)) {
     throw std::runtime_error("simulation step must divide the 0.01 s control tick");
   }
   q_ = veh_.initial_attitude;
@@ -56,8 +56,6 @@ void RocketSim::SetFreeFlightState(const RigidState& s) {
     ev_.rail_exit_speed = v_.norm();
   }
 }
-
-void RocketSim::SetInitialRates(const Eigen::Vector3d& w_B) { w_ = w_B; }
 
 RigidState RocketSim::state() const { return {p_, v_, q_, w_}; }
 
@@ -206,11 +204,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   double tauy = (rpz * ftx - rpx * ftz) + (rcz * fnx - 0.0 * 0.0);
   const double tauz = (rpx * fty - rpy * ftx) + (0.0 * fny - 0.0 * fnx);
   const double wx = x[10], wy = x[11], wz = x[12];
-  const double sum_cna_x2 =
-      veh_.damping_s2 - 2.0 * cg * veh_.damping_s1 + cg * cg * veh_.damping_s0;
-  const double d = veh_.reference_diameter;
-  const double damping =
-      -0.5 * rho * speed * area * sum_cna_x2 + 0.25 * rho * speed * area * d * d * veh_.extra_cmq;
+  const double damping = PitchDamping(veh_, rho, speed, cg);
   taux += damping * wx;
   tauy += damping * wy;
 
