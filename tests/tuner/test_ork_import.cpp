@@ -180,8 +180,8 @@ TEST(OrkImport, SingleFinSetsOfOnePlanformAreOneFinSet) {
                     FinSetWith(xml, 1, "A") + FinSetWith(xml, 1, "B") + FinSetWith(xml, 1, "C"));
       },
       "split.ork");
-  EXPECT_NEAR(split.mass_kg, whole.mass_kg, 1e-12);
-  EXPECT_NEAR(split.cg_m, whole.cg_m, 1e-12);
+  EXPECT_NEAR(split.airframe.mass.mass_kg, whole.airframe.mass.mass_kg, 1e-12);
+  EXPECT_NEAR(split.airframe.mass.cg_m, whole.airframe.mass.cg_m, 1e-12);
   EXPECT_TRUE(Contains(split.airframe_toml, "count = 3")) << split.airframe_toml;
   bool noted = false;
   for (const auto& n : split.notes) noted = noted || Contains(n, "one set of 3 fins");
@@ -219,8 +219,8 @@ TEST(OrkImport, StagesFlownTogetherAreOneRocketAndStagingIsRefused) {
     };
   };
   const ImportResult two = ImportEdited(dir, split_at("ejection"), "two.ork");
-  EXPECT_NEAR(two.mass_kg, whole.mass_kg, 1e-12);
-  EXPECT_NEAR(two.cg_m, whole.cg_m, 1e-12);
+  EXPECT_NEAR(two.airframe.mass.mass_kg, whole.airframe.mass.mass_kg, 1e-12);
+  EXPECT_NEAR(two.airframe.mass.cg_m, whole.airframe.mass.cg_m, 1e-12);
   bool said = false;
   for (const auto& u : two.unmapped) said = said || Contains(u, "stage \"Booster\": flown with");
   EXPECT_TRUE(said);

@@ -27,8 +27,8 @@ int RunImportOrk(const ImportOrkArgs& args) {
   if (!out.Commit()) return 130;
   if (!args.quiet) {
     fmt::print("{}: rocket without motor {:.4f} kg, CG {:.4f} m, inertia {:.5f} / {:.6f} kg m^2\n",
-               args.out.string(), r.mass_kg, r.cg_m, r.inertia_transverse_kgm2,
-               r.inertia_axial_kgm2);
+               args.out.string(), r.airframe.mass.mass_kg, r.airframe.mass.cg_m,
+               r.airframe.mass.inertia_transverse_kgm2, r.airframe.mass.inertia_axial_kgm2);
     for (std::size_t i = 0; i < r.simulations.size(); ++i) {
       const OrkSimulation& s = r.simulations[i];
       fmt::print(

@@ -140,11 +140,9 @@ ImportResult Importer::Run(std::string& xml) {
   }
   MergeLoneFins();
   Simulations(root);
-  result_.mass_kg = dry_.m;
-  result_.cg_m = dry_.cg;
-  result_.inertia_transverse_kgm2 = dry_.it;
-  result_.inertia_axial_kgm2 = dry_.ia;
-  result_.airframe_toml = Toml();
+  AirframeComments comments;
+  result_.airframe = Build(comments);
+  result_.airframe_toml = AirframeToml(result_.airframe, comments);
   if (!result_.simulations.empty()) {
     result_.scenario_toml = Scenario(result_.simulations[opt_.simulation - 1]);
   }

@@ -1,7 +1,7 @@
 // The OpenRocket importer's parts, shared by its files: the bounds on a design, the mass helpers,
 // and the Importer that walks one design (ork_import.cpp reads the archive and runs it,
 // ork_components.cpp reads the components, ork_motors.cpp the mounts and the motor lookup,
-// ork_writer.cpp writes the airframe and scenario files).
+// ork_writer.cpp builds the airframe and writes the scenario file).
 #pragma once
 
 #include <fmt/format.h>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/formats/airframe_writer.hpp"
 #include "tvc/tuner/formats/ork_import.hpp"
 
 namespace tvc::tuner::ork {
@@ -141,7 +142,8 @@ class Importer {
   void Simulations(pugi::xml_node root);
   void MotorMount(pugi::xml_node n, double x, double len);
   void MergeLoneFins();
-  std::string Toml();
+  // The airframe the design describes, with the comments its file carries.
+  Airframe Build(AirframeComments& comments);
   std::string Scenario(const OrkSimulation& s) const;
 
   std::string file_;

@@ -17,7 +17,7 @@
 
 namespace tvc::tuner::ork {
 
-std::string Importer::Toml() {
+Airframe Importer::Build(AirframeComments& comments) {
   const OrkSimulation* sim = nullptr;
   if (!result_.simulations.empty()) {
     if (opt_.simulation < 1 || opt_.simulation > static_cast<int>(result_.simulations.size())) {
@@ -57,7 +57,11 @@ std::string Importer::Toml() {
   if (uses.size() == 1 && uses[0].mount->count == 1 && uses[0].ignition_s == 0.0) {
     nozzle_x = uses[0].mount->nozzle_x;
     if (uses[0].motor.length > 0.0) motor_len = uses[0].motor.length;
-    if (const MotorData* m = FindMotor(uses[0].motor)) motor_file = SpecOf(*m);
+    if (const MotorData* m = FindMotor(uses[0].motor)) {
+      motor_file = SpecOf(*m);
+      motor_cg = m->cg_from_nozzle_m.value_or(m->length_m / 2.0);  // the loader's defaults
+      casing_radius = m->diameter_m / 2.0;
+    }
     ejection_delay_s_ = delay_of(uses[0].motor);
   } else if (!uses.empty()) {
     double cg = 0.0, radius = 0.0;
@@ -93,116 +97,107 @@ std::string Importer::Toml() {
         "opened by the flight computer at apogee");
   }
 
-  std::string t;
-  t += fmt::format("# Imported from {} by tvc-tune import-ork ({}).\n", file_,
-                   sim == &none ? "no stored simulation" : "simulation \"" + sim->name + "\"");
-  t += "# Stations from the nose tip, SI units. Keys are documented in docs/FORMATS.md (Airframe "
-       "file).\n";
-  for (const auto& u : result_.unmapped) t += "# not mapped: " + u + "\n";
-  for (const auto& n : result_.notes) t += "# note: " + n + "\n";
-  t += fmt::format("name = \"{}\"\n\n", name_);
-  t += fmt::format("[body]\ndiameter_m = {}\nlength_m = {}\n\n", F(2 * nose_r_), F(length_));
-  t += fmt::format(
-      "[mass]            # rocket without motor, from the components' materials and overrides\n"
-      "mass_kg = {}\ncg_m = {}\ninertia_transverse_kgm2 = {}\ninertia_axial_kgm2 = {}\n\n",
-      F(dry_.m), F(dry_.cg), F(dry_.it), F(dry_.ia));
-  t += fmt::format("[nose]\nshape = \"{}\"\nlength_m = {}\n", tuner::Name(nose_shape_), F(nose_len_));
-  if (nose_param_given_) t += fmt::format("shape_parameter = {}\n", F(nose_param_));
-  t += "\n";
-  for (const Tr& tr : transitions_) {
-    t += fmt::format("[[transitions]]\nposition_m = {}\nlength_m = {}\naft_diameter_m = {}\n\n",
-                     F(tr.x), F(tr.len), F(tr.aft_d));
+  Airframe a;
+  a.name = name_;
+  a.body.diameter_m = 2 * nose_r_;
+  a.body.length_m = length_;
+  a.mass = MassParams{dry_.m, dry_.cg, dry_.it, dry_.ia};
+  a.nose.shape = nose_shape_;
+  a.nose.length_m = nose_len_;
+  a.nose.shape_parameter = nose_param_given_ ? nose_param_ : DefaultShapeParameter(nose_shape_);
+  for (const Tr& tr : transitions_) a.transitions.push_back({tr.x, tr.len, tr.aft_d});
+  // Each part's finish where it differs from the nose's, which is the airframe's default.
+  const double roughness = default_roughness_.value_or(60e-6);
+  const auto own = [&](double r) { return r != roughness ? std::optional(r) : std::nullopt; };
+  a.fin_sets.clear();
+  if (fins_.empty()) {
+    FinParams finless;
+    finless.count = 0;
+    a.fin_sets.push_back(finless);
   }
-  const double roughness = default_roughness_.value_or(60e-6);  // the nose's finish
-  if (fins_.empty()) t += "[fins]\ncount = 0\n\n";
   for (const FinSet& f : fins_) {
-    t += fmt::format("[[fins]]             # \"{}\"\ncount = {}\nshape = \"{}\"\nposition_m = {}\n",
-                     f.name, f.count, tuner::Name(f.shape), F(f.x));
+    FinParams p;
+    p.count = f.count;
+    p.shape = f.shape;
+    p.position_m = f.x;
+    p.points = f.points;
+    p.root_chord_m = f.shape == FinShape::kFreeform ? f.points.back()[0] : f.root;
+    p.span_m = f.span;
     if (f.shape == FinShape::kFreeform) {
-      t += "points = [";
-      for (std::size_t i = 0; i < f.points.size(); ++i) {
-        t += fmt::format("{}[{}, {}]", i ? ", " : "", F(f.points[i][0]), F(f.points[i][1]));
-      }
-      t += "]\n";
-    } else {
-      t += fmt::format("root_chord_m = {}\nspan_m = {}\n", F(f.root), F(f.span));
-      if (f.shape == FinShape::kTrapezoidal) {
-        t += fmt::format("tip_chord_m = {}\nsweep_m = {}\n", F(f.tip), F(f.sweep));
-      }
+      p.span_m = 0.0;
+      for (const auto& q : f.points) p.span_m = std::max(p.span_m, q[1]);
     }
-    t += fmt::format("thickness_m = {}\ncross_section = \"{}\"\n", F(f.thickness),
-                     tuner::Name(f.cross_section));
-    if (f.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(f.roughness));
-    if (f.cd) t += fmt::format("cd = {}   # stated in the design\n", F(*f.cd));
-    t += "\n";
+    p.tip_chord_m = f.tip;
+    p.sweep_m = f.sweep;
+    p.thickness_m = f.thickness;
+    p.cross_section = f.cross_section;
+    p.surface_roughness_m = own(f.roughness);
+    p.cd = f.cd;
+    a.fin_sets.push_back(p);
+    comments.fin_sets.push_back("\"" + f.name + "\"");
   }
   for (const Protuberance& q : protuberances_) {
+    ProtuberanceParams p;
+    p.kind =
+        q.button ? ProtuberanceParams::Kind::kRailButton : ProtuberanceParams::Kind::kLaunchLug;
+    p.count = q.count;
+    p.position_m = q.x;
     if (q.button) {
-      t += fmt::format(
-          "[[rail_buttons]]\ncount = {}\nposition_m = {}\nseparation_m = {}\nouter_diameter_m = "
-          "{}\ninner_diameter_m = {}\nheight_m = {}\ninner_height_m = {}\n",
-          q.count, F(q.x), F(q.sep), F(q.od), F(q.id), F(q.height), F(q.inner_height));
+      p.separation_m = q.sep;
+      p.height_m = q.height;
+      p.inner_height_m = q.inner_height;
     } else {
-      t += fmt::format(
-          "[[launch_lugs]]\ncount = {}\nposition_m = {}\nlength_m = {}\nouter_diameter_m = {}\n"
-          "inner_diameter_m = {}\n",
-          q.count, F(q.x), F(q.len), F(q.od), F(q.id));
-      if (q.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(q.roughness));
+      p.length_m = q.len;
+      p.surface_roughness_m = own(q.roughness);
     }
-    if (q.cd) t += fmt::format("cd = {}   # stated in the design, each\n", F(*q.cd));
-    t += "\n";
+    p.outer_diameter_m = q.od;
+    p.inner_diameter_m = q.id;
+    p.cd = q.cd;
+    a.protuberances.push_back(p);
   }
-  // Finishes and stated C_d that differ from the nose's finish, stretch by stretch.
   for (const Section& b : sections_) {
     if (b.roughness == roughness && !b.cd) continue;
-    t += fmt::format("[[body_sections]]\nfrom_m = {}\nto_m = {}\n", F(b.from), F(b.to));
-    if (b.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(b.roughness));
-    if (b.cd) t += fmt::format("cd = {}   # stated in the design\n", F(*b.cd));
-    t += "\n";
+    a.body_sections.push_back({b.from, b.to, own(b.roughness), b.cd});
   }
-  t += "[aero]               # C_d(Mach) from the geometry (no aero.cd)\n";
-  t += fmt::format("surface_roughness_m = {}\n", F(roughness));
-  if (cd_added_ > 0.0) {
-    t += fmt::format("cd_added = {}   # the stage's or rocket's stated C_d\n", F(cd_added_));
+  a.aero.cd_source = DragSource::kGeometry;
+  a.aero.surface_roughness_m = roughness;
+  a.aero.cd_added = cd_added_;
+  // OpenRocket's reference is the widest body section.
+  if (max_r_ > nose_r_ + 1e-9) a.aero.reference_area_m2 = kPi * max_r_ * max_r_;
+  a.motor.file = motor_file;
+  a.motor.position_m = nozzle_x;
+  if (motor_cg) a.motor.cg_from_nozzle_m = *motor_cg;
+  if (casing_radius) a.motor.casing_radius_m = *casing_radius;
+  if (motor_file.empty()) {
+    Unmapped(sim->motor_maker + " " + sim->motor_designation +
+             " not found: no motor.file (give --motor at run time)");
   }
-  if (max_r_ > nose_r_ + 1e-9) {
-    t += fmt::format("reference_area_m2 = {}  # the widest body section, as OpenRocket\n",
-                     F(kPi * max_r_ * max_r_));
-  }
-  t += "\n[motor]\n";
-  if (!motor_file.empty()) {
-    t += fmt::format("file = \"{}\"\n", motor_file);
-  } else {
-    t += fmt::format("# file = ... ({} {} not found: give --motor at run time)\n", sim->motor_maker,
-                     sim->motor_designation);
-  }
-  t += fmt::format("position_m = {}   # nozzle exit: the mount's aft end plus its overhang\n",
-                   F(nozzle_x));
-  if (motor_cg) {
-    t += fmt::format("cg_from_nozzle_m = {}   # the loaded motors' centre of mass\n", F(*motor_cg));
-  }
-  if (casing_radius) {
-    t += fmt::format(
-        "casing_radius_m = {}   # one casing with the motors' roll inertia (radius and offset)\n",
-        F(*casing_radius));
-  }
-  t += "\n";
-  const double pivot = std::max(nozzle_x - 0.25 * motor_len, dry_.cg + 0.01);
-  t += fmt::format(
-      "[gimbal]             # the design has none; for passive flights (--control off)\n"
-      "pivot_m = {}\nmax_angle_deg = 5.0\n\n",
-      F(pivot));
-  t += fmt::format("[rail]\nlength_m = {}\n\n", F(sim->rod_length_m));
-  const double drogue = drogue_cds_;
+  // The design has no gimbal: one a quarter of the motor forward of the nozzle, aft of the centre
+  // of mass, for passive flights (--control off).
+  a.gimbal.pivot_m = std::max(nozzle_x - 0.25 * motor_len, dry_.cg + 0.01);
+  a.gimbal.max_angle_deg = 5.0;
+  a.rail.length_m = sim->rod_length_m;
   const double main = main_cds_ > 0.0 ? main_cds_ : drogue_cds_;
-  const double main_alt = main_cds_ > 0.0 ? main_altitude_ : 0.0;
-  if (drogue <= 0.0 && main <= 0.0) Unmapped("no parachute: a 0.01 m^2 main is written");
-  t += fmt::format(
-      "[recovery]\ndrogue_cds_m2 = {}\nmain_cds_m2 = {}\nmain_altitude_m = {}\n"
-      "inflation_time_s = 0.0  # OpenRocket opens a parachute whole at its event\n\n",
-      F(drogue), F(main > 0.0 ? main : 0.01), F(main_alt));
-  t += fmt::format("[site]\nelevation_m = {}\n", F(sim->site_altitude_m));
-  return t;
+  if (drogue_cds_ <= 0.0 && main <= 0.0) Unmapped("no parachute: a 0.01 m^2 main is written");
+  a.recovery.drogue_cds_m2 = drogue_cds_;
+  a.recovery.main_cds_m2 = main > 0.0 ? main : 0.01;
+  a.recovery.main_altitude_m = main_cds_ > 0.0 ? main_altitude_ : 0.0;
+  a.recovery.inflation_time_s = 0.0;
+  a.site.elevation_m = sim->site_altitude_m;
+
+  comments.header.push_back(
+      fmt::format("Imported from {} by tvc-tune import-ork ({}).", file_,
+                  sim == &none ? "no stored simulation" : "simulation \"" + sim->name + "\""));
+  comments.header.push_back(
+      "Stations from the nose tip, SI units. Keys are documented in docs/FORMATS.md (Airframe "
+      "file).");
+  for (const auto& u : result_.unmapped) comments.header.push_back("not mapped: " + u);
+  for (const auto& n : result_.notes) comments.header.push_back("note: " + n);
+  comments.sections["mass"] = "rocket without motor, from the components' materials and overrides";
+  comments.sections["aero"] = "C_d(Mach) from the geometry of each part";
+  comments.sections["gimbal"] = "the design has none; for passive flights (--control off)";
+  comments.sections["recovery"] = "OpenRocket opens a parachute whole at its event";
+  return a;
 }
 
 std::string Importer::Scenario(const OrkSimulation& s) const {

@@ -74,8 +74,9 @@ struct ImportResult {
   std::vector<std::string> unmapped;
   std::vector<std::string> notes;  // what was approximated, how the motor was matched
   std::vector<OrkSimulation> simulations;
-  // The rocket without motor, for checks against OpenRocket's own figures.
-  double mass_kg = 0.0, cg_m = 0.0, inertia_transverse_kgm2 = 0.0, inertia_axial_kgm2 = 0.0;
+  // What airframe_toml holds (airframe_writer.hpp): the rocket without motor, its profile, fins
+  // and motor mount; the drag estimate, the motor's figures and the provenance are the loader's.
+  Airframe airframe;
 };
 
 // Throws std::runtime_error("<file>: ...") on a file that is not an OpenRocket design.
