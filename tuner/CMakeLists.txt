@@ -1,5 +1,5 @@
 # tvc-tune: the tuner, in rooms with one-way dependencies (docs/ARCHITECTURE.md):
-#   cli -> tune, fit, report -> campaign, formats -> base -> tvc_core -> tvc_fw
+#   cli -> tune, fit -> report -> campaign, formats -> base -> tvc_core -> tvc_fw
 # Each room is a static library that links only the rooms below it and the packages it uses;
 # tvc_tuner is all of them, for the tests, benchmarks and fuzzers.
 set(TVC_TUNER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -55,18 +55,18 @@ target_link_libraries(tvc_tuner_formats PUBLIC tvc_tuner_base tvc_core nlohmann_
 tvc_tuner_room(campaign)
 target_link_libraries(tvc_tuner_campaign PUBLIC tvc_tuner_base tvc_core PRIVATE OpenMP::OpenMP_CXX)
 
+# report: the reports the commands write (JSON and CSV of flights, evaluations, margins).
+tvc_tuner_room(report)
+target_link_libraries(tvc_tuner_report PUBLIC tvc_tuner_campaign tvc_tuner_formats)
+
 # tune: the gains that minimise an objective under margin constraints (NLopt).
 tvc_tuner_room(tune)
-target_link_libraries(tvc_tuner_tune PUBLIC tvc_tuner_campaign tvc_tuner_formats
+target_link_libraries(tvc_tuner_tune PUBLIC tvc_tuner_report tvc_tuner_campaign tvc_tuner_formats
                                      PRIVATE NLopt::nlopt)
 
 # fit: C_d and v_e from a logged flight (Ceres).
 tvc_tuner_room(fit)
 target_link_libraries(tvc_tuner_fit PUBLIC tvc_tuner_formats tvc_core PRIVATE Ceres::ceres)
-
-# report: the reports the commands write (JSON and CSV of flights, evaluations, margins).
-tvc_tuner_room(report)
-target_link_libraries(tvc_tuner_report PUBLIC tvc_tuner_campaign tvc_tuner_formats)
 
 # cli: the subcommands (argument structs of cli/commands.hpp) and what they share (cli/world.hpp).
 tvc_tuner_room(cli)

@@ -9,11 +9,10 @@
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/airframe_header.hpp"
-#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
-#include "tvc/tuner/report/report.hpp"
 #include "tvc/tuner/tune/first_gains.hpp"
 #include "tvc/tuner/tune/optimize.hpp"
+#include "tvc/tuner/tune/report.hpp"
 #include "tvc/tuner/tune/verdict.hpp"
 
 namespace tvc::tuner {
@@ -26,22 +25,6 @@ void PrintProgress(const Progress& p) {
   std::fprintf(stderr, "\r  eval %4d/%-4d  best %8.4f deg  %6.0f flights/s  ~%4.0f s left  ",
                p.evaluations, p.max_evals, p.best, p.flights_per_s, left);
   std::fflush(stderr);
-}
-
-// One column per searched figure (config_table.hpp's tuned list).
-std::string TraceCsv(const std::vector<TraceEntry>& trace, const TuningBounds& bounds) {
-  const std::vector<const TunedFigure*> searched = SearchedFigures(bounds);
-  std::vector<std::string> columns = {"evaluation"};
-  for (const TunedFigure* f : searched) columns.push_back(f->figure.member);
-  for (const char* c : {"score", "best", "margin_shortfall"}) columns.push_back(c);
-  CsvWriter csv(columns);
-  for (const TraceEntry& t : trace) {
-    std::vector<double> row = {static_cast<double>(t.evaluation)};
-    for (const TunedFigure* f : searched) row.push_back(t.gains.*f->gain);
-    for (const double v : {t.score, t.best, t.shortfall}) row.push_back(v);
-    csv.AddRow(row);
-  }
-  return csv.str();
 }
 
 }  // namespace
@@ -106,51 +89,10 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   const MarginLimits& lim = o.margin_limits;
   const std::string header_text = FormatGainsHeader(MakeGainsHeader(world.airframe, r.best, p));
 
-  Json report = Json::object();
-  report["command"] = "tune";
-  report["airframe"] = world.airframe_path;
-  report["scenario"] = world.scenario_path;
-  report["objective"] = p.objective;
-  report["algorithm"] = o.algorithm;
-  report["seed"] = o.seed;
-  report["training_flights"] = o.flights;
-  report["validation_flights"] = o.validation_flights;
-  report["evaluations"] = r.evaluations;
-  report["flights_flown"] = r.flights_flown;
-  report["seconds"] = r.seconds;
-  report["interrupted"] = was_interrupted;
-  report["stop_reason"] = r.stop_reason;
-  report["start_gains_header"] = start_path;
-  report["start_from"] = start_from;
-  report["start_meets_margins"] = r.start_feasible;
-  if (!r.diagnosis.empty()) report["diagnosis"] = r.diagnosis;
-  report["start"] = GainsJson(r.start);
-  report["best"] = GainsJson(r.best);
-  Json training = Json::object();
-  training["start"] = r.start_training;
-  training["best"] = r.best_training;
-  report["training_score"] = std::move(training);
-  if (r.validated) {
-    Json validation = Json::object();
-    validation["start"] = r.start_validation;
-    validation["best"] = r.best_validation;
-    validation["improvement_percent"] = 100.0 * (1.0 - r.best_validation / r.start_validation);
-    validation["generalisation_gap"] = r.best_validation - r.best_training;
-    validation["start_evaluation"] = EvaluationJson(r.start_validation_eval);
-    validation["best_evaluation"] = EvaluationJson(r.best_validation_eval);
-    report["validation"] = std::move(validation);
-  }
-  Json margins = Json::object();
-  margins["start"] = MarginsJson(r.start_margins, o.margin_limits);
-  margins["best"] = MarginsJson(r.best_margins, o.margin_limits);
-  report["margins"] = std::move(margins);
-  report["infeasible_skipped"] = r.infeasible_skipped;
-  report["validation_passed"] = refusal.empty();
-  if (!refusal.empty()) report["refusal"] = refusal;
   const bool write = !args.dry_run && !was_interrupted && (refusal.empty() || args.force);
-  report["header_written"] = write ? Json(out_path) : Json();
-  const std::string report_text = DumpJson(report);
-  const std::string trace_text = args.trace_csv ? TraceCsv(r.trace, o.bounds) : std::string();
+  const std::string report_text = DumpJson(
+      TuneReportJson(o, r, verdict, inputs, write ? std::optional(out_path) : std::nullopt));
+  const std::string trace_text = args.trace_csv ? TuningTraceCsv(r.trace, o.bounds) : std::string();
 
   // An interrupted run writes nothing: every old output stays as it was.
   bool published = false;
