@@ -106,8 +106,8 @@ TEST(AirframeFile, SetOverridesAnyKindOfValue) {
   EXPECT_EQ(a.aero.cd, 0.5);
   EXPECT_EQ(a.nose.shape, NoseShape::kConical);
   EXPECT_EQ(a.name, "quoted name");
-  EXPECT_EQ(a.tuning.kp[0], 2.0);
-  EXPECT_EQ(a.tuning.kp[1], 50.0);
+  EXPECT_EQ(a.tuning.kp.lo(), 2.0);
+  EXPECT_EQ(a.tuning.kp.hi(), 50.0);
   ASSERT_TRUE(a.aero.cp_m);
   EXPECT_EQ(*a.aero.cp_m, 1.0);
   EXPECT_EQ(a.fin_sets[0].count, 3);
@@ -384,7 +384,7 @@ TEST(ScenarioFile, SpreadFormsAndOverrides) {
   EXPECT_FALSE(s.sensors.imu_bias);
   EXPECT_EQ(s.sensors.baro_port_cp, 0.3);
   ASSERT_TRUE(s.tuning);
-  EXPECT_EQ(s.tuning->cutoff_hz[1], 4.0);
+  EXPECT_EQ(s.tuning->cutoff_hz.hi(), 4.0);
 }
 
 TEST(ScenarioFile, UnmentionedDisturbancesAreOff) {

@@ -119,11 +119,18 @@ TEST(Objective, UnknownNamesAreRejectedWithTheKnownOnes) {
 }
 
 TEST(Tuner, BoundsOutOfOrderAreRejected) {
+  // No search range is out of order, empty, non-positive or not finite: it cannot be built.
+  EXPECT_THROW(SearchBounds(5.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(SearchBounds(1.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(SearchBounds(0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(SearchBounds(1.0, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(MarginLimits(-1.0, 40.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(MarginLimits(6.0, 180.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(MarginLimits(6.0, 40.0, std::nan("")), std::invalid_argument);
+  EXPECT_NO_THROW(MarginLimits(0.0, 0.0, 0.0));  // every limit off
   TuningBounds b;
-  b.kd = {5.0, 1.0};
-  EXPECT_THROW(CheckBounds(b), std::runtime_error);
   b.kd = {1.0, 2e4};  // beyond the header's range of Kd, (0, 1e4]
-  EXPECT_THROW(CheckBounds(b), std::runtime_error);
+  EXPECT_THROW(CheckBoundsWithinFigures(b), std::runtime_error);
   EXPECT_THROW(CheckAlgorithm("simulated_annealing"), std::runtime_error);
 }
 
@@ -185,8 +192,8 @@ TEST(Tuner, TheIntegralLimitIsATuningVariableOnlyWhenBounded) {
   EXPECT_TRUE(moved);
   // Bounds outside the figure's own range, or out of order, are refused naming the key.
   TuningBounds b;
-  b.integral_limit = std::array<double, 2>{1.0, 2e4};
-  EXPECT_NE(ErrorOf([&] { CheckBounds(b); }).find("tuning.integral_limit: bounds"),
+  b.integral_limit = SearchBounds(1.0, 2e4);
+  EXPECT_NE(ErrorOf([&] { CheckBoundsWithinFigures(b); }).find("tuning.integral_limit: bounds"),
             std::string::npos);
   EXPECT_THROW(
       LoadAirframe(TVC_DATA_DIR "/airframes/default.toml", {"tuning.integral_limit=[5.0, 3.0]"}),

@@ -421,26 +421,12 @@ std::vector<double> MarginShortfalls(const std::vector<Margins>& margins,
       for (int i = 0; i < 4; ++i) out.push_back(1.0 + mg.spectral_radius);
       continue;
     }
-    out.push_back(shortfall(limits.gain_margin_db, mg.gain_margin_db));
-    out.push_back(shortfall(limits.gain_margin_db, mg.gain_margin_low_db));
-    out.push_back(shortfall(limits.phase_margin_deg, mg.phase_margin_deg));
-    out.push_back(shortfall(limits.delay_margin_ticks, mg.delay_margin_s * control_rate_hz));
+    out.push_back(shortfall(limits.gain_margin_db(), mg.gain_margin_db));
+    out.push_back(shortfall(limits.gain_margin_db(), mg.gain_margin_low_db));
+    out.push_back(shortfall(limits.phase_margin_deg(), mg.phase_margin_deg));
+    out.push_back(shortfall(limits.delay_margin_ticks(), mg.delay_margin_s * control_rate_hz));
   }
   return out;
-}
-
-void CheckMarginLimits(const MarginLimits& limits, const std::string& file) {
-  const std::pair<const char*, double> all[] = {
-      {"tuning.min_gain_margin_db", limits.gain_margin_db},
-      {"tuning.min_phase_margin_deg", limits.phase_margin_deg},
-      {"tuning.min_delay_margin_ticks", limits.delay_margin_ticks}};
-  for (const auto& [key, v] : all)
-    if (!(std::isfinite(v) && v >= 0.0))
-      throw std::runtime_error(file + ": " + key + ": must be a number >= 0, got " +
-                               std::to_string(v));
-  if (limits.phase_margin_deg >= 180.0)
-    throw std::runtime_error(file + ": tuning.min_phase_margin_deg: must be below 180, got " +
-                             std::to_string(limits.phase_margin_deg));
 }
 
 }  // namespace tvc::tuner

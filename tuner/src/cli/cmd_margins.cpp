@@ -117,7 +117,7 @@ int RunMargins(const MarginsArgs& args) {
   for (const Margins& x : am) min_dm = std::min(min_dm, x.stable ? x.delay_margin_s : 0.0);
   fmt::print("  smallest delay margin along the powered ascent: {:.1f} ms\n", 1e3 * min_dm);
   fmt::print("  limits GM >= {:g} dB (both ways), PM >= {:g} deg, DM >= {:g} ticks: {}\n",
-             limits.gain_margin_db, limits.phase_margin_deg, limits.delay_margin_ticks,
+             limits.gain_margin_db(), limits.phase_margin_deg(), limits.delay_margin_ticks(),
              report.meets(limits) ? "met at all three conditions" : "NOT met");
   return 0;
 }

@@ -47,7 +47,6 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   o.margin_limits = world.airframe.margin_limits;
   o.sil = MakeSilOptions(args.world, StopAt::kApogee);
   CheckAlgorithm(o.algorithm);
-  CheckBounds(o.bounds);
   // The airframe's figures must make a valid header before any flight is flown (a candidate
   // whose configuration throws would only score the failure penalty).
   const fw::Config base = ConfigForAirframe(world.airframe, start);
@@ -126,7 +125,7 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
         r.best_validation_eval.failures, -100.0 * (1.0 - r.best_validation / r.start_validation));
   fmt::print(
       "  margins of the best (limits GM >= {:g} dB, PM >= {:g} deg, DM >= {:g} ticks: {}):\n",
-      lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+      lim.gain_margin_db(), lim.phase_margin_deg(), lim.delay_margin_ticks(),
       r.best_margins.meets(lim) ? "met" : "NOT met");
   for (const std::string& line : MarginLines(r.best_margins)) fmt::print("    {}\n", line);
   if (!published) {

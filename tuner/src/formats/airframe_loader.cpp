@@ -468,13 +468,28 @@ class AirframeLoader {
     }
   }
 
+  // The least margins (MarginLimits's rules, checked here to name the key).
+  void MarginLimitsOfFile() {
+    using Figure = MarginLimits::Figure;
+    const MarginLimits def;
+    const auto read = [&](const char* key, Figure f) {
+      const double v = r_.NumberOr(key, def.of(f));
+      const std::string why = MarginLimits::Problem(f, v);
+      if (!why.empty()) r_.Fail(key, why);
+      return v;
+    };
+    const double gm = read("tuning.min_gain_margin_db", Figure::kGainDb);
+    const double pm = read("tuning.min_phase_margin_deg", Figure::kPhaseDeg);
+    const double dm = read("tuning.min_delay_margin_ticks", Figure::kDelayTicks);
+    a_.margin_limits = MarginLimits(gm, pm, dm);
+  }
+
   // The tuner's bounds; the integral limit is searched only when bounded.
   void Tuning() {
     r_.ReadRows(schema_.tuning, a_.tuning);
     r_.BelowNyquist("tuning.cutoff_hz", a_.tuning.cutoff_hz);
-    if (r_.Has("tuning.integral_limit")) {
-      a_.tuning.integral_limit = r_.Bounds("tuning.integral_limit", {});
-    }
+    a_.tuning.integral_limit = r_.OptBounds("tuning.integral_limit");
+    MarginLimitsOfFile();
   }
 
   const Reader& r_;

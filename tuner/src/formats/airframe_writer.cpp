@@ -22,6 +22,8 @@ std::string Pair(const std::array<double, 2>& v) {
   return fmt::format("[{}, {}]", F(v[0]), F(v[1]));
 }
 
+std::string Pair(const SearchBounds& b) { return Pair(std::array<double, 2>{b.lo(), b.hi()}); }
+
 std::string Points(const std::vector<std::array<double, 2>>& points) {
   std::string t = "[";
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -61,7 +63,7 @@ std::optional<std::string> GenericValue(const KeyRow<O>& row, const O& owner, co
     const bool v = row.flag(o);
     if (always || v != row.flag(d)) return v ? "true" : "false";
   } else if (row.bounds) {
-    const std::array<double, 2>& v = row.bounds(o);
+    const SearchBounds& v = row.bounds(o);
     if (always || v != row.bounds(d)) return Pair(v);
   } else if (row.spread) {
     throw std::logic_error("airframe writer: " + row.key + " is a drawn spread, not a figure");
@@ -108,6 +110,15 @@ std::optional<std::string> TopHandValue(const std::string& key, const Airframe& 
   if (key == "gimbal.pivot_m") return F(a.gimbal.pivot_m);
   if (key == "tuning.integral_limit") {
     return a.tuning.integral_limit ? std::optional(Pair(*a.tuning.integral_limit)) : std::nullopt;
+  }
+  using Figure = MarginLimits::Figure;
+  for (const auto& [name, figure] :
+       {std::pair{"tuning.min_gain_margin_db", Figure::kGainDb},
+        std::pair{"tuning.min_phase_margin_deg", Figure::kPhaseDeg},
+        std::pair{"tuning.min_delay_margin_ticks", Figure::kDelayTicks}}) {
+    if (key != name) continue;
+    const double v = a.margin_limits.of(figure);
+    return v != MarginLimits{}.of(figure) ? std::optional(F(v)) : std::nullopt;
   }
   NoRule(key);
 }

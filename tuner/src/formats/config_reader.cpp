@@ -410,21 +410,18 @@ std::vector<std::array<double, 2>> Reader::PointTable(const std::string& key,
   return out;
 }
 
-std::array<double, 2> Reader::Bounds(const std::string& key, std::array<double, 2> fallback) const {
+std::optional<SearchBounds> Reader::OptBounds(const std::string& key) const {
   const auto b = OptPair(key);
-  if (!b) return fallback;
-  if ((*b)[0] <= 0.0)
-    Fail(key, "lower bound must be > 0 (searched in log space), got " + Num((*b)[0]));
-  if ((*b)[0] >= (*b)[1]) {
-    Fail(key, "bounds out of order: lo " + Num((*b)[0]) + " must be < hi " + Num((*b)[1]));
-  }
-  return *b;
+  if (!b) return std::nullopt;
+  const std::string why = SearchBounds::Problem((*b)[0], (*b)[1]);
+  if (!why.empty()) Fail(key, why);
+  return SearchBounds((*b)[0], (*b)[1]);
 }
 
-void Reader::BelowNyquist(const std::string& key, const std::array<double, 2>& b) const {
+void Reader::BelowNyquist(const std::string& key, const SearchBounds& b) const {
   const double nyquist = static_cast<double>(fw::DefaultConfig().control_rate_hz) / 2.0;
-  if (!(b[1] < nyquist)) {
-    Fail(key, "upper bound " + Num(b[1]) + " Hz must be below the Nyquist frequency " +
+  if (!(b.hi() < nyquist)) {
+    Fail(key, "upper bound " + Num(b.hi()) + " Hz must be below the Nyquist frequency " +
                   Num(nyquist) + " Hz (half the flight computer's control rate)");
   }
 }

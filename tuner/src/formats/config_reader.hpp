@@ -71,9 +71,10 @@ class Reader {
                                                 const std::string& what) const;
 
   // Tuning bounds: 0 < lo < hi (they are searched in log space).
-  std::array<double, 2> Bounds(const std::string& key, std::array<double, 2> fallback) const;
+  // A search range [lo, hi] (SearchBounds's rules), or nullopt when the key is absent.
+  std::optional<SearchBounds> OptBounds(const std::string& key) const;
   // A filter cutoff range below the Nyquist frequency of the flight computer's loop.
-  void BelowNyquist(const std::string& key, const std::array<double, 2>& b) const;
+  void BelowNyquist(const std::string& key, const SearchBounds& b) const;
   // A scenario disturbance: [lo, hi], a number, or <key>_sigma.
   Spread ReadSpread(const std::string& key) const;
   // Range checks on a spread's possible values (NaN limits: no bound on that side).
@@ -143,8 +144,7 @@ void Reader::Read(const KeyRow<O>& row, O& owner, const std::string& key) const 
       Fail(key + "_sigma", row.limits.no_sigma);
     }
   } else if (row.bounds) {
-    auto& b = row.bounds(owner);
-    b = Bounds(key, b);
+    if (auto b = OptBounds(key)) row.bounds(owner) = *b;
   }
 }
 

@@ -66,8 +66,7 @@ struct Rows {
     r.spread = at;
     return r;
   }
-  static R Bounds(std::string key, std::array<double, 2>& (*at)(O&), std::string unit,
-                  std::string doc) {
+  static R Bounds(std::string key, SearchBounds& (*at)(O&), std::string unit, std::string doc) {
     R r{std::move(key), KeyType::kBounds, std::move(unit), "", NoLimits(), std::move(doc)};
     r.bounds = at;
     return r;
@@ -193,13 +192,17 @@ AirframeSchema MakeAirframeSchema() {
                 "launch-site elevation above sea level"),
       A::Flag("site.gravity_inverse_square", AT(site.gravity_inverse_square),
               "true: g0 (r0 / (r0 + h))^2 (eq. 5.8, docs/DESIGN.md); false: constant g0"),
-      A::Number("tuning.min_gain_margin_db", AT(margin_limits.gain_margin_db), "dB", NonNegative(),
-                "least gain margin every tuned candidate keeps at rail exit, max q and burnout "
-                "(0: not required)"),
-      A::Number("tuning.min_phase_margin_deg", AT(margin_limits.phase_margin_deg), "deg",
-                Limits{0.0, 180.0, false, true, "", ""}, "least phase margin (0: not required)"),
-      A::Number("tuning.min_delay_margin_ticks", AT(margin_limits.delay_margin_ticks), "ticks",
-                NonNegative(), "least delay margin in control ticks (0: not required)"),
+      A::Hand("tuning.min_gain_margin_db", K::kNumber, "dB",
+              FormatDouble(MarginLimits{}.gain_margin_db()), NonNegative(),
+              "least gain margin every tuned candidate keeps at rail exit, max q and burnout "
+              "(0: not required)"),
+      A::Hand("tuning.min_phase_margin_deg", K::kNumber, "deg",
+              FormatDouble(MarginLimits{}.phase_margin_deg()),
+              Limits{0.0, MarginLimits::kPhaseAbove, false, true, "", ""},
+              "least phase margin (0: not required)"),
+      A::Hand("tuning.min_delay_margin_ticks", K::kNumber, "ticks",
+              FormatDouble(MarginLimits{}.delay_margin_ticks()), NonNegative(),
+              "least delay margin in control ticks (0: not required)"),
   };
 
   s.tuning = TuningRows("[min, max] of the tuner's search (in log space)", "");
@@ -535,8 +538,8 @@ std::string DefaultText(const KeyRow<O>& row) {
   if (row.flag) return row.flag(o) ? "true" : "false";
   if (row.spread) return SpreadText(row.spread(o));
   if (row.bounds) {
-    const auto& b = row.bounds(o);
-    return "[" + FormatDouble(b[0]) + ", " + FormatDouble(b[1]) + "]";
+    const SearchBounds& b = row.bounds(o);
+    return "[" + FormatDouble(b.lo()) + ", " + FormatDouble(b.hi()) + "]";
   }
   return "";
 }

@@ -71,9 +71,8 @@ void SetDragCurve(fw::Config& c, const std::vector<double>& mach, const std::vec
   c.drag_curve_count = static_cast<uint32_t>(mach.size());
 }
 
-const std::array<double, 2>* Active(const std::array<double, 2>& b) { return &b; }
-[[maybe_unused]] const std::array<double, 2>* Active(
-    const std::optional<std::array<double, 2>>& b) {
+const SearchBounds* Active(const SearchBounds& b) { return &b; }
+[[maybe_unused]] const SearchBounds* Active(const std::optional<SearchBounds>& b) {
   return b ? &*b : nullptr;
 }
 

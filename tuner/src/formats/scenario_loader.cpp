@@ -84,7 +84,7 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
     }
     r.ReadRows(rows, b);
     r.BelowNyquist("tuning.cutoff_hz", b.cutoff_hz);
-    if (r.Has("tuning.integral_limit")) b.integral_limit = r.Bounds("tuning.integral_limit", {});
+    b.integral_limit = r.OptBounds("tuning.integral_limit");
     sc.tuning = b;
   }
 

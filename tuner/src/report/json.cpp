@@ -180,9 +180,9 @@ Json ConditionJson(const FlightCondition& c) {
 Json MarginsJson(const MarginReport& report, const MarginLimits& limits) {
   Json out = Json::object();
   Json lim = Json::object();
-  lim["min_gain_margin_db"] = limits.gain_margin_db;
-  lim["min_phase_margin_deg"] = limits.phase_margin_deg;
-  lim["min_delay_margin_ticks"] = limits.delay_margin_ticks;
+  lim["min_gain_margin_db"] = limits.gain_margin_db();
+  lim["min_phase_margin_deg"] = limits.phase_margin_deg();
+  lim["min_delay_margin_ticks"] = limits.delay_margin_ticks();
   out["limits"] = std::move(lim);
   out["meets_limits"] = report.meets(limits);
   out["lowest_demanded_hz"] = report.timing.lowest_demanded_hz;

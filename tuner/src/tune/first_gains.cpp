@@ -18,8 +18,8 @@ FirstGainsReport FirstGains(const Airframe& airframe, const Scenario& scenario,
   const LoopTiming t = TimingFor(airframe, scenario, base, 0.0);
   const double T = 1.0 / t.control_rate_hz;
   const double nyquist_hz = 0.5 * t.control_rate_hz;
-  const double cutoff =
-      std::clamp(0.8 * nyquist_hz, bounds.cutoff_hz[0], std::min(bounds.cutoff_hz[1], nyquist_hz));
+  const double cutoff = std::clamp(0.8 * nyquist_hz, bounds.cutoff_hz.lo(),
+                                   std::min(bounds.cutoff_hz.hi(), nyquist_hz));
   const int refresh_ticks =
       std::max(1, static_cast<int>(std::lround(t.control_rate_hz / t.update_hz)));
   FirstGainsReport r;
@@ -33,9 +33,9 @@ FirstGainsReport FirstGains(const Airframe& airframe, const Scenario& scenario,
   const double lead = 70.0 * kDegToRad;
   const double kp = wc * wc * std::cos(lead) + std::max(0.0, -r.least_stiffness);
   r.gains = fallback;
-  r.gains.kp_per_s2 = std::clamp(kp, bounds.kp[0], bounds.kp[1]);
-  r.gains.kd_per_s = std::clamp(wc * std::sin(lead), bounds.kd[0], bounds.kd[1]);
-  r.gains.ki_per_s3 = std::clamp(0.1 * wc * r.gains.kp_per_s2, bounds.ki[0], bounds.ki[1]);
+  r.gains.kp_per_s2 = std::clamp(kp, bounds.kp.lo(), bounds.kp.hi());
+  r.gains.kd_per_s = std::clamp(wc * std::sin(lead), bounds.kd.lo(), bounds.kd.hi());
+  r.gains.ki_per_s3 = std::clamp(0.1 * wc * r.gains.kp_per_s2, bounds.ki.lo(), bounds.ki.hi());
   r.gains.cutoff_hz = cutoff;
   r.summary = fmt::format(
       "from the airframe's own figures: dead time {:.1f} ms, crossover {:.2f} Hz, least "

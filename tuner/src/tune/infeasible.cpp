@@ -31,26 +31,26 @@ std::vector<std::string> DiagnoseInfeasible(const MarginReport& closest, const M
         out.push_back(
             fmt::format("binding: upward gain margin {:.1f} dB {} against {:g} dB, "
                         "phase crossover {:.2f} Hz",
-                        m.gain_margin_db, where, limits.gain_margin_db, m.phase_crossover_hz));
+                        m.gain_margin_db, where, limits.gain_margin_db(), m.phase_crossover_hz));
         break;
       case 1:
         out.push_back(
             fmt::format("binding: downward gain margin {:.1f} dB {} against {:g} dB "
                         "(the airframe needs a least loop gain)",
-                        m.gain_margin_low_db, where, limits.gain_margin_db));
+                        m.gain_margin_low_db, where, limits.gain_margin_db()));
         break;
       case 2:
         out.push_back(
             fmt::format("binding: phase margin {:.1f} deg {} against {:g} deg, "
                         "crossover {:.2f} Hz",
-                        m.phase_margin_deg, where, limits.phase_margin_deg, m.crossover_hz));
+                        m.phase_margin_deg, where, limits.phase_margin_deg(), m.crossover_hz));
         break;
       default:
         out.push_back(
             fmt::format("binding: delay margin {:.1f} ms ({:.2f} ticks) {} against {:g} "
                         "ticks, crossover {:.2f} Hz",
                         1e3 * m.delay_margin_s, m.delay_margin_s * closest.timing.control_rate_hz,
-                        where, limits.delay_margin_ticks, m.crossover_hz));
+                        where, limits.delay_margin_ticks(), m.crossover_hz));
     }
   }
   // Control authority: the gimbal's moment per radian against the airframe's, and the angle of

@@ -273,21 +273,16 @@ std::string AlgorithmHelp() {
 
 void CheckAlgorithm(const std::string& name) { FindAlgorithm(name); }
 
-void CheckBounds(const TuningBounds& b) {
+void CheckBoundsWithinFigures(const TuningBounds& b) {
   for (const TunedFigure* f : SearchedFigures(b)) {
-    const std::array<double, 2>& v = *f->bounds(b);
-    if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && v[0] > 0.0 && v[0] < v[1]))
-      throw std::runtime_error(std::string(f->tuning_key) +
-                               ": bounds must be 0 < min < max, got [" + std::to_string(v[0]) +
-                               ", " + std::to_string(v[1]) + "]");
-    // Within the figure's own range (its absolute ends; the cutoff's Nyquist end is the file
-    // reader's), so that no candidate the search may ask about is a header the reader refuses.
+    // The figure's absolute ends; the cutoff's Nyquist end is the file reader's.
     const fw::FigureBound& lo = f->figure.lo;
     const fw::FigureBound& hi = f->figure.hi;
-    if ((lo.times == nullptr && (lo.open ? v[0] <= lo.value : v[0] < lo.value)) ||
-        (hi.times == nullptr && (hi.open ? v[1] >= hi.value : v[1] > hi.value)))
-      throw std::runtime_error(std::string(f->tuning_key) + ": bounds [" + std::to_string(v[0]) +
-                               ", " + std::to_string(v[1]) +
+    const SearchBounds& v = *f->bounds(b);
+    if ((lo.times == nullptr && (lo.open ? v.lo() <= lo.value : v.lo() < lo.value)) ||
+        (hi.times == nullptr && (hi.open ? v.hi() >= hi.value : v.hi() > hi.value)))
+      throw std::runtime_error(std::string(f->tuning_key) + ": bounds [" + std::to_string(v.lo()) +
+                               ", " + std::to_string(v.hi()) +
                                "] reach outside the figure's range (" + f->figure.what + ")");
   }
 }
@@ -303,7 +298,7 @@ double ScoreConfig(const Airframe& airframe, const fw::Config& config, const Fli
 TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains& start,
                 const TuneOptions& options, const std::atomic<bool>* stop,
                 const std::function<void(const Progress&)>& progress) {
-  CheckBounds(options.bounds);
+  CheckBoundsWithinFigures(options.bounds);
   const AlgorithmSpec& algorithm = FindAlgorithm(options.algorithm);
   if (options.flights <= 0) throw std::runtime_error("--flights must be at least 1");
   if (options.validation_flights <= 0)
@@ -319,14 +314,13 @@ TuneResult Tune(const Airframe& airframe, const Scenario& scenario, const Gains&
   const Searched searched = SearchedFigures(options.bounds);
   Point lo, hi;
   for (const TunedFigure* f : searched) {
-    lo.push_back(std::log((*f->bounds(options.bounds))[0]));
-    hi.push_back(std::log((*f->bounds(options.bounds))[1]));
+    lo.push_back(std::log(f->bounds(options.bounds)->lo()));
+    hi.push_back(std::log(f->bounds(options.bounds)->hi()));
   }
   // The starting point, clamped into the bounds, is also the first candidate.
   Point x = ToX(searched, start);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
 
-  CheckMarginLimits(options.margin_limits, airframe.source);
   // The flight conditions do not depend on the gains: found once, from the nominal flight.
   const fw::Config base = ConfigForAirframe(airframe, start);
   LoopTiming timing = TimingFor(airframe, scenario, base, options.sil.step_s);

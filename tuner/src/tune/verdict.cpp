@@ -58,7 +58,7 @@ TuneVerdict JudgeTuning(const Airframe& airframe, const Scenario& scenario,
       fmt::format("stability margins of these gains (nominal flight; limits GM >= {:g} dB both "
                   "ways, PM >= {:g} "
                   "deg, DM >= {:g} ticks: {}):",
-                  lim.gain_margin_db, lim.phase_margin_deg, lim.delay_margin_ticks,
+                  lim.gain_margin_db(), lim.phase_margin_deg(), lim.delay_margin_ticks(),
                   result.best_margins.meets(lim) ? "met" : "NOT met"));
   for (const std::string& line : MarginLines(result.best_margins)) p.notes.push_back("  " + line);
   return v;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tvc/core/fault_params.hpp"
+#include "tvc/core/tuning_limits.hpp"
 
 namespace tvc {
 
@@ -198,23 +199,6 @@ struct SiteParams {
   // Gravity's fall with altitude (eq. 5.8 of docs/DESIGN.md, g0 (r0 / (r0 + h))^2, 0.03 % at 1 km);
   // off: g0.
   bool gravity_inverse_square = false;
-};
-
-// Bounds of the tuner's decision variables, [min, max].
-struct TuningBounds {
-  std::array<double, 2> kp{1.0, 1000.0};
-  std::array<double, 2> ki{0.1, 2000.0};
-  std::array<double, 2> kd{0.5, 80.0};
-  std::array<double, 2> cutoff_hz{2.0, 45.0};
-  std::optional<std::array<double, 2>> integral_limit;  // rad/s^2; not searched unless given
-};
-
-// The least stability margins the tuner accepts at every flight condition (the [tuning] table's
-// min_gain_margin_db, min_phase_margin_deg, min_delay_margin_ticks; 0 turns one off).
-struct MarginLimits {
-  double gain_margin_db = 6.0;
-  double phase_margin_deg = 40.0;
-  double delay_margin_ticks = 2.0;  // control ticks
 };
 
 struct Airframe {

@@ -157,9 +157,6 @@ std::vector<double> StepResponse(const fw::Config& config, const FlightCondition
 std::vector<double> MarginShortfalls(const std::vector<Margins>& margins,
                                      const MarginLimits& limits, double control_rate_hz);
 
-// Throws std::runtime_error naming file and key for a negative or non-finite limit.
-void CheckMarginLimits(const MarginLimits& limits, const std::string& file);
-
 // The margins of one configuration at the three key conditions of the nominal flight.
 struct MarginReport {
   LoopTiming timing;

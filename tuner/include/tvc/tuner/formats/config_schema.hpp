@@ -66,7 +66,7 @@ struct KeyRow {
   std::optional<double>& (*optional_number)(Owner&) = nullptr;
   bool& (*flag)(Owner&) = nullptr;
   Spread& (*spread)(Owner&) = nullptr;
-  std::array<double, 2>& (*bounds)(Owner&) = nullptr;
+  SearchBounds& (*bounds)(Owner&) = nullptr;
 
   bool Required() const { return fallback == "required"; }
   bool Generic() const { return number || optional_number || flag || spread || bounds; }

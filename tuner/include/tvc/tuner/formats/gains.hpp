@@ -53,7 +53,7 @@ struct TunedFigure {
   HeaderFigure figure;
   double Gains::*gain;
   const char* tuning_key;  // "tuning.kp"
-  const std::array<double, 2>* (*bounds)(const TuningBounds&);
+  const SearchBounds* (*bounds)(const TuningBounds&);
 };
 extern const TunedFigure kTunedFigures[];
 extern const std::size_t kTunedFigureCount;

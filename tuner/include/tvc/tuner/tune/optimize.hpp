@@ -47,8 +47,10 @@ struct TuneOptions {
 std::string AlgorithmHelp();
 // Throws std::runtime_error for an unknown name.
 void CheckAlgorithm(const std::string& name);
-// Throws std::runtime_error naming the bound when a bound is not 0 < lo < hi (finite).
-void CheckBounds(const TuningBounds& bounds);
+// Throws std::runtime_error naming the bound when a searched range reaches outside its figure's
+// own range (config_table.hpp), so that no candidate is a header the reader would refuse; that
+// each range is one (0 < lo < hi) holds by type. Tune checks it first.
+void CheckBoundsWithinFigures(const TuningBounds& bounds);
 
 struct TraceEntry {
   int evaluation = 0;
