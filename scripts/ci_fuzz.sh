@@ -6,7 +6,8 @@
 # TVC_FUZZ_SECONDS seconds (default 25) from a seed corpus made of data/ and tests/ files. A crash,
 # a hang (an input running over 10 s), a leak, an out-of-memory or any sanitizer report fails the
 # job; the input that did it is kept in <build>/artifacts. Prints the executions of every harness.
-# Usage: scripts/ci_fuzz.sh [HARNESS...]   (TVC_FUZZ_BUILD_DIR, default build-fuzz)
+# Usage: scripts/ci_fuzz.sh [HARNESS...]   (TVC_FUZZ_BUILD_DIR, default build-fuzz; TVC_FUZZ_JOBS
+# harnesses at a time, default 1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${TVC_FUZZ_SECONDS:-25}
@@ -77,26 +78,47 @@ cp tests/tuner/data/altos_telemetrum.csv "$seeds/log_altos/"
 } >"$seeds/log_csv/generic.csv"
 
 mkdir -p "$build/corpus" "$build/artifacts"
-rc=0
-for h in "${harnesses[@]}"; do
-  corpus=$build/corpus/$h
+
+# One harness's run: its log, and a summary line with its figures (and the report's lines when it
+# failed) in $build/fuzz_<h>.summary; returns the fuzzer's status.
+run_one() {
+  local h=$1 corpus=$build/corpus/$1 log=$build/fuzz_$1.log summary=$build/fuzz_$1.summary status
   mkdir -p "$corpus"
-  log=$build/fuzz_$h.log
   set +e
   "$build/tests/fuzz/fuzz_$h" "$corpus" "$seeds/$h" -max_total_time="$secs" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$h-" >"$log" 2>&1
   status=$?
   set -e
+  local execs per_s cov
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
   per_s=$(grep -o 'exec/s: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo '?')
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo '?')
   printf 'fuzz %-13s %9s executions in %s s (%s/s), coverage %s, corpus %d inputs: %s\n' "$h" \
     "$execs" "$secs" "$per_s" "$cov" "$(ls "$corpus" | wc -l)" \
-    "$([[ $status -eq 0 ]] && echo 'no crash, hang or sanitizer report' || echo "FAILED (exit $status)")"
+    "$([[ $status -eq 0 ]] && echo 'no crash, hang or sanitizer report' || echo "FAILED (exit $status)")" \
+    >"$summary"
   if ((status != 0)); then
-    rc=1
-    grep -E "ERROR|runtime error|SUMMARY|Test unit written" "$log" | head -20
+    grep -E "ERROR|runtime error|SUMMARY|Test unit written" "$log" | head -20 >>"$summary"
   fi
+  return "$status"
+}
+
+# TVC_FUZZ_JOBS harnesses at a time (default 1: one core each); summaries in harness order.
+jobs=${TVC_FUZZ_JOBS:-1}
+running=0
+for h in "${harnesses[@]}"; do
+  run_one "$h" &
+  running=$((running + 1))
+  if ((running >= jobs)); then
+    wait -n || true
+    running=$((running - 1))
+  fi
+done
+wait || true
+rc=0
+for h in "${harnesses[@]}"; do
+  cat "$build/fuzz_$h.summary"
+  grep -q 'no crash, hang or sanitizer report' "$build/fuzz_$h.summary" || rc=1
 done
 exit $rc

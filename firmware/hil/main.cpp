@@ -9,9 +9,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "../cross/m7_timed_tick.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/flight_computer.hpp"
-#include "tvc/fw/hal.hpp"
 #include "tvc/fw/hil_link.hpp"
 #include "tvc/fw/log_ring.hpp"
 #include "tvc/fw/pil_frame.hpp"
@@ -70,44 +70,18 @@ void UartPut(const uint8_t* p, size_t n) {
   }
 }
 
-volatile uint32_t* const kSystCsr = reinterpret_cast<volatile uint32_t*>(0xE000E010u);
-volatile uint32_t* const kSystRvr = reinterpret_cast<volatile uint32_t*>(0xE000E014u);
-volatile uint32_t* const kSystCvr = reinterpret_cast<volatile uint32_t*>(0xE000E018u);
-volatile uint32_t* const kMvfr0 = reinterpret_cast<volatile uint32_t*>(0xE000EF40u);
-
-uint32_t Now() { return *kSystCvr; }  // counts down, 24 bits
-uint32_t Since(uint32_t start) { return (start - Now()) & 0xFFFFFFu; }
-
-// 2 instructions per turn (subs, bne), 2^20 turns.
-uint32_t CalibrationCounts() {
-  const uint32_t start = Now();
-  uint32_t n = 1u << 20;
-  asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(n) : : "cc");
-  return Since(start);
-}
-
 char g_ring[16384];
 tvc::fw::LogRing g_log(g_ring, sizeof(g_ring), 250000u);
-
-// Stands in for the SD card: always free, keeps nothing (the ring's work is what is measured).
-class NullStorage final : public tvc::fw::LogStorage {
- public:
-  bool Busy() override { return false; }
-  size_t Write(const char*, size_t n) override { return n; }
-  bool Sync() override { return true; }
-};
-NullStorage g_storage;
+tvc::m7::NullStorage g_storage;
 
 tvc::fw::HilLink g_link;
 
 }  // namespace
 
 extern "C" int TvcMain() {
-  *kSystRvr = 0xFFFFFFu;
-  *kSystCvr = 0u;
-  *kSystCsr = 5u;  // enabled, processor clock, no interrupt
+  tvc::m7::StartCycleCounter();
   UartBegin();
-  const tvc::fw::HilHello hello{*kMvfr0, kClock_hz, CalibrationCounts()};
+  const tvc::fw::HilHello hello{tvc::m7::Mvfr0(), kClock_hz, tvc::m7::CalibrationCounts()};
 
   static tvc::fw::FlightComputer fc(tvc::fw::DefaultConfig());
   tvc::fw::HilEnd session;  // this session's counts, from the link's running ones
@@ -133,13 +107,7 @@ extern "C" int TvcMain() {
       case 'I': {
         tvc::fw::Inputs inputs{};
         tvc::fw::UnpackPilInputs(g_link.request(), &inputs);
-        const uint32_t start = Now();
-        const tvc::fw::Outputs o = fc.Update(inputs, &g_log);
-        g_log.Drain(g_storage, inputs.time_us);
-        const uint32_t counts = Since(start);
-        const tvc::fw::PilInternals k{fc.attitude(), fc.estimator().v_W(),
-                                      fc.controller().integral()};
-        tvc::fw::PackPilOutputs(o, counts, k, reply);
+        tvc::m7::TimedTick(fc, inputs, g_log, g_storage, reply);
         ++session.ticks;
         break;
       }
