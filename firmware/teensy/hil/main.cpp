@@ -19,12 +19,12 @@
 // servo commands (centre, servo, sweep) drive the servos as on the pad.
 #include <Arduino.h>
 #include <SdFat.h>
-#include <avr/eeprom.h>
 
 #include <cmath>
 #include <cstring>
 
 #include "../src/board.hpp"
+#include "../src/board_io.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/console.hpp"
 #include "tvc/fw/flight_computer.hpp"
@@ -40,11 +40,8 @@ using namespace tvc::teensy;  // board.hpp
 
 DMAMEM char ring_buffer[kRingBytes];  // in RAM2 (OCRAM), out of the tightly coupled RAM
 tvc::fw::LogRing ring(ring_buffer, kRingBytes, kSyncInterval_us);
-SdFs sd;
-FsFile log_file;
-char log_name[16] = "";
-bool sd_ok = false;
-float servo_period_us = 10000.0f;
+SdLog sd_log("HIL");  // HILnnn.CSV, apart from the flight logs
+Servos servos;
 tvc::fw::ServoSettings servo_settings;
 
 tvc::fw::HilLink hil_link;
@@ -57,78 +54,13 @@ bool have_inputs = false;
 tvc::fw::HilEnd session;
 uint32_t repeats_at_start = 0, dropped_at_start = 0;
 
-class SdStorage final : public tvc::fw::LogStorage {
- public:
-  bool Busy() override { return log_file.isBusy(); }
-  size_t Write(const char* data, size_t n) override { return log_file.write(data, n); }
-  bool Sync() override { return log_file.sync(); }
-};
-SdStorage sd_storage;
-
-void ServoBegin(float update_hz) {
-  if (!(update_hz >= 40.0f && update_hz <= 400.0f)) update_hz = 50.0f;  // a bad header
-  servo_period_us = 1e6f / update_hz;
-  analogWriteResolution(kPwmBits);
-  analogWriteFrequency(kServoXPin, update_hz);  // pins 2 and 3 share FlexPWM4.2
-  analogWriteFrequency(kServoYPin, update_hz);
-}
-
-void WriteServo(int pin, float servo_rad) {
-  float us = kServoCentre_us + servo_rad * tvc::units::kRadToDegF * kLinkageRatio * kServoUsPerDeg;
-  if (us < 900.0f) us = 900.0f;
-  if (us > 2100.0f) us = 2100.0f;
-  const float duty = us / servo_period_us * static_cast<float>(1 << kPwmBits);
-  analogWrite(pin, static_cast<int>(duty + 0.5f));
-}
-
 void DriveGimbal(float x_rad, float y_rad) {
-  const float limit = computer->config().max_gimbal_rad;
-  WriteServo(kServoXPin, tvc::fw::ServoAngle(servo_settings, 0, x_rad, limit));
-  WriteServo(kServoYPin, tvc::fw::ServoAngle(servo_settings, 1, y_rad, limit));
-}
-
-void PyrosOff() {
-  digitalWrite(kPyroDroguePin, LOW);
-  digitalWrite(kPyroMainPin, LOW);
-}
-
-void SerialPrint(const char* text) {
-  if (Serial) Serial.print(text);
+  servos.Drive(servo_settings, x_rad, y_rad, computer->config().max_gimbal_rad);
 }
 
 void Send(const uint8_t* frame, size_t n) {
   Serial.write(frame, n);
   Serial.send_now();  // out in this USB frame, not when the buffer fills
-}
-
-void LoadServoSettings() {
-  if (eeprom_read_dword(reinterpret_cast<const uint32_t*>(0)) != kEepromMagic) return;
-  tvc::fw::ServoSettings s;
-  eeprom_read_block(&s, reinterpret_cast<const void*>(4), sizeof(s));
-  for (int i = 0; i < 2; ++i) {
-    if (!std::isfinite(s.trim_rad[i]) || std::fabs(s.trim_rad[i]) > 0.1f) return;
-  }
-  servo_settings = s;
-}
-
-void OpenLog() {
-  log_name[0] = '\0';
-  if (!sd_ok) return;
-  for (int i = 0; i < 1000; ++i) {  // the first free HILnnn.CSV
-    snprintf(log_name, sizeof(log_name), "HIL%03d.CSV", i);
-    if (sd.exists(log_name)) continue;
-    log_file = sd.open(log_name, O_RDWR | O_CREAT | O_EXCL);
-    if (log_file) log_file.preAllocate(kPreallocateBytes);
-    return;
-  }
-  log_name[0] = '\0';
-}
-
-void CloseLog() {
-  if (!log_file) return;
-  ring.DrainAll(sd_storage);
-  log_file.truncate();  // give back the pre-allocated rest
-  log_file.close();
 }
 
 class Hardware final : public tvc::fw::ConsoleHardware {
@@ -143,38 +75,14 @@ class Hardware final : public tvc::fw::ConsoleHardware {
       baro->valid = false;
     }
   }
-  bool PyroContinuity(int channel) override {
-    return analogRead(channel == 0 ? kSenseDroguePin : kSenseMainPin) >= kContinuityMinCounts;
-  }
-  void ListLogs() override {
-    if (!sd_ok) {
-      SerialPrint("no SD card\n");
-      return;
-    }
-    char name[16];
-    for (int i = 0; i < 1000; ++i) {
-      snprintf(name, sizeof(name), "HIL%03d.CSV", i);
-      if (!sd.exists(name)) continue;
-      FsFile f = sd.open(name, O_RDONLY);
-      Serial.print(name);
-      Serial.print(' ');
-      Serial.println(static_cast<uint32_t>(f.fileSize()));
-      f.close();
-    }
-  }
+  bool PyroContinuity(int channel) override { return tvc::teensy::PyroContinuity(channel); }
+  void ListLogs() override { sd_log.List(); }
   bool DumpLog(uint32_t number) override {
-    char name[16];
-    snprintf(name, sizeof(name), "HIL%03u.CSV", static_cast<unsigned>(number));
-    if (!sd_ok || !sd.exists(name) || (in_session && strcmp(name, log_name) == 0)) return false;
-    FsFile f = sd.open(name, O_RDONLY);
-    char buf[512];
-    for (int n; (n = f.read(buf, sizeof(buf))) > 0;) Serial.write(buf, static_cast<size_t>(n));
-    f.close();
-    return true;
+    if (in_session && sd_log.IsOpenLog(number)) return false;  // still being written
+    return sd_log.Dump(number);
   }
   void SaveServoSettings(const tvc::fw::ServoSettings& s) override {
-    eeprom_write_dword(reinterpret_cast<uint32_t*>(0), kEepromMagic);
-    eeprom_write_block(&s, reinterpret_cast<void*>(4), sizeof(s));
+    tvc::teensy::SaveServoSettings(s);
   }
   void PrintHardwareStatus() override {
     Serial.printf(
@@ -183,8 +91,8 @@ class Hardware final : public tvc::fw::ConsoleHardware {
         in_session ? "running" : "idle", static_cast<unsigned long>(session.ticks),
         static_cast<unsigned long>(hil_link.repeats() - repeats_at_start),
         static_cast<unsigned long>(hil_link.decoder().dropped() - dropped_at_start),
-        sd_ok ? "up" : "DOWN", log_file ? log_name : "none", static_cast<unsigned>(ring.used()),
-        static_cast<unsigned>(ring.capacity()),
+        sd_log.ok() ? "up" : "DOWN", sd_log.is_open() ? sd_log.name() : "none",
+        static_cast<unsigned>(ring.used()), static_cast<unsigned>(ring.capacity()),
         static_cast<unsigned long long>(ring.dropped_bytes()));
   }
 };
@@ -202,10 +110,10 @@ uint32_t CalibrationCounts() {
 bool Handle(uint8_t reply[tvc::fw::kHilReplyBytes]) {
   switch (hil_link.request_kind()) {
     case 'S': {
-      CloseLog();
+      sd_log.Close(ring);
       PyrosOff();
       *computer = tvc::fw::FlightComputer(tvc::fw::DefaultConfig());  // disarmed, on the pad
-      OpenLog();
+      sd_log.Open();
       in_session = true;
       have_inputs = false;
       session = tvc::fw::HilEnd{};
@@ -218,7 +126,7 @@ bool Handle(uint8_t reply[tvc::fw::kHilReplyBytes]) {
       tvc::fw::Inputs in{};
       tvc::fw::UnpackPilInputs(hil_link.request(), &in);
       const uint32_t start = ARM_DWT_CYCCNT;
-      const tvc::fw::Outputs out = computer->Update(in, log_file ? &ring : nullptr);
+      const tvc::fw::Outputs out = computer->Update(in, sd_log.is_open() ? &ring : nullptr);
       float x = out.gimbal_x_rad, y = out.gimbal_y_rad;
       console->BenchGimbal(micros(), &x, &y);  // on the pad, disarmed: the bench commands
       DriveGimbal(x, y);
@@ -238,7 +146,7 @@ bool Handle(uint8_t reply[tvc::fw::kHilReplyBytes]) {
       PyrosOff();
       DriveGimbal(0.0f, 0.0f);
       computer->SetArmed(false);
-      CloseLog();
+      sd_log.Close(ring);
       in_session = false;
       session.repeats = hil_link.repeats() - repeats_at_start;
       session.dropped = hil_link.decoder().dropped() - dropped_at_start;
@@ -252,25 +160,23 @@ bool Handle(uint8_t reply[tvc::fw::kHilReplyBytes]) {
 }  // namespace
 
 void setup() {
-  pinMode(kPyroDroguePin, OUTPUT);
-  pinMode(kPyroMainPin, OUTPUT);
-  PyrosOff();  // pyros off before anything else
+  PyrosBegin();  // pyros off before anything else
   pinMode(kLedPin, OUTPUT);
-  LoadServoSettings();
+  LoadServoSettings(&servo_settings);
 
   static tvc::fw::FlightComputer fc(tvc::fw::DefaultConfig());  // no saved flight: the bench
   computer = &fc;
   static tvc::fw::Console bench(hardware, fc, servo_settings);
   console = &bench;
-  ServoBegin(fc.config().servo_update_hz);
+  servos.Begin(fc.config().servo_update_hz);
   DriveGimbal(0.0f, 0.0f);
 
   Serial.begin(115200);  // USB: the rate is ignored
-  sd_ok = sd.begin(SdioConfig(FIFO_SDIO));
+  sd_log.Begin();
   hello.mvfr0 = *reinterpret_cast<volatile uint32_t*>(0xE000EF40u);
   hello.counter_hz = F_CPU_ACTUAL;
   hello.calibration_counts = CalibrationCounts();
-  digitalWrite(kLedPin, sd_ok ? HIGH : LOW);
+  digitalWrite(kLedPin, sd_log.ok() ? HIGH : LOW);
   bench.PrintBanner();
   SerialPrint(
       "HIL image: the sensors are the host's (tvc-tune sim --hil); the pyro gates follow "
@@ -294,7 +200,7 @@ void loop() {
   }
   // Between frames: the SD card (whole sectors, only while the card is free) and, outside a
   // session, the bench's servo commands at the tick rate.
-  if (log_file) ring.Drain(sd_storage, micros());
+  if (sd_log.is_open()) ring.Drain(sd_log, micros());
   const uint32_t now = micros();
   if (!in_session && static_cast<int32_t>(now - next_bench_us) >= 0) {
     next_bench_us = now + kTick_us;

@@ -9,14 +9,15 @@
 // (0x77); gimbal servos on pins 2 (about body x) and 3 (about body y), driven by FlexPWM4.2 at
 // the header's kServoUpdate_hz; pyro MOSFET gates on pins 5 (drogue) and 6 (main), continuity
 // sense on A0 (pin 14) and A1 (pin 15); SD card in the Teensy's own slot (SDIO). The pins and
-// the servo and log figures are in board.hpp (shared with the HIL image, ../hil/main.cpp).
+// the servo and log figures are in board.hpp, the servo, pyro and SD-log glue in board_io.hpp
+// (both shared with the HIL image, ../hil/main.cpp).
 #include <Arduino.h>
 #include <SdFat.h>
 #include <Wire.h>
-#include <avr/eeprom.h>
 #include <bmp3.h>
 
 #include "board.hpp"
+#include "board_io.hpp"
 #include "tvc/fw/bno055.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/console.hpp"
@@ -36,14 +37,12 @@ constexpr float kSeaLevel_pa = 101325.0f;  // pressure altitude, as the firmware
 
 DMAMEM char ring_buffer[kRingBytes];  // in RAM2 (OCRAM), out of the tightly coupled RAM
 tvc::fw::LogRing ring(ring_buffer, kRingBytes, kSyncInterval_us);
-SdFs sd;
-FsFile log_file;
-char log_name[16] = "";
-bool sd_ok = false, imu_ok = false, baro_ok = false;
+SdLog sd_log("FLIGHT");
+Servos servos;
+bool imu_ok = false, baro_ok = false;
 bmp3_dev bmp{};
 uint8_t bmp_address = kBmpAddress;
 bool bmp_converting = false;
-float servo_period_us = 10000.0f;
 tvc::fw::ServoSettings servo_settings;
 
 // The i.MX RT1062's SNVS general-purpose registers: kept across a reset while the SNVS domain
@@ -66,14 +65,6 @@ class SnvsStore final : public tvc::fw::FlightStore {
   void Clear() { SNVS_LPGPR0 = 0; }
 };
 SnvsStore snvs;
-
-class SdStorage final : public tvc::fw::LogStorage {
- public:
-  bool Busy() override { return log_file.isBusy(); }
-  size_t Write(const char* data, size_t n) override { return log_file.write(data, n); }
-  bool Sync() override { return log_file.sync(); }
-};
-SdStorage sd_storage;
 
 tvc::fw::FlightComputer* computer = nullptr;  // the statics below, built in setup()
 tvc::fw::Console* console = nullptr;
@@ -178,30 +169,8 @@ bool BnoBegin(bool resumed) {
   return true;
 }
 
-void ServoBegin(float update_hz) {
-  if (!(update_hz >= 40.0f && update_hz <= 400.0f)) update_hz = 50.0f;  // a bad header
-  servo_period_us = 1e6f / update_hz;
-  analogWriteResolution(kPwmBits);
-  analogWriteFrequency(kServoXPin, update_hz);  // pins 2 and 3 share FlexPWM4.2
-  analogWriteFrequency(kServoYPin, update_hz);
-}
-
-void WriteServo(int pin, float servo_rad) {
-  float us = kServoCentre_us + servo_rad * tvc::units::kRadToDegF * kLinkageRatio * kServoUsPerDeg;
-  if (us < 900.0f) us = 900.0f;
-  if (us > 2100.0f) us = 2100.0f;
-  const float duty = us / servo_period_us * static_cast<float>(1 << kPwmBits);
-  analogWrite(pin, static_cast<int>(duty + 0.5f));
-}
-
 void DriveGimbal(float x_rad, float y_rad) {
-  const float limit = computer->config().max_gimbal_rad;
-  WriteServo(kServoXPin, tvc::fw::ServoAngle(servo_settings, 0, x_rad, limit));
-  WriteServo(kServoYPin, tvc::fw::ServoAngle(servo_settings, 1, y_rad, limit));
-}
-
-void SerialPrint(const char* text) {
-  if (Serial) Serial.print(text);
+  servos.Drive(servo_settings, x_rad, y_rad, computer->config().max_gimbal_rad);
 }
 
 class Hardware final : public tvc::fw::ConsoleHardware {
@@ -215,46 +184,21 @@ class Hardware final : public tvc::fw::ConsoleHardware {
     baro->fresh = baro->valid;
     bmp_converting = false;
   }
-  bool PyroContinuity(int channel) override {
-    return analogRead(channel == 0 ? kSenseDroguePin : kSenseMainPin) >= kContinuityMinCounts;
-  }
-  void ListLogs() override {
-    if (!sd_ok) {
-      SerialPrint("no SD card\n");
-      return;
-    }
-    char name[16];
-    for (int i = 0; i < 1000; ++i) {
-      snprintf(name, sizeof(name), "FLIGHT%03d.CSV", i);
-      if (!sd.exists(name)) continue;
-      FsFile f = sd.open(name, O_RDONLY);
-      Serial.print(name);
-      Serial.print(' ');
-      Serial.println(static_cast<uint32_t>(f.fileSize()));
-      f.close();
-    }
-  }
+  bool PyroContinuity(int channel) override { return tvc::teensy::PyroContinuity(channel); }
+  void ListLogs() override { sd_log.List(); }
   bool DumpLog(uint32_t number) override {
-    char name[16];
-    snprintf(name, sizeof(name), "FLIGHT%03u.CSV", static_cast<unsigned>(number));
-    if (!sd_ok || !sd.exists(name)) return false;
-    if (strcmp(name, log_name) == 0) ring.DrainAll(sd_storage);  // this boot's log: all of it
-    FsFile f = sd.open(name, O_RDONLY);
-    char buf[512];
-    for (int n; (n = f.read(buf, sizeof(buf))) > 0;) Serial.write(buf, static_cast<size_t>(n));
-    f.close();
-    return true;
+    if (sd_log.IsOpenLog(number)) ring.DrainAll(sd_log);  // this boot's log: all of it
+    return sd_log.Dump(number);
   }
   void SaveServoSettings(const tvc::fw::ServoSettings& s) override {
-    eeprom_write_dword(reinterpret_cast<uint32_t*>(0), kEepromMagic);
-    eeprom_write_block(&s, reinterpret_cast<void*>(4), sizeof(s));
+    tvc::teensy::SaveServoSettings(s);
   }
   void PrintHardwareStatus() override {
     Serial.printf(
         "IMU %s, barometer %s, SD %s, log %s; ring %u of %u B, %llu B dropped, "
         "%llu B synced, %lu write errors\n",
-        imu_ok ? "up" : "DOWN", baro_ok ? "up" : "DOWN", sd_ok ? "up" : "DOWN",
-        log_file ? log_name : "none", static_cast<unsigned>(ring.used()),
+        imu_ok ? "up" : "DOWN", baro_ok ? "up" : "DOWN", sd_log.ok() ? "up" : "DOWN",
+        sd_log.is_open() ? sd_log.name() : "none", static_cast<unsigned>(ring.used()),
         static_cast<unsigned>(ring.capacity()),
         static_cast<unsigned long long>(ring.dropped_bytes()),
         static_cast<unsigned long long>(ring.synced_bytes()),
@@ -263,43 +207,18 @@ class Hardware final : public tvc::fw::ConsoleHardware {
 };
 Hardware hardware;
 
-void LoadServoSettings() {
-  if (eeprom_read_dword(reinterpret_cast<const uint32_t*>(0)) != kEepromMagic) return;
-  tvc::fw::ServoSettings s;
-  eeprom_read_block(&s, reinterpret_cast<const void*>(4), sizeof(s));
-  for (int i = 0; i < 2; ++i) {
-    if (!std::isfinite(s.trim_rad[i]) || std::fabs(s.trim_rad[i]) > 0.1f) return;
-  }
-  servo_settings = s;
-}
-
 void OpenLog() {
-  if (!sd_ok) return;
-  for (int i = 0; i < 1000; ++i) {  // the first free FLIGHTnnn.CSV
-    snprintf(log_name, sizeof(log_name), "FLIGHT%03d.CSV", i);
-    if (sd.exists(log_name)) continue;
-    log_file = sd.open(log_name, O_RDWR | O_CREAT | O_EXCL);
-    // Pre-allocated: a sector write never searches the FAT for a free cluster.
-    if (log_file && !log_file.preAllocate(kPreallocateBytes)) {
-      SerialPrint("log: pre-allocation failed, logging without it\n");
-    }
-    return;
+  if (sd_log.Open() && !sd_log.preallocated()) {
+    SerialPrint("log: pre-allocation failed, logging without it\n");
   }
-  log_name[0] = '\0';
 }
 
 void EnterSafeState() {
-  digitalWrite(kPyroDroguePin, LOW);
-  digitalWrite(kPyroMainPin, LOW);
+  PyrosOff();
   DriveGimbal(0.0f, 0.0f);
   delay(200);  // let the servos reach centre, then stop driving them
-  analogWrite(kServoXPin, 0);
-  analogWrite(kServoYPin, 0);
-  if (log_file) {
-    ring.DrainAll(sd_storage);
-    log_file.truncate();  // give back the pre-allocated rest
-    log_file.close();
-  }
+  servos.Release();
+  sd_log.Close(ring);
   snvs.Clear();  // the flight is over: the next boot starts on the pad
   safe = true;
 }
@@ -307,19 +226,16 @@ void EnterSafeState() {
 }  // namespace
 
 void setup() {
-  pinMode(kPyroDroguePin, OUTPUT);
-  pinMode(kPyroMainPin, OUTPUT);
-  digitalWrite(kPyroDroguePin, LOW);  // pyros off before anything else
-  digitalWrite(kPyroMainPin, LOW);
+  PyrosBegin();  // pyros off before anything else
   pinMode(kLedPin, OUTPUT);
-  LoadServoSettings();
+  LoadServoSettings(&servo_settings);
 
   static tvc::fw::Config config = tvc::fw::DefaultConfig();
   static tvc::fw::FlightComputer fc(config, &snvs);  // resumes a saved flight after a reset
   computer = &fc;
   static tvc::fw::Console bench(hardware, fc, servo_settings);
   console = &bench;
-  ServoBegin(config.servo_update_hz);
+  servos.Begin(config.servo_update_hz);
   DriveGimbal(0.0f, 0.0f);
 
   Serial.begin(115200);  // USB: the rate is ignored
@@ -331,10 +247,10 @@ void setup() {
   Wire.setClock(kI2cClock_hz);
   if (baro_ok) bmp_converting = BmpStart();
 
-  sd_ok = sd.begin(SdioConfig(FIFO_SDIO));
+  sd_log.Begin();
   OpenLog();
   // LED on: IMU, barometer and log all up. Off: something is missing, do not fly.
-  digitalWrite(kLedPin, imu_ok && baro_ok && log_file ? HIGH : LOW);
+  digitalWrite(kLedPin, imu_ok && baro_ok && sd_log.is_open() ? HIGH : LOW);
   bench.PrintBanner();
 }
 
@@ -345,7 +261,7 @@ void loop() {
   // Between ticks: the console and the SD card (whole sectors, only while the card is free).
   while (static_cast<int32_t>(micros() - next_us) < 0) {
     while (Serial.available() > 0) console->Feed(static_cast<char>(Serial.read()), micros());
-    if (log_file) ring.Drain(sd_storage, micros());
+    if (sd_log.is_open()) ring.Drain(sd_log, micros());
   }
   next_us += kTick_us;
 
@@ -365,7 +281,7 @@ void loop() {
     bmp_converting = BmpStart();
   }
 
-  const tvc::fw::Outputs out = computer->Update(in, log_file ? &ring : nullptr);
+  const tvc::fw::Outputs out = computer->Update(in, sd_log.is_open() ? &ring : nullptr);
   float x = out.gimbal_x_rad, y = out.gimbal_y_rad;
   console->BenchGimbal(in.time_us, &x, &y);  // on the pad, disarmed: the bench commands
   DriveGimbal(x, y);
