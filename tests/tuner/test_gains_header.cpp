@@ -6,6 +6,7 @@
 #include <string>
 
 #include "io_test_util.hpp"
+#include "tvc/core/rng.hpp"
 #include "tvc/fw/config.hpp"
 #include "tvc/fw/estimator.hpp"
 #include "tvc/fw/filter.hpp"
@@ -350,6 +351,52 @@ TEST(GainsHeader, SimplifyKeepsTheImpulseOnAFineCurve) {
   EXPECT_THROW(SimplifyThrustCurve({0.0, 1.0, 1.0}, {0.0, 1.0, 0.0}, 32), std::runtime_error);
   EXPECT_THROW(SimplifyThrustCurve({0.0, 1.0}, {0.0, -1.0}, 32), std::runtime_error);
   EXPECT_THROW(SimplifyThrustCurve({0.0}, {0.0}, 32), std::runtime_error);
+}
+
+// The greedy removal as first written: scan every remaining interior point each round for the
+// smallest |change of impulse| (the lowest index on a tie), erase it. Quadratic in the points.
+std::pair<std::vector<double>, std::vector<double>> PlainGreedy(std::vector<double> t,
+                                                                std::vector<double> f,
+                                                                size_t keep) {
+  const auto change = [&](size_t i) {
+    return std::fabs(0.5 * ((t[i] - t[i - 1]) * (f[i - 1] + f[i]) +
+                            (t[i + 1] - t[i]) * (f[i] + f[i + 1]) -
+                            (t[i + 1] - t[i - 1]) * (f[i - 1] + f[i + 1])));
+  };
+  while (t.size() > keep) {
+    size_t best = 1;
+    for (size_t i = 2; i + 1 < t.size(); ++i)
+      if (change(i) < change(best)) best = i;
+    t.erase(t.begin() + static_cast<std::ptrdiff_t>(best));
+    f.erase(f.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  return {t, f};
+}
+
+TEST(GainsHeader, SimplifyIsThePlainGreedyRemovalInNLogN) {
+  // Random curves, ties included (plateaus of equal thrust give equal areas): the same points as
+  // the plain scan, before the impulse rescaling (checked on curves it leaves alone).
+  tvc::Rng rng(7, 0);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<double> t{0.0}, f{0.0};
+    const int n = 20 + 25 * trial;
+    for (int i = 1; i < n; ++i) {
+      t.push_back(t.back() + 0.001 + 0.01 * rng.Uniform());
+      f.push_back(trial % 3 == 0 ? 50.0 + 10.0 * std::floor(4.0 * rng.Uniform())
+                                 : 100.0 * rng.Uniform());
+    }
+    t.push_back(t.back() + 0.01);
+    f.push_back(0.0);
+    const FirmwareThrustCurve c = SimplifyThrustCurve(t, f, 16);
+    const auto [pt, pf] = PlainGreedy(t, f, 16);
+    EXPECT_EQ(c.time_s, pt) << "trial " << trial;
+    const double whole = Impulse(t, f), kept = Impulse(pt, pf);
+    for (size_t i = 0; i < pf.size(); ++i) {
+      const double expected =
+          std::fabs(kept - whole) > 1e-3 * whole ? pf[i] * (whole / kept) : pf[i];
+      EXPECT_EQ(c.thrust_n[i], expected) << "trial " << trial << " point " << i;
+    }
+  }
 }
 
 TEST(GainsHeader, WriterRefusesWhatCannotBeCompiled) {

@@ -5,7 +5,11 @@
 
 #include <cmath>
 #include <cstddef>
+#include <functional>
+#include <queue>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "tvc/core/thrust_curve.hpp"
 #include "tvc/fw/config.hpp"
@@ -40,26 +44,48 @@ FirmwareThrustCurve SimplifyThrustCurve(const std::vector<double>& time_s,
   const double impulse = TrapezoidImpulse(c.time_s, c.thrust_n);
   auto& t = c.time_s;
   auto& f = c.thrust_n;
-  // Removing interior point i changes the impulse by the signed area of the triangle
-  // (i-1, i, i+1); drop the smallest |change| first (the lowest index on a tie: deterministic).
-  const auto change = [&](std::size_t i) {
-    const std::size_t a = i - 1, b = i + 1;
-    return 0.5 * ((t[i] - t[a]) * (f[a] + f[i]) + (t[b] - t[i]) * (f[i] + f[b]) -
-                  (t[b] - t[a]) * (f[a] + f[b]));
-  };
-  while (t.size() > static_cast<std::size_t>(max_points)) {
-    std::size_t best = 1;
-    double best_area = std::fabs(change(1));
-    for (std::size_t i = 2; i + 1 < t.size(); ++i) {
-      const double area = std::fabs(change(i));
-      if (area < best_area) {
-        best = i;
-        best_area = area;
-      }
-    }
-    t.erase(t.begin() + static_cast<std::ptrdiff_t>(best));
-    f.erase(f.begin() + static_cast<std::ptrdiff_t>(best));
+  // Removing interior point i changes the impulse by the signed area of the triangle it makes
+  // with its neighbours; each round drops the point of the smallest |change| (the lowest index
+  // on a tie: deterministic). A heap of (|change|, index) with stale entries skipped makes that
+  // O(n log n) for a curve of any length (a motor file may hold 10^5 points); the points and the
+  // arithmetic are those of the plain scan over the remaining points.
+  const std::size_t n = t.size();
+  std::vector<std::size_t> prev(n), next(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    prev[i] = i - 1;  // unused at i = 0
+    next[i] = i + 1;
   }
+  const auto change = [&](std::size_t i) {
+    const std::size_t a = prev[i], b = next[i];
+    return std::fabs(0.5 * ((t[i] - t[a]) * (f[a] + f[i]) + (t[b] - t[i]) * (f[i] + f[b]) -
+                            (t[b] - t[a]) * (f[a] + f[b])));
+  };
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  std::vector<double> area(n, 0.0);
+  std::vector<char> kept(n, 1);
+  for (std::size_t i = 1; i + 1 < n; ++i) heap.emplace(area[i] = change(i), i);
+  for (std::size_t left = n; left > static_cast<std::size_t>(max_points);) {
+    const auto [a, i] = heap.top();
+    heap.pop();
+    if (!kept[i] || a != area[i]) continue;  // removed, or its neighbours changed since
+    kept[i] = 0;
+    --left;
+    const std::size_t p = prev[i], q = next[i];
+    next[p] = q;
+    prev[q] = p;
+    if (p > 0) heap.emplace(area[p] = change(p), p);
+    if (q + 1 < n) heap.emplace(area[q] = change(q), q);
+  }
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!kept[i]) continue;
+    t[out] = t[i];
+    f[out] = f[i];
+    ++out;
+  }
+  t.resize(out);
+  f.resize(out);
   const double simplified = TrapezoidImpulse(t, f);
   if (simplified > 0.0 && std::fabs(simplified - impulse) > 1e-3 * impulse) {
     for (double& v : f) v *= impulse / simplified;
