@@ -1,5 +1,6 @@
 // tvc-tune fit: reads a flight log, fits C_d and v_e (fit.hpp), prints a summary, writes the
-// JSON report and, on request, a copy of the airframe file with the fitted values.
+// JSON report and the residuals (fit_report.hpp) and, on request, a copy of the airframe file
+// with the fitted values.
 #include <fmt/core.h>
 #include <glog/logging.h>
 
@@ -11,8 +12,8 @@
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/fit/fit.hpp"
+#include "tvc/tuner/fit/fit_report.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
-#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/json_writer.hpp"
 #include "tvc/tuner/formats/toml_edit.hpp"
 
@@ -46,66 +47,6 @@ void CheckFormat(const FitArgs& args, const LoggedFlight& log) {
   if (log.format != *want)
     throw std::runtime_error(args.log + ": --format " + f + " given, but the file reads as " +
                              LogFormatName(log.format));
-}
-
-Json ReportJson(const FitArgs& args, const fs::path& airframe_path, const FitResult& r) {
-  Json j = Json::object();
-  j["command"] = "fit";
-  j["log"] = args.log;
-  j["airframe"] = airframe_path.string();
-  Json params = Json::array();
-  for (const FitParameter& p : r.parameters) {
-    Json o = Json::object();
-    o["name"] = p.name;
-    o["fitted"] = p.fitted;
-    o["value"] = p.value;
-    o["sigma"] = p.fitted ? Json(p.sigma) : Json();
-    o["prior"] = p.prior;
-    o["prior_sigma"] = p.prior_sigma;
-    o["identifiable"] = p.fitted ? Json(p.identifiable) : Json();
-    o["nuisance"] = p.nuisance;
-    params.push_back(std::move(o));
-  }
-  j["parameters"] = std::move(params);
-  j["prior_widths"] = r.prior_widths;
-  j["identifiability_rule"] =
-      "not identifiable when the covariance is rank deficient or the posterior sigma exceeds "
-      "half the prior width";
-  Json corr = Json::object();
-  Json names = Json::array();
-  for (const std::string& n : r.correlation_names) names.push_back(n);
-  corr["names"] = std::move(names);
-  Json rows = Json::array();
-  for (const std::vector<double>& row : r.correlation) rows.push_back(Json(row));
-  corr["matrix"] = std::move(rows);
-  j["correlation"] = std::move(corr);
-  j["covariance_ok"] = r.covariance_ok;
-  Json ch = Json::array();
-  for (const FitChannel& c : r.channels) {
-    Json o = Json::object();
-    o["name"] = c.name;
-    o["samples"] = c.samples;
-    o["noise_sigma"] = c.noise_sigma;
-    o["sigma_used"] = c.sigma;
-    o["residual_rms"] = c.rms;
-    ch.push_back(std::move(o));
-  }
-  j["channels"] = std::move(ch);
-  j["axis"] = r.axis_source;
-  j["window_s"] = Json(std::vector<double>{r.t_start_s, r.t_end_s});
-  j["iterations"] = r.iterations;
-  j["converged"] = r.converged;
-  j["termination"] = r.termination;
-  j["solve_time_s"] = r.solve_time_s;
-  Json ap = Json::object();
-  ap["logged_m"] = r.logged_apogee_m;
-  ap["predicted_m"] = r.predicted_apogee_m;
-  ap["prior_model_m"] = r.prior_apogee_m;
-  j["apogee"] = std::move(ap);
-  Json notes = Json::array();
-  for (const std::string& n : r.notes) notes.push_back(n);
-  j["notes"] = std::move(notes);
-  return j;
 }
 
 // The airframe file with the fitted values (and the --set / --motor the fit used), comments kept.
@@ -158,27 +99,9 @@ int RunFit(const FitArgs& args) {
     if (what.starts_with(args.log)) throw;
     throw std::runtime_error(args.log + ": " + what);
   }
-  // A fit that ran away (over a time gap, on a mislabelled channel) is an error, not a result.
-  for (const FitParameter& p : r.parameters) {
-    if (!p.fitted) continue;
-    if (!std::isfinite(p.value) || !std::isfinite(p.sigma))
-      throw std::runtime_error(args.log + ": the fit diverged: " + p.name + " = " +
-                               FormatDouble(p.value) + " +- " + FormatDouble(p.sigma));
-    const bool scale =
-        p.name == "cd" || p.name == "exhaust_velocity_mps" || p.name == "thrust_scale";
-    if (scale && p.prior > 0.0 && !(p.value > p.prior / 20.0 && p.value < p.prior * 20.0))
-      throw std::runtime_error(args.log + ": the fit diverged: " + p.name + " = " +
-                               FormatDouble(p.value) + ", beyond a factor 20 from the airframe's " +
-                               FormatDouble(p.prior) + " (check the log's time column and units)");
-  }
-
   // Build every output before writing any.
-  const std::string report = DumpJson(ReportJson(args, airframe_path, r));
-  CsvWriter residuals({"time_s", "channel", "logged", "model", "residual", "sigma"});
-  for (const FitSample& s : r.samples) {
-    residuals.Cell(s.t_s).Cell(s.channel).Cell(s.logged).Cell(s.model).Cell(s.model - s.logged);
-    residuals.Cell(s.sigma).EndRow();
-  }
+  const std::string report = DumpJson(FitReportJson(r, args.log, airframe_path.string()));
+  const std::string residuals = FitResidualsCsv(r);
   std::string updated;
   if (args.write_airframe) {
     updated = UpdatedAirframe(args, airframe_path, airframe, r);
@@ -222,7 +145,7 @@ int RunFit(const FitArgs& args) {
   }
   OutputFiles outputs;
   if (args.report) outputs.Add(*args.report, report);
-  if (args.residuals) outputs.Add(*args.residuals, residuals.str());
+  if (args.residuals) outputs.Add(*args.residuals, residuals);
   if (args.write_airframe) outputs.Add(*args.write_airframe, updated);
   if (!outputs.Commit()) return 130;
   if (args.write_airframe && !args.quiet) fmt::print("wrote {}\n", *args.write_airframe);

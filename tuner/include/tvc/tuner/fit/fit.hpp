@@ -166,7 +166,9 @@ struct FitResult {
   const FitParameter& Get(const std::string& name) const;
 };
 
-// Throws std::runtime_error when the log cannot be fitted (no ascent, too few rows in the window).
+// Throws std::runtime_error when the log cannot be fitted (no ascent, too few rows in the window),
+// or when the fit ran away (a fitted value or sigma not finite; C_d, v_e or the thrust scale
+// beyond a factor 20 from the airframe's).
 FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log,
                     const FitOptions& options = {});
 
