@@ -39,6 +39,7 @@ int RunSim(const SimArgs& args) {
   report["flight"] = args.flight_index;
   report["step_s"] = options.step_s;
   report["disturbances"] = DescribeDisturbances(draw);
+  report["hardware"] = HardwareJson(world.airframe, draw);
   // The flight's figures at the top level of the report (apogee_m, tilt_rms_deg, events, ...).
   AddMetricsJson(report, m);
   const std::string report_text = DumpJson(report);

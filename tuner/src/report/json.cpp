@@ -1,6 +1,8 @@
 // The JSON reports (report.hpp).
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "tvc/core/math.hpp"
 #include "tvc/tuner/formats/csv_writer.hpp"
@@ -152,6 +154,30 @@ Json GainsJson(const Gains& g) {
     const TunedFigure& t = kTunedFigures[i];
     if (!t.figure.optional || g.*t.gain != t.figure.fallback) j[t.figure.member] = g.*t.gain;
   }
+  return j;
+}
+
+Json HardwareJson(const Airframe& airframe, const Disturbances& d) {
+  const GimbalParams& g = airframe.gimbal;
+  const GimbalVariation& v = d.gimbal;
+  const bool latency = d.sensors.imu_latency;
+  Json j = Json::object();
+  j["servo_time_constant_s"] = g.time_constant_s * v.time_constant_scale;
+  j["servo_rate_dps"] = g.rate_limit_dps * v.rate_limit_scale;
+  j["servo_deadband_deg"] = std::max(0.0, g.deadband_deg + v.extra_deadband_deg);
+  j["servo_backlash_deg"] = v.backlash_deg;
+  j["servo_update_hz"] = v.update_hz > 0.0 ? v.update_hz : g.update_hz;
+  j["linkage_gain_x"] = v.linkage_gain[0];
+  j["linkage_gain_y"] = v.linkage_gain[1];
+  j["gimbal_zero_x_deg"] = d.gimbal_zero_offset_rad[0] * kRadToDeg;
+  j["gimbal_zero_y_deg"] = d.gimbal_zero_offset_rad[1] * kRadToDeg;
+  j["pivot_shift_m"] = d.vehicle.pivot_shift_m;
+  j["imu_latency_s"] = latency ? d.imu_timing.latency_s + 0.5 * d.imu_timing.latency_jitter_s : 0.0;
+  j["imu_latency_jitter_s"] = latency ? d.imu_timing.latency_jitter_s : 0.0;
+  j["loop_jitter_s"] = d.loop_jitter_s;
+  const Eigen::Vector3d mount = d.imu_mounting_rotvec_rad * kRadToDeg;
+  j["imu_mounting_error_deg"] = Json(std::vector<double>{mount.x(), mount.y(), mount.z()});
+  j["vibration_scale"] = d.vibration.scale;
   return j;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tvc/core/disturbances.hpp"
 #include "tvc/core/params.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
@@ -26,6 +27,10 @@ double BearingDeg(double x_east_m, double y_north_m);
 // Per fault kind and group: flights, drogue and main outcomes, losses of control, pad pyros.
 Json FaultStatisticsJson(const FaultStatistics& s);
 Json GainsJson(const Gains& g);
+// The flight's hardware as flown, in numbers: the airframe's [gimbal] figures with the flight's
+// draws applied (servo time constant, rate, deadband, backlash, frame rate, linkage gains, zero
+// offsets, pivot shift) and the IMU's and loop's timing (imu_latency_s: the mean age of a read).
+Json HardwareJson(const Airframe& airframe, const Disturbances& draw);
 // The limits, whether they are met and each condition's figures and margins.
 Json MarginsJson(const MarginReport& report, const MarginLimits& limits);
 
