@@ -38,7 +38,7 @@ void Importer::Simulations(pugi::xml_node root) {
     try {
       uses = UsesOf(sim.config_id);
     } catch (const std::runtime_error&) {
-      // Refused when this configuration is the one imported (Toml).
+      // Refused when this configuration is the one imported (Build).
     }
     for (const MotorUse& u : uses) {
       if (sim.motor_designation.empty()) {
