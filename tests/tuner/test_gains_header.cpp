@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -312,15 +314,60 @@ TEST(GainsHeader, DragCurveIsCarriedAsMultipliersOfCd) {
   h.SetArray("kDragCurveRatio", {1.0, 1.5});
   EXPECT_EQ(ErrorOf([&] { ConfigFromHeader(h); }),
             "d.h: kDragCurveMach: drag curve: 3 Mach numbers but 2 ratios");
-  // More points than the flight computer holds: refused when the header is made.
+  // More points than the flight computer holds: simplified, the header says by how much.
   std::string many = "aero.cd_mach=[";
   for (int i = 0; i <= fw::kMaxDragCurvePoints; ++i) many += fmt::format("[{}, 0.4],", 0.1 * i);
   many.back() = ']';
   const Airframe big = LoadAirframe(TVC_DATA_DIR "/airframes/default.toml", {many});
-  EXPECT_NE(ErrorOf([&] {
-              MakeGainsHeader(big, {100.0, 50.0, 15.0, 15.0}, {});
-            }).find("aero.cd_mach: 17 points; the flight computer holds at most 16"),
-            std::string::npos);
+  const GainsHeader made = MakeGainsHeader(big, {100.0, 50.0, 15.0, 15.0}, {});
+  EXPECT_EQ(made.Array("kDragCurveMach"), (std::vector<double>{0.0, 1.6}));  // a flat curve
+  bool said = false;
+  for (const std::string& line : made.comment_lines)
+    said = said || line ==
+                       "drag curve: the airframe's 17 points simplified to 2; C_d within 0 of "
+                       "the airframe's at every Mach";
+  EXPECT_TRUE(said);
+}
+
+TEST(GainsHeader, ALongDragCurveIsSimplifiedWithinItsStatedError) {
+  // 200 points of a transonic drag rise (a team's RASAero or CFD table): the header's 16 points
+  // follow it within the stated error at every Mach, and the error is small.
+  std::vector<std::array<double, 2>> curve;
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.01 * i;
+    curve.push_back(
+        {m, 0.45 + 0.35 / (1.0 + std::exp(-(m - 1.0) / 0.05)) - 0.1 * std::max(0.0, m - 1.2)});
+  }
+  const FirmwareDragCurve c = SimplifyDragCurve(curve, fw::kMaxDragCurvePoints);
+  ASSERT_EQ(c.mach.size(), static_cast<size_t>(fw::kMaxDragCurvePoints));
+  EXPECT_EQ(c.given_points, 200u);
+  EXPECT_EQ(c.mach.front(), 0.0);
+  EXPECT_EQ(c.mach.back(), curve.back()[0]);
+  const auto on = [](const std::vector<double>& x, const std::vector<double>& y, double m) {
+    size_t k = 1;
+    while (k + 1 < x.size() && m > x[k]) ++k;
+    const double w = std::clamp((m - x[k - 1]) / (x[k] - x[k - 1]), 0.0, 1.0);
+    return y[k - 1] + w * (y[k] - y[k - 1]);
+  };
+  std::vector<double> gm, gc;
+  for (const auto& p : curve) {
+    gm.push_back(p[0]);
+    gc.push_back(p[1]);
+  }
+  double largest = 0.0;
+  for (int i = 0; i <= 20000; ++i) {
+    const double m = 1.99 * i / 20000.0;
+    const double header = curve.front()[1] * on(c.mach, c.ratio, m);
+    largest = std::max(largest, std::abs(header - on(gm, gc, m)));
+  }
+  EXPECT_LE(largest, c.max_cd_error * (1.0 + 1e-9) + 1e-15);
+  EXPECT_GE(largest, 0.999 * c.max_cd_error);  // the bound is the error, not a loose one
+  EXPECT_LT(c.max_cd_error, 0.01 * 0.45);      // within 1 % of the subsonic C_d
+  // A curve the flight computer can hold is kept whole.
+  const std::vector<std::array<double, 2>> few = {{0.0, 0.5}, {0.8, 0.6}, {1.2, 0.9}};
+  const FirmwareDragCurve whole = SimplifyDragCurve(few, fw::kMaxDragCurvePoints);
+  EXPECT_EQ(whole.mach, (std::vector<double>{0.0, 0.8, 1.2}));
+  EXPECT_EQ(whole.max_cd_error, 0.0);
 }
 
 TEST(GainsHeader, SimplifyKeepsTheImpulseOnAFineCurve) {

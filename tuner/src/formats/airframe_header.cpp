@@ -96,25 +96,21 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   const FirmwareThrustCurve curve = FirmwareCurveForAirframe(a);
   h.arrays.emplace_back("kThrustCurveTime_s", curve.time_s);
   h.arrays.emplace_back("kThrustCurve_n", curve.thrust_n);
-  // The drag curve as multipliers of kCd; one point (0, 1) when C_d is constant.
-  std::vector<double> mach = {0.0};
-  std::vector<double> ratio = {1.0};
-  if (!a.aero.cd_mach.empty()) {
-    if (a.aero.cd_mach.size() > static_cast<std::size_t>(fw::kMaxDragCurvePoints)) {
-      throw std::runtime_error(
-          fmt::format("{}: aero.cd_mach: {} points; the flight computer holds "
-                      "at most {}",
-                      a.source, a.aero.cd_mach.size(), fw::kMaxDragCurvePoints));
-    }
-    mach.clear();
-    ratio.clear();
-    for (const auto& [m, cd] : a.aero.cd_mach) {
-      mach.push_back(m);
-      ratio.push_back(cd / a.aero.cd_mach.front()[1]);
-    }
+  // The drag curve as multipliers of kCd; one point (0, 1) when C_d is constant. A curve of more
+  // points than the flight computer holds is simplified, and its header says by how much.
+  FirmwareDragCurve drag;
+  drag.mach = {0.0};
+  drag.ratio = {1.0};
+  if (!a.aero.cd_mach.empty()) drag = SimplifyDragCurve(a.aero.cd_mach, fw::kMaxDragCurvePoints);
+  if (drag.mach.size() < drag.given_points) {
+    h.comment_lines.push_back(
+        fmt::format("drag curve: the airframe's {} points simplified to {}; C_d within {:.3g} of "
+                    "the airframe's "
+                    "at every Mach",
+                    drag.given_points, drag.mach.size(), drag.max_cd_error));
   }
-  h.arrays.emplace_back("kDragCurveMach", mach);
-  h.arrays.emplace_back("kDragCurveRatio", ratio);
+  h.arrays.emplace_back("kDragCurveMach", drag.mach);
+  h.arrays.emplace_back("kDragCurveRatio", drag.ratio);
   auto str = [&](const char* name, std::string value) {
     h.strings.emplace_back(name, std::move(value));
   };

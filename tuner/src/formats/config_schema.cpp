@@ -130,7 +130,8 @@ AirframeSchema MakeAirframeSchema() {
               "curve, C_d(Mach) is estimated from the geometry (\"C_d from the geometry\")"),
       A::Hand("aero.cd_mach", K::kPoints, "", "none", NoLimits(),
               "C_d against Mach, [[M, C_d], ...]: Mach from >= 0 rising, C_d > 0; piecewise "
-              "linear, held beyond the ends"),
+              "linear, held beyond the ends; any number of points (the header carries 16, "
+              "simplified: \"Generated header\")"),
       A::Hand("aero.cd_mach_file", K::kString, "", "none", NoLimits(),
               "the same curve as CSV (Mach,C_d rows, an optional header line, # comments), "
               "relative to the airframe file; not with cd_mach"),

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -89,6 +90,59 @@ FirmwareThrustCurve SimplifyThrustCurve(const std::vector<double>& time_s,
   const double simplified = TrapezoidImpulse(t, f);
   if (simplified > 0.0 && std::fabs(simplified - impulse) > 1e-3 * impulse) {
     for (double& v : f) v *= impulse / simplified;
+  }
+  return c;
+}
+
+FirmwareDragCurve SimplifyDragCurve(const std::vector<std::array<double, 2>>& cd_mach,
+                                    int max_points) {
+  if (max_points < 2) throw std::runtime_error("drag curve: max_points must be >= 2");
+  if (cd_mach.empty()) throw std::runtime_error("drag curve: needs at least one point");
+  const std::size_t n = cd_mach.size();
+  std::vector<char> kept(n, 0);
+  kept.front() = kept.back() = 1;
+  std::size_t count = n == 1 ? 1 : 2;
+  // The C_d at point i of the curve through the kept points (i between kept a and b).
+  const auto interpolated = [&](std::size_t a, std::size_t b, std::size_t i) {
+    const double w = (cd_mach[i][0] - cd_mach[a][0]) / (cd_mach[b][0] - cd_mach[a][0]);
+    return cd_mach[a][1] + w * (cd_mach[b][1] - cd_mach[a][1]);
+  };
+  // Every given point's distance from the curve through the kept ones, and the farthest.
+  const auto farthest = [&](double* error) {
+    std::size_t best = n;
+    *error = 0.0;
+    for (std::size_t a = 0, b = 1; b < n; ++b) {
+      if (!kept[b]) continue;
+      for (std::size_t i = a + 1; i < b; ++i) {
+        const double e = std::fabs(cd_mach[i][1] - interpolated(a, b, i));
+        if (e > *error) {
+          *error = e;
+          best = i;
+        }
+      }
+      a = b;
+    }
+    return best;
+  };
+  double error = 0.0;
+  if (n <= static_cast<std::size_t>(max_points)) {
+    std::fill(kept.begin(), kept.end(), 1);
+    count = n;
+  } else {
+    for (std::size_t i = farthest(&error); i < n && count < static_cast<std::size_t>(max_points);
+         i = farthest(&error)) {
+      kept[i] = 1;
+      ++count;
+    }
+    (void)farthest(&error);
+  }
+  FirmwareDragCurve c;
+  c.given_points = n;
+  c.max_cd_error = error;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!kept[i]) continue;
+    c.mach.push_back(cd_mach[i][0]);
+    c.ratio.push_back(cd_mach[i][1] / cd_mach.front()[1]);
   }
   return c;
 }

@@ -1,7 +1,10 @@
-// The motor's thrust curve for the flight computer (the header's kThrustCurveTime_s and
-// kThrustCurve_n): the file's curve simplified to the points the firmware holds.
+// The curves the flight computer carries: the motor's thrust curve (the header's
+// kThrustCurveTime_s and kThrustCurve_n) and the drag curve (kDragCurveMach, kDragCurveRatio),
+// each simplified from the file's to the points the firmware holds.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <vector>
 
 #include "tvc/core/params.hpp"
@@ -26,5 +29,22 @@ FirmwareThrustCurve SimplifyThrustCurve(const std::vector<double>& time_s,
                                         const std::vector<double>& thrust_n, int max_points);
 // The airframe's motor curve for the firmware (SimplifyThrustCurve to fw::kMaxThrustCurvePoints).
 FirmwareThrustCurve FirmwareCurveForAirframe(const Airframe& airframe);
+
+// A C_d(Mach) curve as the firmware carries it: Mach and C_d as multiples of the first point's.
+struct FirmwareDragCurve {
+  std::vector<double> mach;
+  std::vector<double> ratio;
+  std::size_t given_points = 0;  // of the curve it was made from
+  // The largest |C_d difference| between the two piecewise-linear curves over every Mach (the
+  // largest at the given points, where the difference's kinks are); 0 when nothing was removed.
+  double max_cd_error = 0.0;
+};
+
+// `cd_mach` ((Mach, C_d), Mach increasing, at least one point) reduced to at most max_points
+// (>= 2) of its points: the first and the last, then one at a time the given point farthest from
+// the curve through those kept (the lowest Mach on a tie) until max_points are kept or the rest
+// lie on it. A curve of max_points or fewer is kept whole.
+FirmwareDragCurve SimplifyDragCurve(const std::vector<std::array<double, 2>>& cd_mach,
+                                    int max_points);
 
 }  // namespace tvc::tuner
