@@ -5,10 +5,13 @@
 # input may cost"): a 4 MiB airframe, scenario and gains header (comments), a 4 MiB motor file
 # (its points), an .ork design of 9 900 components, a flight log at 64 MiB, the smallest physics
 # step, and the flight counts the commands scale with.
-# Usage: scripts/input_costs.sh [build/tuner/tvc-tune]    (about 3 minutes on 2 cores)
+# Usage: scripts/input_costs.sh [TOOL [PATTERN]]   (TOOL default build/tuner/tvc-tune; PATTERN: only
+# the rows whose command matches it, an extended regular expression; all rows take about 5 minutes
+# on 2 idle cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tool=${1:-build/tuner/tvc-tune}
+tool=$(realpath "${1:-build/tuner/tvc-tune}")
+only=${2:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -16,9 +19,10 @@ trap 'rm -rf "$work"' EXIT
 row() {
   local what=$1 input=$2
   shift 2
+  [[ -z $only || $what =~ $only ]] || return 0
   local status=0
   /usr/bin/time -f '%e %M' -o "$work/time" "$@" >"$work/out" 2>"$work/err" || status=$?
-  read -r wall kb <"$work/time" || true
+  read -r wall kb < <(tail -n 1 "$work/time")  # after GNU time's "Command exited ..." line
   printf '| `%s` | %s | %s | %.0f | %s |\n' "$what" "$input" "$wall" "$((kb / 1024))" "$status"
   if ((status != 0 && status != 3)); then tail -3 "$work/err" >&2; fi
 }
@@ -76,7 +80,7 @@ import sys
 lines = open(sys.argv[1]).read().splitlines(keepends=True)
 first = next(i for i, l in enumerate(lines) if l[:1].isdigit())  # the first row, on the pad
 row = lines[first].split(",")
-n = ((64 << 20) - 65536 - sum(map(len, lines))) // len(lines[first])
+n = ((64 << 20) - (1 << 20) - sum(map(len, lines))) // (len(lines[first]) + 6)  # times grow
 pad = [",".join([f"{0.01 * k:.3f}"] + row[1:]) for k in range(n)]
 later = []
 for l in lines[first:]:
@@ -103,7 +107,7 @@ row "evaluate --flights 100000" "10^5 flights of the default scenario" \
   "$tool" evaluate --flights 100000 --report "$work/e2.json"
 row "import-ork" "a design of 9 900 components" \
   "$tool" import-ork "$work/wide.ork" --out "$work/wide.toml" --quiet
-row "fit" "the firmware's log at 64 MiB ($(wc -l <"$work/long.csv") lines)" \
+row "fit" "the firmware's log, $(($(stat -c %s "$work/long.csv") >> 20)) MiB ($(wc -l <"$work/long.csv") lines)" \
   "$tool" fit --log "$work/long.csv" --report "$work/fit.json"
 row "margins" "4 MiB airframe and gains header" \
   "$tool" margins --airframe "$work/airframe.toml" --gains "$work/gains.h" --report "$work/m.json"
