@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Smoke test of the plotting scripts against a real tvc-tune: one simulated flight (plotted as a
 # sim folder and as its flight log alone), the same flight with a tuned header (plot_compare.py),
-# a fit's residuals (plot_fit.py), small Monte Carlo evaluations (control on and off; one flown to
-# the ground for plot_landing.py, checked against its report), a tiny tuning run; then check
+# a fit's residuals (plot_fit.py), a small sensitivity ranking (plot_sensitivity.py), small
+# Monte Carlo evaluations (control on and off; one flown to the ground for plot_landing.py,
+# checked against its report), a tiny tuning run; then check
 # that each PNG exists and is a PNG. Also checks that bad input gives exit status 2 and leaves no
 # output file.
 # Usage: scripts/check_plots.sh PATH/TO/tvc-tune   (PYTHON=... to choose the interpreter)
@@ -65,6 +66,7 @@ if [[ $rc -ne 0 && $rc -ne 3 ]]; then
 fi
 run "$tool" margins --report "$work/margins.json"
 run "$tool" robustness --flights 4 --threads 1 --csv "$work/robustness.csv"
+run "$tool" sensitivity --flights 200 --threads 1 --resamples 20 --csv "$work/sensitivity.csv"
 run "$tool" sim --gains "$work/tuned.h" --out "$work/sim_tuned"
 run "$tool" sim --nominal --stop apogee --set aero.cd=0.54 --out "$work/fit_sim"
 run "$tool" fit --log "$work/fit_sim/flight.csv" --residuals "$work/residuals.csv"
@@ -87,11 +89,14 @@ run "$python" "$scripts/plot_landing.py" "$work/land.csv" --report "$work/land.j
 run "$python" "$scripts/plot_tuning.py" "$work/trace.csv" -o "$work/tuning.png"
 run "$python" "$scripts/plot_margins.py" "$work/margins.json" -o "$work/margins.png"
 run "$python" "$scripts/plot_robustness.py" "$work/robustness.csv" -o "$work/robustness.png"
+run "$python" "$scripts/plot_sensitivity.py" "$work/sensitivity.csv" -o "$work/sensitivity.png"
+run "$python" "$scripts/plot_sensitivity.py" "$work/sensitivity.csv" --against \
+  "$work/sensitivity.csv" --labels "a,b" -o "$work/sensitivity_two.png"
 
 status=0
 for png in sim/flight.png ascent.png full.png log.png log_only/flight.png compare.png \
   residuals.png montecarlo.png montecarlo_one.png montecarlo_land.png land.png tuning.png \
-  margins.png robustness.png; do
+  margins.png robustness.png sensitivity.png sensitivity_two.png; do
   if [[ ! -s "$work/$png" ]]; then
     echo "$0: $png missing or empty" >&2
     status=1
@@ -129,6 +134,7 @@ run "$tool" sim --seed 2 --out "$work/sim_seed2"
 expect_bad "$work/v.png" "$python" "$scripts/plot_compare.py" "$work/sim" "$work/sim_seed2" \
   -o "$work/v.png"
 expect_bad "$work/u.png" "$python" "$scripts/plot_fit.py" "$work/on.csv" -o "$work/u.png"
+expect_bad "$work/t.png" "$python" "$scripts/plot_sensitivity.py" "$work/on.csv" -o "$work/t.png"
 
 if [[ $status -eq 0 ]]; then
   echo "check_plots: all plots written and bad input rejected"

@@ -223,6 +223,18 @@ expect_code() {
 }
 expect_code 2 "not expected: bogus" "$tool" bogus
 expect_code 2 "--seed" "$tool" fit --log "$log" --seed 1
+# --until: a malformed rule, an unknown figure, a half width that is not positive; no output.
+expect_code 2 "--until: expected FIGURE:HALF_WIDTH" "$tool" evaluate --until tilt_p95 \
+  --report "$work/until.json"
+expect_code 2 "--until: unknown figure 'wobble'" "$tool" evaluate --until wobble:0.1 \
+  --report "$work/until.json"
+expect_code 2 "--until: the half width must be a positive number, got '-1'" "$tool" evaluate \
+  --until tilt_p95:-1 --flights-csv "$work/until.csv"
+expect_code 2 "--until: the half width must be a positive number, got 'x'" "$tool" evaluate \
+  --until apogee_m.mean:x --flights-csv "$work/until.csv"
+[[ -e "$work/until.json" || -e "$work/until.csv" ]] && fail "a bad --until left output"
+expect_code 2 "--flights must be at least 200" "$tool" sensitivity --flights 10 --csv "$work/s.csv"
+[[ -e "$work/s.csv" ]] && fail "a bad sensitivity run left output"
 expect_code 2 "--threads" "$tool" evaluate --threads 0
 expect_code 2 "--threads" "$tool" evaluate --threads -3
 expect_code 2 "--threads" "$tool" --threads 0 --dry-run
@@ -288,6 +300,19 @@ rc=$?
 [[ $rc -eq 130 ]] || fail "interrupted validation exited with $rc, expected 130"
 cmp -s "$work/gen1/tvc_gains.h" "$work/keep.h" || fail "interrupted validation changed the header"
 [[ -e "$work/int.json" ]] && fail "an interrupted run wrote its report"
+# SIGINT while evaluate writes its flights CSV: exit 130, the old CSV untouched, no temporary.
+echo "old rows" >"$work/keep.csv"
+"$tool" evaluate --flights 1000000 --threads 1 --flights-csv "$work/keep.csv" \
+  --report "$work/eval_int.json" >/dev/null 2>&1 &
+pid=$!
+sleep 2
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+[[ $rc -eq 130 ]] || fail "interrupted evaluate exited with $rc, expected 130"
+[[ "$(cat "$work/keep.csv")" == "old rows" ]] || fail "an interrupted evaluate replaced its CSV"
+[[ -e "$work/eval_int.json" ]] && fail "an interrupted evaluate wrote its report"
+ls -A "$work" | grep -q '\.tmp-' && fail "an interrupted evaluate left a temporary file"
 # A SIGKILL's temporary file is removed by the next run that writes the header.
 sleep 0 &
 dead=$!

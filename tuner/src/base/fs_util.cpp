@@ -197,6 +197,37 @@ void OutputFiles::Add(const std::filesystem::path& path, std::string content, bo
   outputs_.push_back(std::move(o));
 }
 
+std::size_t OutputFiles::AddStreamed(const std::filesystem::path& path) {
+  Add(path, std::string());
+  outputs_.back().streamed = true;
+  return outputs_.size() - 1;
+}
+
+void OutputFiles::Append(std::size_t i, std::string_view text) {
+  if (!IsOutputProcess()) return;
+  Output& o = outputs_.at(i);
+  if (!o.streamed) throw std::logic_error("OutputFiles::Append: not a streamed output");
+  if (!o.staged) {
+    if (!staging_) {
+      g_deferring.store(true);
+      staging_ = true;
+    }
+    try {
+      if (!o.to_stdout) StageOutput(o);
+      o.staged = true;
+    } catch (...) {
+      Abort();
+      throw;
+    }
+  }
+  if (o.to_stdout) std::fflush(stdout);
+  if (!WriteAll(o.to_stdout ? g_stdout_fd : o.fd, text)) {
+    const int err = errno;
+    Abort();
+    ThrowErrno(o.to_stdout ? std::filesystem::path("-") : o.path, "cannot write", err);
+  }
+}
+
 bool OutputFiles::ToStdout() const {
   for (const Output& o : outputs_) {
     if (o.to_stdout) return true;
@@ -210,11 +241,109 @@ const std::filesystem::path& OutputFiles::StagedPath(std::size_t i) const {
 
 void OutputFiles::Abort() {
   for (Output& o : outputs_) {
+    if (o.fd >= 0) ::close(o.fd);
+    o.fd = -1;
     if (!o.temp.empty()) ::unlink(o.temp.c_str());
     o.temp.clear();
   }
   for (auto it = made_dirs_.rbegin(); it != made_dirs_.rend(); ++it) ::rmdir(it->c_str());
   made_dirs_.clear();
+}
+
+void OutputFiles::StageOutput(Output& o) {
+  std::filesystem::path dir = o.path.parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (o.create_dir && !std::filesystem::exists(dir, ec)) {
+    // Made one level at a time so that a cancelled publication removes exactly these.
+    std::vector<std::filesystem::path> missing;
+    for (std::filesystem::path d = dir; !d.empty() && !std::filesystem::exists(d, ec);
+         d = d.parent_path()) {
+      missing.push_back(d);
+      if (d == d.parent_path()) break;
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (::mkdir(it->c_str(), 0755) != 0 && errno != EEXIST)
+        ThrowErrno(o.path, "cannot create the directory", errno);
+      made_dirs_.push_back(*it);
+    }
+  }
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw std::runtime_error(o.path.string() + ": cannot write: directory " + dir.string() +
+                             " does not exist");
+  }
+  // What the path names now: nothing or a regular file (replaced atomically), a symlink
+  // (its target is replaced, the link kept), anything else (written through).
+  o.target = o.path;
+  struct stat lst {};
+  if (::lstat(o.path.c_str(), &lst) == 0) {
+    if (S_ISLNK(lst.st_mode)) {
+      struct stat st {};
+      char* resolved = ::realpath(o.path.c_str(), nullptr);
+      const std::string real = resolved ? resolved : "";
+      std::free(resolved);
+      if (real.empty()) {
+        // Dangling, or a descriptor link such as /dev/stdout -> /proc/self/fd/1 -> pipe:[..].
+        o.write_through = ::stat(o.path.c_str(), &st) == 0;
+      } else if (StartsWith(real, "/proc/") || StartsWith(real, "/dev/") ||
+                 ::stat(real.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+        o.write_through = !(::stat(real.c_str(), &st) == 0 && S_ISDIR(st.st_mode));
+        if (!o.write_through)
+          throw std::runtime_error(o.path.string() + ": cannot write: is a directory");
+      } else {
+        o.target = real;
+      }
+    } else if (S_ISDIR(lst.st_mode)) {
+      throw std::runtime_error(o.path.string() + ": cannot write: is a directory");
+    } else if (!S_ISREG(lst.st_mode)) {
+      o.write_through = true;
+    }
+  }
+  if (o.write_through) {
+    if (o.streamed) {
+      o.fd = ::open(o.path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+      if (o.fd < 0) ThrowErrno(o.path, "cannot write", errno);
+    }
+    return;
+  }
+  RemoveStaleTemporaries(o.target);
+  std::filesystem::path tdir = o.target.parent_path();
+  if (tdir.empty()) tdir = ".";
+  // O_EXCL on a name unique to this process and attempt: no other writer shares the file.
+  int fd = -1;
+  for (int attempt = 0; attempt < 1000 && fd < 0; ++attempt) {
+    std::string name = ".";
+    name += o.target.filename().string();
+    name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(attempt);
+    const std::filesystem::path tmp = tdir / name;
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      o.temp = tmp;
+    } else if (errno != EEXIST) {
+      ThrowErrno(o.path, "cannot create a temporary file", errno);
+    }
+  }
+  if (fd < 0) ThrowErrno(o.path, "cannot create a temporary file", EEXIST);
+  // A replaced file keeps its permission bits.
+  struct stat old {};
+  if (::stat(o.target.c_str(), &old) == 0 && S_ISREG(old.st_mode))
+    ::fchmod(fd, old.st_mode & 07777);
+  if (o.streamed) {
+    o.fd = fd;  // written by Append, flushed by Stage()
+    return;
+  }
+  const bool written = WriteAll(fd, o.content);
+  const int write_err = errno;
+  if (!written) {
+    ::close(fd);
+    ThrowErrno(o.path, "cannot write", write_err);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    ThrowErrno(o.path, "cannot flush to disk", err);
+  }
+  if (::close(fd) != 0) ThrowErrno(o.path, "cannot close", errno);
 }
 
 void OutputFiles::Stage() {
@@ -226,85 +355,13 @@ void OutputFiles::Stage() {
   }
   try {
     for (Output& o : outputs_) {
-      if (o.to_stdout) continue;
-      std::filesystem::path dir = o.path.parent_path();
-      if (dir.empty()) dir = ".";
-      std::error_code ec;
-      if (o.create_dir && !std::filesystem::exists(dir, ec)) {
-        // Made one level at a time so that a cancelled publication removes exactly these.
-        std::vector<std::filesystem::path> missing;
-        for (std::filesystem::path d = dir; !d.empty() && !std::filesystem::exists(d, ec);
-             d = d.parent_path()) {
-          missing.push_back(d);
-          if (d == d.parent_path()) break;
-        }
-        for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-          if (::mkdir(it->c_str(), 0755) != 0 && errno != EEXIST)
-            ThrowErrno(o.path, "cannot create the directory", errno);
-          made_dirs_.push_back(*it);
-        }
-      }
-      if (!std::filesystem::is_directory(dir, ec)) {
-        throw std::runtime_error(o.path.string() + ": cannot write: directory " + dir.string() +
-                                 " does not exist");
-      }
-      // What the path names now: nothing or a regular file (replaced atomically), a symlink
-      // (its target is replaced, the link kept), anything else (written through).
-      o.target = o.path;
-      struct stat lst {};
-      if (::lstat(o.path.c_str(), &lst) == 0) {
-        if (S_ISLNK(lst.st_mode)) {
-          struct stat st {};
-          char* resolved = ::realpath(o.path.c_str(), nullptr);
-          const std::string real = resolved ? resolved : "";
-          std::free(resolved);
-          if (real.empty()) {
-            // Dangling, or a descriptor link such as /dev/stdout -> /proc/self/fd/1 -> pipe:[..].
-            o.write_through = ::stat(o.path.c_str(), &st) == 0;
-          } else if (StartsWith(real, "/proc/") || StartsWith(real, "/dev/") ||
-                     ::stat(real.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-            o.write_through = !(::stat(real.c_str(), &st) == 0 && S_ISDIR(st.st_mode));
-            if (!o.write_through)
-              throw std::runtime_error(o.path.string() + ": cannot write: is a directory");
-          } else {
-            o.target = real;
-          }
-        } else if (S_ISDIR(lst.st_mode)) {
-          throw std::runtime_error(o.path.string() + ": cannot write: is a directory");
-        } else if (!S_ISREG(lst.st_mode)) {
-          o.write_through = true;
-        }
-      }
-      if (o.write_through) continue;
-      RemoveStaleTemporaries(o.target);
-      std::filesystem::path tdir = o.target.parent_path();
-      if (tdir.empty()) tdir = ".";
-      // O_EXCL on a name unique to this process and attempt: no other writer shares the file.
-      int fd = -1;
-      for (int attempt = 0; attempt < 1000 && fd < 0; ++attempt) {
-        std::string name = ".";
-        name += o.target.filename().string();
-        name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(attempt);
-        const std::filesystem::path tmp = tdir / name;
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-        if (fd >= 0) {
-          o.temp = tmp;
-        } else if (errno != EEXIST) {
-          ThrowErrno(o.path, "cannot create a temporary file", errno);
-        }
-      }
-      if (fd < 0) ThrowErrno(o.path, "cannot create a temporary file", EEXIST);
-      // A replaced file keeps its permission bits.
-      struct stat old {};
-      if (::stat(o.target.c_str(), &old) == 0 && S_ISREG(old.st_mode))
-        ::fchmod(fd, old.st_mode & 07777);
-      const bool written = WriteAll(fd, o.content);
-      const int write_err = errno;
-      if (!written) {
-        ::close(fd);
-        ThrowErrno(o.path, "cannot write", write_err);
-      }
-      if (::fsync(fd) != 0) {
+      if (!o.staged && !o.to_stdout) StageOutput(o);
+      o.staged = true;
+      if (o.fd < 0) continue;
+      // A streamed output is complete: flush it to the disk like the others.
+      const int fd = o.fd;
+      o.fd = -1;
+      if (!o.write_through && ::fsync(fd) != 0) {
         const int err = errno;
         ::close(fd);
         ThrowErrno(o.path, "cannot flush to disk", err);
@@ -352,6 +409,7 @@ bool OutputFiles::Publish(const std::atomic<bool>* interrupted) {
     }
   }
   for (const Output& o : outputs_) {
+    if (o.streamed) continue;  // written as the command ran
     if (o.to_stdout) {
       std::fflush(stdout);
       if (!WriteAll(g_stdout_fd, o.content))

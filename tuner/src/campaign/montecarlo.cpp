@@ -12,6 +12,7 @@
 
 #include "tvc/core/math.hpp"
 #include "tvc/tuner/base/distributed.hpp"
+#include "tvc/tuner/campaign/summary.hpp"
 
 namespace tvc::tuner {
 
@@ -103,15 +104,24 @@ Stat Summarise(std::vector<double> v) {
   return s;
 }
 
+bool LandedForDispersion(const FlightMetrics& m) {
+  return m.landed && std::isfinite(m.landing_x_m) && std::isfinite(m.landing_y_m);
+}
+
 LandingDispersion Landings(const std::vector<FlightMetrics>& flights) {
-  LandingDispersion d;
-  std::vector<double> xs, ys, distance;
+  std::vector<double> xs, ys;
   for (const FlightMetrics& m : flights) {
-    if (!m.landed || !std::isfinite(m.landing_x_m) || !std::isfinite(m.landing_y_m)) continue;
+    if (!LandedForDispersion(m)) continue;
     xs.push_back(m.landing_x_m);
     ys.push_back(m.landing_y_m);
-    distance.push_back(std::hypot(m.landing_x_m, m.landing_y_m));
   }
+  return Landings(xs, ys);
+}
+
+LandingDispersion Landings(const std::vector<double>& xs, const std::vector<double>& ys) {
+  LandingDispersion d;
+  std::vector<double> distance(xs.size());
+  for (size_t k = 0; k < xs.size(); ++k) distance[k] = std::hypot(xs[k], ys[k]);
   const size_t n = xs.size();
   d.count = static_cast<int>(n);
   d.distance_m = Summarise(distance);
@@ -172,25 +182,9 @@ LandingDispersion Landings(const std::vector<FlightMetrics>& flights) {
 }
 
 Evaluation Evaluate(const std::vector<FlightMetrics>& flights) {
-  Evaluation e;
-  e.flights = static_cast<int>(flights.size());
-  std::array<std::vector<double>, kSummarisedFigures.size()> values;
-  for (const FlightMetrics& m : flights) {
-    if (m.failed()) ++e.failures;
-    if (m.loss_of_control) ++e.loss_of_control;
-    if (m.pyro_fault) ++e.pyro_faults;
-    if (m.no_liftoff) ++e.no_liftoff;
-    if (!m.finite) {
-      ++e.non_finite;
-      continue;
-    }
-    for (size_t i = 0; i < kSummarisedFigures.size(); ++i)
-      values[i].push_back(m.*kSummarisedFigures[i].flight);
-  }
-  for (size_t i = 0; i < kSummarisedFigures.size(); ++i)
-    e.*kSummarisedFigures[i].stat = Summarise(std::move(values[i]));
-  e.landing = Landings(flights);
-  return e;
+  EvaluationSummary summary;
+  for (const FlightMetrics& m : flights) summary.Add(m);
+  return summary.Result();
 }
 
 void FaultOutcomes::Add(const FlightMetrics& m) {
@@ -202,25 +196,27 @@ void FaultOutcomes::Add(const FlightMetrics& m) {
   if (!m.finite) ++non_finite;
 }
 
+void FaultStatistics::Add(const FlightMetrics& m) {
+  if (m.faults == 0) {
+    clean.Add(m);
+    return;
+  }
+  faulted.Add(m);
+  bool baro = false, imu = false;
+  for (int k = 0; k < kFaultKindCount; ++k) {
+    if (!(m.faults & (1u << k))) continue;
+    kinds[static_cast<size_t>(k)].Add(m);
+    const FaultSensor sensor = FaultSensorOf(static_cast<FaultKind>(k));
+    baro = baro || sensor == FaultSensor::kBaro || sensor == FaultSensor::kBoth;
+    imu = imu || sensor == FaultSensor::kImu || sensor == FaultSensor::kBoth;
+  }
+  if (baro && !imu) baro_only.Add(m);
+  if (imu && !baro) imu_only.Add(m);
+}
+
 FaultStatistics SummariseFaults(const std::vector<FlightMetrics>& flights) {
   FaultStatistics s;
-  for (const FlightMetrics& m : flights) {
-    if (m.faults == 0) {
-      s.clean.Add(m);
-      continue;
-    }
-    s.faulted.Add(m);
-    bool baro = false, imu = false;
-    for (int k = 0; k < kFaultKindCount; ++k) {
-      if (!(m.faults & (1u << k))) continue;
-      s.kinds[static_cast<size_t>(k)].Add(m);
-      const FaultSensor sensor = FaultSensorOf(static_cast<FaultKind>(k));
-      baro = baro || sensor == FaultSensor::kBaro || sensor == FaultSensor::kBoth;
-      imu = imu || sensor == FaultSensor::kImu || sensor == FaultSensor::kBoth;
-    }
-    if (baro && !imu) s.baro_only.Add(m);
-    if (imu && !baro) s.imu_only.Add(m);
-  }
+  for (const FlightMetrics& m : flights) s.Add(m);
   return s;
 }
 
@@ -254,7 +250,8 @@ std::vector<FaultKind> ParseFaultKinds(const std::string& text) {
 void AssignFaults(const Scenario& scenario, const std::vector<FaultKind>& kinds, FlightSet& set) {
   for (size_t k = 0; k < set.draws.size(); ++k) {
     FaultDraw draw;
-    ForceFault(scenario.faults, set.seed, set.indices[k], kinds[k % kinds.size()], draw);
+    ForceFault(scenario.faults, set.seed, set.indices[k], kinds[set.indices[k] % kinds.size()],
+               draw);
     set.draws[k].faults = draw;
   }
 }

@@ -186,7 +186,9 @@ int Run(int argc, char** argv) {
   AddWorldOptions(*eval_cmd, eval.world, true);
   eval_cmd->add_option("--gains", eval.gains, "Gains header (default: the committed one)");
   eval_cmd->add_option("--control", eval_control, "on | off")->check(CLI::IsMember({"on", "off"}));
-  eval_cmd->add_option("--flights", eval.flights, "Number of flights")->capture_default_str();
+  CLI::Option* eval_flights =
+      eval_cmd->add_option("--flights", eval.flights, "Number of flights (with --until: the cap)")
+          ->capture_default_str();
   eval_cmd->add_option("--threads", eval.threads, "OpenMP threads, >= 1 (default: all cores)")
       ->check(kThreadsCheck);
   eval_cmd
@@ -196,9 +198,33 @@ int Run(int argc, char** argv) {
   eval_cmd->add_option("--faults", eval.faults,
                        "Inject faults: 'all' or a comma list of kinds; flight k gets the k-th "
                        "(cyclically) alone, instead of the scenario's [faults] draw");
+  eval_cmd->add_option("--until", eval.until,
+                       "FIGURE:HALF_WIDTH, e.g. tilt_p95:0.02: fly batches of 1000 until the "
+                       "figure's 95 % interval is that narrow (cap: --flights, default 100000)");
   eval_cmd->add_option("--report", eval.report, "JSON report file ('-': standard output)");
   eval_cmd->add_option("--flights-csv", eval.flights_csv,
                        "CSV of every flight's figures ('-': standard output)");
+
+  SensitivityArgs sens;
+  CLI::App* sens_cmd = app.add_subcommand(
+      "sensitivity",
+      "Rank the scenario's draws by the share of the tilt, gimbal saturation and landing "
+      "distance variance each explains");
+  AddWorldOptions(*sens_cmd, sens.world, true);
+  sens_cmd->add_option("--gains", sens.gains, "Gains header (default: the committed one)");
+  sens_cmd->add_option("--flights", sens.flights, "Number of flights (at least 200)")
+      ->capture_default_str();
+  sens_cmd->add_option("--threads", sens.threads, "OpenMP threads, >= 1 (default: all cores)")
+      ->check(kThreadsCheck);
+  sens_cmd->add_option("--resamples", sens.resamples, "Bootstrap resamples for each sigma")
+      ->capture_default_str();
+  sens_cmd->add_option("--stop", sens.stop, "landing | apogee (no landing distance)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"apogee", "landing"}));
+  sens_cmd->add_option("--report", sens.report, "JSON report file ('-': standard output)");
+  sens_cmd->add_option("--csv", sens.csv,
+                       "The rankings as CSV, for scripts/plot_sensitivity.py ('-': standard "
+                       "output)");
 
   MarginsArgs margins;
   CLI::App* margins_cmd = app.add_subcommand(
@@ -294,23 +320,27 @@ int Run(int argc, char** argv) {
     const auto dash = [](const std::optional<std::string>& o) { return o && *o == "-"; };
     if ((sim_cmd->parsed() && dash(sim.report)) ||
         (eval_cmd->parsed() && (dash(eval.report) || dash(eval.flights_csv))) ||
+        (sens_cmd->parsed() && (dash(sens.report) || dash(sens.csv))) ||
         (fit_cmd->parsed() &&
          (dash(fit.report) || dash(fit.residuals) || dash(fit.write_airframe))) ||
         (!sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed() &&
          (dash(tune.report) || dash(tune.trace_csv) || dash(tune.out))))
       ReserveStdout();
-    // Tuning polls the stop flag (it ends the search early and writes nothing); the other
-    // commands stop at once, their outputs untouched.
+    // Tuning polls the stop flag (it ends the search early and writes nothing), and so do
+    // evaluate and sensitivity between their batches of flights (evaluate's flights CSV is being
+    // written); the other commands stop at once, their outputs untouched.
     const bool tuning = !sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed();
-    InstallStopSignalHandlers(tuning);
+    InstallStopSignalHandlers(tuning || eval_cmd->parsed() || sens_cmd->parsed());
     if (sim_cmd->parsed()) {
       sim.control = sim_control == "on";
       return RunSim(sim);
     }
     if (eval_cmd->parsed()) {
       eval.control = eval_control == "on";
+      eval.flights_given = eval_flights->count() > 0;
       return RunEvaluate(eval);
     }
+    if (sens_cmd->parsed()) return RunSensitivity(sens);
     if (fit_cmd->parsed()) return RunFit(fit);
     if (margins_cmd->parsed()) return RunMargins(margins);
     if (robust_cmd->parsed()) return RunRobustness(robust);

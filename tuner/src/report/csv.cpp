@@ -51,13 +51,22 @@ std::string TruthCsv(const std::vector<TruthRow>& rows) {
   return csv.str();
 }
 
-std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights) {
+namespace {
+
+std::vector<std::string> FlightsCsvColumns() {
   std::vector<std::string> columns{"flight"};
   for (const SummarisedFigure& f : kSummarisedFigures) columns.emplace_back(f.key);
   for (const char* c : {"failed", "landing_x_m", "landing_y_m", "landing_distance_m",
                         "landing_speed_mps", "faults", "drogue", "main"})
     columns.emplace_back(c);
-  CsvWriter csv(std::move(columns));
+  return columns;
+}
+
+}  // namespace
+
+FlightsCsvStream::FlightsCsvStream() : csv_(FlightsCsvColumns()) {}
+
+void FlightsCsvStream::Add(const FlightSet& set, const std::vector<FlightMetrics>& flights) {
   const double nan = std::nan("");
   std::vector<double> row;
   for (size_t k = 0; k < flights.size(); ++k) {
@@ -69,9 +78,14 @@ std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& f
                            m.landed ? std::hypot(m.landing_x_m, m.landing_y_m) : nan,
                            m.landed ? m.landing_speed_mps : nan, static_cast<double>(m.faults),
                            static_cast<double>(m.drogue), static_cast<double>(m.main)});
-    csv.AddRow(row);
+    csv_.AddRow(row);
   }
-  return csv.str();
+}
+
+std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights) {
+  FlightsCsvStream csv;
+  csv.Add(set, flights);
+  return csv.Take();
 }
 
 }  // namespace tvc::tuner

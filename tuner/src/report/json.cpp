@@ -113,6 +113,41 @@ Json EvaluationJson(const Evaluation& e) {
   return j;
 }
 
+namespace {
+
+Json IntervalJson(const Interval& i) {
+  Json j = Json::object();
+  j["lo"] = i.lo;
+  j["hi"] = i.hi;
+  j["half_width"] = i.half_width();
+  return j;
+}
+
+}  // namespace
+
+Json ConfidenceJson(const EvaluationSummary& s) {
+  Json j = Json::object();
+  j["level"] = kConfidenceLevel;
+  j["mean"] = "normal: mean +- 1.96 s / sqrt(n)";
+  j["quantiles"] = "order statistics: ranks n p -+ 1.96 sqrt(n p (1 - p)), distribution-free";
+  Json figures = Json::object();
+  for (size_t i = 0; i <= kSummarisedFigures.size(); ++i) {
+    const FigureIntervals fi = s.Intervals(i);
+    Json f = Json::object();
+    f["mean"] = IntervalJson(fi.mean);
+    f["median"] = IntervalJson(fi.median);
+    f["p95"] = IntervalJson(fi.p95);
+    figures[i < kSummarisedFigures.size() ? kSummarisedFigures[i].key : kLandingDistanceKey] =
+        std::move(f);
+  }
+  j["figures"] = std::move(figures);
+  Json objectives = Json::object();
+  for (ObjectiveKind k : kReportedObjectives)
+    objectives[ObjectiveName(k)] = IntervalJson(s.ObjectiveInterval(k));
+  j["objectives"] = std::move(objectives);
+  return j;
+}
+
 Json FaultOutcomesJson(const FaultOutcomes& o) {
   Json j = Json::object();
   j["flights"] = o.flights;

@@ -48,6 +48,13 @@ class OutputFiles {
   // when staging (and removed again if the publication is cancelled). Checks the name only.
   void Add(const std::filesystem::path& path, std::string content, bool create_dir = false);
   bool ToStdout() const;  // some output is "-"
+  // Adds an output written while the command runs (a long CSV kept out of memory): each Append
+  // goes straight to its temporary file (or to standard output, or through to a FIFO), which
+  // Stage() flushes and Publish() renames like any other. The first Append stages it (and defers
+  // the stop signals, as Stage() does). Returns its index for Append.
+  std::size_t AddStreamed(const std::filesystem::path& path);
+  // Adds `text` to streamed output `i`. Throws std::runtime_error naming the target on failure.
+  void Append(std::size_t i, std::string_view text);
 
   // Defers the stop signals and writes every file output to its temporary file. Throws
   // std::runtime_error naming the target on failure (everything staged so far removed).
@@ -69,8 +76,12 @@ class OutputFiles {
     bool create_dir = false;
     bool to_stdout = false;
     bool write_through = false;
+    bool streamed = false;
+    bool staged = false;
+    int fd = -1;  // a streamed output's open file
     std::filesystem::path temp;
   };
+  void StageOutput(Output& o);
   void Abort();
   std::vector<Output> outputs_;
   std::vector<std::filesystem::path> made_dirs_;

@@ -67,6 +67,10 @@ struct LandingDispersion {
 };
 // The dispersion of the landed flights; count 0 (and NaN figures) when none landed.
 LandingDispersion Landings(const std::vector<FlightMetrics>& flights);
+// The same from the landing points of the flights that landed, in flight order.
+LandingDispersion Landings(const std::vector<double>& xs, const std::vector<double>& ys);
+// Whether a flight counts as landed in the dispersion (it landed, at a finite point).
+bool LandedForDispersion(const FlightMetrics& m);
 
 // The evaluation report's figures over a set of flights.
 struct Evaluation {
@@ -80,7 +84,8 @@ struct Evaluation {
       apogee_m;
   LandingDispersion landing;
 };
-// Statistics over the flights that stayed finite; failures counted over all.
+// Statistics over the flights that stayed finite; failures counted over all. The flights folded
+// one by one into an EvaluationSummary (summary.hpp), which a streamed run uses directly.
 Evaluation Evaluate(const std::vector<FlightMetrics>& flights);
 
 // The per-flight figures an evaluation summarises, one entry each, in the order every output
@@ -123,14 +128,16 @@ struct FaultOutcomes {
 struct FaultStatistics {
   std::array<FaultOutcomes, kFaultKindCount> kinds{};
   FaultOutcomes baro_only, imu_only, faulted, clean;
+  void Add(const FlightMetrics& m);
 };
 FaultStatistics SummariseFaults(const std::vector<FlightMetrics>& flights);
 
 // `--faults KINDS` (a comma list of fault names, or "all"): the kinds, in order; throws
 // std::runtime_error naming an unknown or unsupported kind.
 std::vector<FaultKind> ParseFaultKinds(const std::string& text);
-// Every flight k of the set gets kinds[k % size] alone, with its onset and duration drawn from
-// (seed, flight) as the scenario's ranges say: each kind on an equal share of the flights.
+// Flight i of the set gets kinds[i % size] alone (i its index, so a run flown a part at a time
+// assigns the same), with its onset and duration drawn from (seed, i) as the scenario's ranges
+// say: each kind on an equal share of the flights.
 void AssignFaults(const Scenario& scenario, const std::vector<FaultKind>& kinds, FlightSet& set);
 
 }  // namespace tvc::tuner

@@ -64,7 +64,11 @@ struct EvaluateArgs {
   std::optional<std::string> gains;
   bool control = true;
   int flights = 200;
+  bool flights_given = false;  // --flights on the command line (else --until's own cap)
   int threads = 0;
+  // FIGURE:HALF_WIDTH: fly batches until the figure's 95 % interval is that narrow
+  // (--flights the cap)
+  std::optional<std::string> until;
   // apogee | landing; default: apogee, landing when faults are injected (the main is judged)
   std::optional<std::string> stop;
   std::optional<std::string> report;
@@ -72,6 +76,17 @@ struct EvaluateArgs {
   // Fault kinds ("all" or a comma list): each flight gets one of them alone, in turn, instead of
   // the scenario's [faults] draw.
   std::optional<std::string> faults;
+};
+
+struct SensitivityArgs {
+  WorldArgs world;
+  std::optional<std::string> gains;
+  int flights = 2000;
+  int threads = 0;
+  int resamples = 200;           // bootstrap resamples for each index's sigma
+  std::string stop = "landing";  // landing (the landing distance needs it) | apogee
+  std::optional<std::string> report;
+  std::optional<std::string> csv;  // the rankings, for scripts/plot_sensitivity.py
 };
 
 struct TuneArgs {
@@ -137,6 +152,8 @@ int RunSim(const SimArgs& args);
 int RunRobustness(const RobustnessArgs& args);
 int RunMargins(const MarginsArgs& args);
 int RunEvaluate(const EvaluateArgs& args);
+// tvc-tune sensitivity (cmd_sensitivity.cpp).
+int RunSensitivity(const SensitivityArgs& args);
 int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted);
 int RunFit(const FitArgs& args);
 int RunImportOrk(const ImportOrkArgs& args);

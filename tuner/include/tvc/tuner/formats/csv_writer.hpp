@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace tvc::tuner {
@@ -36,6 +37,9 @@ class CsvWriter {
   std::size_t rows() const { return rows_; }
   std::size_t columns() const { return columns_.size(); }
   const std::string& str() const { return text_; }
+  // The text written so far, leaving the writer empty to go on with the next rows: a long table
+  // leaves in pieces as it grows (the pieces joined are str() of the whole table).
+  std::string Take() { return std::exchange(text_, std::string()); }
   void WriteAtomic(const std::filesystem::path& path) const;
 
  private:

@@ -10,6 +10,9 @@
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/campaign/margins.hpp"
 #include "tvc/tuner/campaign/montecarlo.hpp"
+#include "tvc/tuner/campaign/sensitivity.hpp"
+#include "tvc/tuner/campaign/summary.hpp"
+#include "tvc/tuner/formats/csv_writer.hpp"
 #include "tvc/tuner/formats/gains.hpp"
 #include "tvc/tuner/formats/json_writer.hpp"
 
@@ -19,6 +22,9 @@ namespace tvc::tuner {
 void AddMetricsJson(Json& j, const FlightMetrics& m);
 Json StatJson(const Stat& s);
 Json EvaluationJson(const Evaluation& e);
+// The 95 % intervals of every summarised figure (mean, median, p95), the landing distance and
+// the objectives, with the method (campaign/intervals.hpp).
+Json ConfidenceJson(const EvaluationSummary& s);
 // The landing dispersion (mean, 1/2/3-sigma ellipses, distance from the pad); null if none landed.
 Json LandingJson(const LandingDispersion& d);
 // Direction of (x East, y North) from the pad, clockwise from North, 0-360 deg.
@@ -29,9 +35,27 @@ Json GainsJson(const Gains& g);
 // The limits, whether they are met and each condition's figures and margins.
 Json MarginsJson(const MarginReport& report, const MarginLimits& limits);
 
+// The sensitivity rankings (campaign/sensitivity.hpp): per figure its flights, mean, standard
+// deviation and every input's index and sigma, largest first; and the same as CSV (figure, rank,
+// input, unit, index, sigma), for scripts/plot_sensitivity.py.
+Json SensitivityJson(const std::vector<FigureSensitivity>& figures);
+std::string SensitivityCsv(const std::vector<FigureSensitivity>& figures);
+
 // The truth trajectory as CSV (one row per control tick).
 std::string TruthCsv(const std::vector<TruthRow>& rows);
 // One row per flight of a Monte Carlo run.
 std::string FlightsCsv(const FlightSet& set, const std::vector<FlightMetrics>& flights);
+// The same table a set of flights at a time, for a run that writes it as its flights come in:
+// Take() after each Add gives the text so far (the header row first), the pieces joined being
+// FlightsCsv of all the sets.
+class FlightsCsvStream {
+ public:
+  FlightsCsvStream();
+  void Add(const FlightSet& set, const std::vector<FlightMetrics>& flights);
+  std::string Take() { return csv_.Take(); }
+
+ private:
+  CsvWriter csv_;
+};
 
 }  // namespace tvc::tuner
