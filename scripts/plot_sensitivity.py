@@ -83,7 +83,7 @@ def main():
         ax.set_title(TITLES.get(name, name), fontsize=10)
         ax.grid(True, axis="x", alpha=0.3)
         if second:
-            ax.legend(fontsize=8, loc="lower right")
+            ax.legend(fontsize=8, loc="best")
     fig.suptitle(f"{os.path.basename(args.csv)}: which draw drives each figure", fontsize=10)
     fig.tight_layout()
     save_figure(fig, output)

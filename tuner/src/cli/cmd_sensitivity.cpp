@@ -132,8 +132,10 @@ int RunSensitivity(const SensitivityArgs& args) {
       fmt::print("    {:>2}. {:<22} {:>6.1f} % +- {:>4.1f}\n", r + 1, inputs[s.input].name,
                  100.0 * s.index, 100.0 * s.sigma);
     }
-    fmt::print("    (all {} inputs: {:.1f} %; the rest is interaction and noise)\n",
-               fs.ranked.size(), 100.0 * total);
+    fmt::print(
+        "    (sum over the {} inputs: {:.1f} %; the rest: interactions and the flight's "
+        "random processes, sensor noise, turbulence, loop jitter)\n",
+        fs.ranked.size(), 100.0 * total);
   }
   fmt::print("  {:.1f} s of flights\n", fly_seconds);
   return 0;

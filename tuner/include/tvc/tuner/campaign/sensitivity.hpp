@@ -11,7 +11,8 @@
 // so an input without effect scores about 0 (it may come out slightly negative). Its uncertainty
 // is the standard deviation of S over bootstrap resamples of the flights. The indices of
 // independent inputs add up to at most 1; what is left is interaction (inputs that matter only
-// together, e.g. the wind's speed and direction for the drift) and what the estimate misses.
+// together, e.g. the wind's speed and direction for the drift) and the flight's random processes,
+// which are no scalar of the draw (sensor noise, turbulence, loop jitter: streams of their own).
 #pragma once
 
 #include <cstdint>
