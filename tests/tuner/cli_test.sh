@@ -232,6 +232,8 @@ expect_code 2 "--until: the half width must be a positive number, got '-1'" "$to
   --until tilt_p95:-1 --flights-csv "$work/until.csv"
 expect_code 2 "--until: the half width must be a positive number, got 'x'" "$tool" evaluate \
   --until apogee_m.mean:x --flights-csv "$work/until.csv"
+expect_code 2 "--until: landing_distance_m.p95 needs --stop landing" "$tool" evaluate \
+  --until landing_distance_m.p95:5 --report "$work/until.json"
 [[ -e "$work/until.json" || -e "$work/until.csv" ]] && fail "a bad --until left output"
 expect_code 2 "--flights must be at least 200" "$tool" sensitivity --flights 10 --csv "$work/s.csv"
 [[ -e "$work/s.csv" ]] && fail "a bad sensitivity run left output"

@@ -23,8 +23,9 @@ namespace tvc::tuner {
 
 namespace {
 
-// Flights per batch: small against the memory of the summary (about 1.5 MB of draws and metrics
-// in flight), large against a thread's last flight (the idle tail of a batch is under 0.5 %).
+// Flights per batch: their draws and metrics in flight (about 1.5 MB) stay small against the
+// summary of a long run, and a batch is long against a thread's last flight (the threads idle
+// for under 0.5 % of a batch at its end).
 constexpr int kBatchFlights = 1000;
 // --until's flight cap when --flights is not given.
 constexpr int kUntilDefaultCap = 100000;
@@ -119,6 +120,11 @@ int RunEvaluate(const EvaluateArgs& args) {
 
   std::optional<UntilRule> until;
   if (args.until) until = ParseUntil(*args.until);
+  // A figure the flights cannot give would fly to the cap.
+  if (until && !until->ref.objective && until->ref.figure == kSummarisedFigures.size() &&
+      stop != "landing")
+    throw std::runtime_error("--until: " + until->figure +
+                             " needs --stop landing (flights to apogee do not land)");
   const int cap = until && !args.flights_given ? kUntilDefaultCap : args.flights;
 
   OutputFiles outputs;
