@@ -131,6 +131,8 @@ int RunEvaluate(const EvaluateArgs& args) {
   std::optional<size_t> csv_output;
   if (args.flights_csv) csv_output = outputs.AddStreamed(*args.flights_csv);
   FlightsCsvStream csv;
+  // The header row at once: a CSV that cannot be written fails before the first flight.
+  if (csv_output) outputs.Append(*csv_output, csv.Take());
   EvaluationSummary summary;
   Interval until_interval;
   bool until_reached = false;
