@@ -287,10 +287,19 @@ TEST(AirframeFile, BadSetOptionsAreNamed) {
 TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
   ScratchDir dir;
   const std::string base = DefaultAirframeText();
+  // The line of the file that holds `text`, as the messages number lines (from 1).
+  const auto line_of = [&](const std::string& text, int after = 0) {
+    const auto at = base.find(text);
+    EXPECT_NE(at, std::string::npos) << text;
+    const auto line = 1 + after + std::count(base.begin(), base.begin() + at, '\n');
+    return ":" + std::to_string(line) + ":";
+  };
 
   auto p = dir.Write("typo.toml", Replace(base, "span_m = 0.060", "span_m = 0.060\nspam = 1"));
   std::string e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":25: fins.spam: unknown key fins.spam")) << e;
+  EXPECT_TRUE(
+      Contains(e, p.string() + line_of("span_m = 0.060", 1) + " fins.spam: unknown key fins.spam"))
+      << e;
 
   p = dir.Write("table.toml", base + "\n[extras]\nx = 1\n");
   e = ErrorOf([&] { LoadAirframe(p); });
@@ -298,11 +307,15 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
 
   p = dir.Write("type.toml", Replace(base, "mass_kg = 1.9", "mass_kg = \"1.9\""));
   e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":11: mass.mass_kg: expected a number, got a string")) << e;
+  EXPECT_TRUE(Contains(
+      e, p.string() + line_of("mass_kg = 1.9") + " mass.mass_kg: expected a number, got a string"))
+      << e;
 
   p = dir.Write("neg.toml", Replace(base, "mass_kg = 1.9", "mass_kg = -1.9"));
   e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":11: mass.mass_kg: must be > 0, got -1.9")) << e;
+  EXPECT_TRUE(
+      Contains(e, p.string() + line_of("mass_kg = 1.9") + " mass.mass_kg: must be > 0, got -1.9"))
+      << e;
 
   p = dir.Write("nan.toml", Replace(base, "cd = 0.45", "cd = nan"));
   e = ErrorOf([&] { LoadAirframe(p); });
@@ -310,7 +323,7 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
 
   p = dir.Write("syntax.toml", Replace(base, "length_m = 1.45", "length_m = = 1.45"));
   e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":8:")) << e;
+  EXPECT_TRUE(Contains(e, p.string() + line_of("length_m = 1.45"))) << e;
   EXPECT_TRUE(Contains(e, "TOML parse error")) << e;
 
   e = ErrorOf([&] { LoadAirframe(dir.path() / "absent.toml"); });

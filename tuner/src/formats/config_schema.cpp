@@ -1,5 +1,7 @@
 #include "tvc/tuner/formats/config_schema.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
 #include "tvc/core/fault_params.hpp"
@@ -432,7 +434,7 @@ ScenarioSchema MakeScenarioSchema() {
   // [faults] (fault_params.hpp): read by hand (the kinds share the table-wide ranges).
   const FaultSpec spec;
   const auto range = [](const std::array<double, 2>& r) {
-    return "[" + FormatDouble(r[0]) + ", " + FormatDouble(r[1]) + "]";
+    return fmt::format("[{}, {}]", FormatDouble(r[0]), FormatDouble(r[1]));
   };
   using F = Rows<FaultScenario>;
   s.faults.push_back(F::Hand("faults.onset_s", K::kRange, "s", range(spec.onset_s),
