@@ -9,7 +9,7 @@ PATH is one of
     the panels show what the log has.
 
 Ascent first: by default the stacked panels (tilt from the vertical, gimbal x and y with the
-gimbal's limits, thrust, altitude) show launch to a little past the drogue, and a last panel shows
+gimbal's limits, roll rate about the rocket's axis, thrust, altitude) show launch to a little past the drogue, and a last panel shows
 the altitude over the whole flight with the shown window marked. `--full` stretches every panel
 over the whole flight, `--tmax S` shows up to S seconds. The flight phases (powered, coast, drogue,
 main) are shaded on every panel and the state changes and pyro firings are lines. In a simulated
@@ -186,6 +186,7 @@ class Flight:
         self.tilt = []         # (t, values, style, label)
         self.gimbal = {"x": [], "y": []}
         self.thrust = []
+        self.roll = []  # roll rate, rev/s
         self.altitude = []
         self.thrust_label = "thrust [N]"
         self.gimbal_limit = None
@@ -224,6 +225,13 @@ def load_sim_dir(path):
             (t, truth.floats(f"gimbal_{axis}_rad") * deg, dict(color="tab:red", lw=1.0),
              f"gimbal {axis} actual"),
         ]
+    rev = 1.0 / (2.0 * math.pi)
+    if "wz_radps" in truth.header:
+        f.roll.append((t, truth.floats("wz_radps") * rev, dict(color="tab:brown", lw=1.0),
+                       "roll rate (truth)"))
+    if "gyro_z_radps" in log.header:
+        f.roll.append((log_t, log.floats("gyro_z_radps") * rev,
+                       dict(color="tab:gray", lw=0.8, ls="--"), "gyro z (flight log)"))
     f.thrust = [(t, truth.floats("thrust_n"), dict(color="tab:orange", lw=1.2), "thrust (truth)"),
                 (log_t, log.floats("thrust_n"), dict(color="tab:purple", lw=1.0, ls="--"),
                  "thrust estimate (flight log)")]
@@ -276,6 +284,9 @@ def load_tvc_log(path):
         if f"gimbal_{axis}_rad" in log.header:
             f.gimbal[axis] = [(t, log.floats(f"gimbal_{axis}_rad") * deg,
                                dict(color="tab:blue", lw=1.0), f"gimbal {axis} commanded")]
+    if "gyro_z_radps" in log.header:
+        f.roll = [(t, log.floats("gyro_z_radps") / (2.0 * math.pi), dict(color="tab:brown", lw=1.0),
+                   "gyro z")]
     f.thrust = [(t, log.floats("thrust_n"), dict(color="tab:purple", lw=1.0),
                  "thrust estimate")]
     f.altitude = [(t, log.floats("altitude_agl_m"), dict(color="tab:green", lw=1.2),
@@ -402,6 +413,8 @@ def main():
     for axis in ("x", "y"):
         if f.gimbal[axis]:
             panels.append((f"gimbal_{axis}", f"gimbal {axis} [deg]", f.gimbal[axis]))
+    if f.roll:
+        panels.append(("roll", "roll rate [rev/s]", f.roll))
     if f.thrust:
         panels.append(("thrust", f.thrust_label, f.thrust))
     panels.append(("altitude", "altitude AGL [m]", f.altitude))

@@ -148,6 +148,47 @@ double BodyProfile::WettedArea(const ProfileSegment& s) const {
   return kPi * (s.r0 + s.r1) * std::hypot(s.x1 - s.x0, s.r1 - s.r0);
 }
 
+namespace {
+
+// The leading and trailing edges of a freeform outline at height y: its extreme crossings (both
+// 0 where it has none).
+void FreeformEdges(const std::vector<std::array<double, 2>>& pts, double y, double& lo,
+                   double& hi) {
+  lo = 1e300;
+  hi = -1e300;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const auto& p0 = pts[k];
+    const auto& p1 = pts[(k + 1) % pts.size()];
+    if ((p0[1] - y) * (p1[1] - y) > 0.0 || p0[1] == p1[1]) continue;
+    const double x = p0[0] + (p1[0] - p0[0]) * (y - p0[1]) / (p1[1] - p0[1]);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (lo > hi) lo = hi = 0.0;
+}
+
+}  // namespace
+
+double FinChordAt(const FinParams& f, double y) {
+  const double a = f.root_chord_m, s = f.span_m;
+  if (f.shape == FinShape::kTrapezoidal) {
+    if (y < 0.0 || y > s) return 0.0;
+    return a + (f.tip_chord_m - a) * (y / s);
+  }
+  if (f.shape == FinShape::kElliptical) {
+    const double t = y / s;
+    return t < 0.0 || t > 1.0 ? 0.0 : a * std::sqrt(std::max(0.0, 1.0 - t * t));
+  }
+  double span = 0.0;
+  for (const auto& q : f.points) span = std::max(span, q[1]);
+  // Just inside the root and the tip, as Planform's strips: on them an outline's edge is no
+  // crossing.
+  const double yc = std::clamp(y, 1e-9 * span, (1.0 - 1e-9) * span);
+  double lo = 0.0, hi = 0.0;
+  FreeformEdges(f.points, yc, lo, hi);
+  return hi - lo;
+}
+
 FinPlanform Planform(const FinParams& f) {
   FinPlanform p;
   const double a = f.root_chord_m;
@@ -210,16 +251,8 @@ FinPlanform Planform(const FinParams& f) {
   std::vector<double> lead(n + 1), trail(n + 1);
   for (int i = 0; i <= n; ++i) {
     const double y = span * (i == n ? 1.0 - 1e-9 : (i == 0 ? 1e-9 : static_cast<double>(i) / n));
-    double lo = 1e300, hi = -1e300;
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      const auto& p0 = pts[k];
-      const auto& p1 = pts[(k + 1) % pts.size()];
-      if ((p0[1] - y) * (p1[1] - y) > 0.0 || p0[1] == p1[1]) continue;
-      const double x = p0[0] + (p1[0] - p0[0]) * (y - p0[1]) / (p1[1] - p0[1]);
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    if (lo > hi) lo = hi = 0.0;
+    double lo = 0.0, hi = 0.0;
+    FreeformEdges(pts, y, lo, hi);
     lead[i] = lo;
     trail[i] = hi;
   }

@@ -50,6 +50,11 @@ enum class Tag : uint64_t {
   kImuLatency,
   kVibrationScale,
   kVibrationFrequency,
+  kRollFinMisalignment,
+  kRollMotorTorque,
+  kRollGimbal,
+  kRollImu,
+  kRollRate,
 };
 
 class Drawer {
@@ -68,6 +73,12 @@ class Drawer {
         return spread.sigma * rng.Normal();
     }
     return 0.0;
+  }
+
+  // Draw number `index` of a quantity drawn many times (one per fin): sub-stream index of its tag.
+  double DrawAt(const Spread& spread, Tag tag, uint64_t index, const char* key) const {
+    return Drawer(scenario_, base_.Fork(static_cast<uint64_t>(tag)))
+        .Draw(spread, static_cast<Tag>(index), key);
   }
 
   double Unit(Tag tag) const { return base_.Fork(static_cast<uint64_t>(tag)).Uniform(); }
@@ -195,6 +206,27 @@ Disturbances SampleDisturbances(const Scenario& s, uint64_t seed, uint64_t fligh
     d.vibration.frequency_hz = std::max(
         draw.Draw(vs.frequency_hz, Tag::kVibrationFrequency, "vibration.frequency_hz"), 1.0);
   }
+
+  const RollScenario& rs = s.roll;
+  if (rs.fin_misalignment_deg.kind != Spread::Kind::kNone) {
+    for (int k = 0; k < kMaxDrawnFins; ++k) {
+      v.fin_misalignment_rad.push_back(draw.DrawAt(rs.fin_misalignment_deg,
+                                                   Tag::kRollFinMisalignment, k,
+                                                   "roll.fin_misalignment_deg") *
+                                       kDegToRad);
+    }
+  }
+  v.motor_roll_torque_nm =
+      draw.Draw(rs.motor_torque_nm, Tag::kRollMotorTorque, "roll.motor_torque_nm");
+  d.motor_roll_noise_nm = rs.motor_torque_noise_nm;
+  v.motor_roll_noise = rs.motor_torque_noise_nm > 0.0;
+  d.roll_torque_key = flight.ForkKey(static_cast<uint64_t>(RngStream::kRollTorque));
+  v.gimbal_roll_rad = draw.Draw(rs.gimbal_deg, Tag::kRollGimbal, "roll.gimbal_deg") * kDegToRad;
+  const double imu_roll = draw.Draw(rs.imu_deg, Tag::kRollImu, "roll.imu_deg") * kDegToRad;
+  if (imu_roll != 0.0) d.imu_mounting_rotvec_rad.z() += imu_roll;
+  if (rs.rate_rps.kind != Spread::Kind::kNone) {
+    v.held_roll_rate_radps = draw.Draw(rs.rate_rps, Tag::kRollRate, "roll.rate_rps") * kTwoPi;
+  }
   return d;
 }
 
@@ -231,7 +263,23 @@ std::string DescribeDisturbances(const Disturbances& d) {
       d.gimbal.linkage_gain[1], v.pivot_shift_m * 1e3, d.imu_timing.latency_s * 1e3,
       d.imu_timing.latency_jitter_s * 1e3, d.loop_jitter_s * 1e3, d.vibration.scale,
       d.vibration.frequency_hz);
-  return buf;
+  std::string out = buf;
+  double fins = 0.0;
+  for (double m : v.fin_misalignment_rad) fins = std::max(fins, std::abs(m));
+  if (fins > 0.0 || v.motor_roll_torque_nm != 0.0 || d.motor_roll_noise_nm > 0.0 ||
+      v.gimbal_roll_rad != 0.0 || v.held_roll_rate_radps) {
+    char roll[256];
+    std::snprintf(roll, sizeof roll,
+                  "roll: fin misalignment up to %.3f deg, motor torque %+.4f N m + %.4f N m RMS "
+                  "noise, gimbal turned %+.2f deg, held rate %s\n",
+                  fins / kDegToRad, v.motor_roll_torque_nm, d.motor_roll_noise_nm,
+                  v.gimbal_roll_rad / kDegToRad,
+                  v.held_roll_rate_radps
+                      ? (std::to_string(*v.held_roll_rate_radps / kTwoPi) + " rev/s").c_str()
+                      : "none");
+    out += roll;
+  }
+  return out;
 }
 
 }  // namespace tvc

@@ -12,6 +12,7 @@
 #include "tvc/core/physics_step.hpp"
 #include "tvc/core/rigid_body.hpp"
 #include "tvc/core/rk4.hpp"
+#include "tvc/core/roll_aero.hpp"
 
 namespace tvc {
 namespace {
@@ -23,7 +24,8 @@ constexpr double kKinkTolerance = 1e-9;
 
 }  // namespace
 
-RocketSim::RocketSim(const Vehicle& vehicle, double step_s) : veh_(vehicle), h_(step_s) {
+RocketSim::RocketSim(const Vehicle& vehicle, double step_s)
+    : veh_(vehicle), h_(step_s), roll_active_(vehicle.roll_active) {
   if (!IsValidPhysicsStep(step_s)) {
     throw std::runtime_error("simulation step must divide the 0.01 s control tick");
   }
@@ -49,6 +51,8 @@ void RocketSim::SetFreeFlightState(const RigidState& s) {
   v_ = s.v_W;
   q_ = s.q_WB.normalized();
   w_ = s.w_B;
+  if (veh_.held_roll_rate_radps) w_.z() = *veh_.held_roll_rate_radps;
+  roll_active_ = roll_active_ || w_.z() != 0.0;  // a start spinning is a roll to damp
   phase_ = FlightPhase::kFreeFlight;
   if (ev_.liftoff_time < 0.0) ev_.liftoff_time = t_;
   if (ev_.rail_exit_time < 0.0) {
@@ -83,9 +87,17 @@ void RocketSim::UpdateConst(const SimInputs& in) {
     r_gimbal << cb, 0.0, sb, sa * sb, ca, -sa * cb, -ca * sb, sa, ca * cb;
     c_.d_B = r_gimbal * veh_.thrust_dir_motor;
     c_.r_off_B = r_gimbal * veh_.thrust_offset_motor;
+    if (veh_.gimbal_roll_rad != 0.0) {
+      // The whole gimbal turned about body z: its x axis at gimbal_roll_rad from body x.
+      const Eigen::Matrix3d r_roll =
+          Eigen::AngleAxisd(veh_.gimbal_roll_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      c_.d_B = r_roll * c_.d_B;
+      c_.r_off_B = r_roll * c_.r_off_B;
+    }
     have_c_ = true;
   }
   c_.wind_W = in.wind_W;
+  c_.motor_roll_noise_nm = in.motor_roll_noise_nm;
 }
 
 double RocketSim::ChuteCds(double t) const {
@@ -202,8 +214,11 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   const double rcz = cg - veh_.cp_m;
   double taux = (rpy * ftz - rpz * fty) + (0.0 * 0.0 - rcz * fny);
   double tauy = (rpz * ftx - rpx * ftz) + (rcz * fnx - 0.0 * 0.0);
-  const double tauz = (rpx * fty - rpy * ftx) + (0.0 * fny - 0.0 * fnx);
+  double tauz = (rpx * fty - rpy * ftx) + (0.0 * fny - 0.0 * fnx);
   const double wx = x[10], wy = x[11], wz = x[12];
+  if (roll_active_) {
+    tauz += RollMoment(rho, speed, bx, by, bz, veh_.site_elevation_m + x[2], wz, thrust, c);
+  }
   const double damping = PitchDamping(veh_, rho, speed, cg);
   taux += damping * wx;
   tauy += damping * wy;
@@ -220,7 +235,23 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   dx[10] = (taux - (wy * hz - wz * hy)) * inv_t;
   dx[11] = (tauy - (wz * hx - wx * hz)) * inv_t;
   dx[12] = (tauz - (wx * hy - wy * hx)) * (1.0 / ia);
+  if (veh_.held_roll_rate_radps) dx[12] = 0.0;  // whatever the moments, the rate is held
   return dx;
+}
+
+double RocketSim::RollMoment(double rho, double speed, double bx, double by, double bz,
+                             double alt_msl, double wz, double thrust, const StepConst& c) const {
+  double m = 0.0;
+  if (veh_.average_thrust_n > 0.0) {
+    m += (veh_.motor_roll_torque_nm + c.motor_roll_noise_nm) * (thrust / veh_.average_thrust_n);
+  }
+  if (speed > kTinySpeed && !veh_.roll.sets.empty()) {
+    const double beta = RollBeta(speed / SpeedOfSound(alt_msl));
+    const double alpha = std::atan2(std::sqrt(bx * bx + by * by), bz);
+    m += RollForcingMoment(veh_.roll, 0.5 * rho * speed * speed, beta, alpha) +
+         RollDampingMoment(veh_.roll, rho, speed, beta, wz);
+  }
+  return m;
 }
 
 void RocketSim::Step(const SimInputs& in) {
@@ -275,6 +306,7 @@ void RocketSim::Step(const SimInputs& in) {
         ev_.rail_exit_time = t0 + f * h_;
         ev_.rail_exit_speed = (v0 + f * (v_ - v0)).norm();
         phase_ = FlightPhase::kFreeFlight;
+        if (veh_.held_roll_rate_radps) w_.z() = *veh_.held_roll_rate_radps;
       }
       break;
     }

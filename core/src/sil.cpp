@@ -83,6 +83,9 @@ struct FlightLoop {
   GimbalActuator gimbal;
   Rng loop_rng;
   double loop_jitter_s;
+  Rng roll_rng;                // the motor's roll-torque noise (Disturbances::roll_torque_key)
+  double roll_noise_rms_nm;    // 0: none
+  double roll_noise_nm = 0.0;  // this tick's
   const fw::Config& config;
   fw::MemoryFlightStore store;  // outlives every FlightComputer of the flight
   fw::FlightComputer fc;
@@ -120,6 +123,8 @@ struct FlightLoop {
         gimbal(MakeGimbalActuator(a.gimbal, d)),
         loop_rng(Rng::FromKey(d.loop_key)),
         loop_jitter_s(d.loop_jitter_s),
+        roll_rng(Rng::FromKey(d.roll_torque_key)),
+        roll_noise_rms_nm(d.motor_roll_noise_nm),
         config(config_in),
         fc(config_in, &store),
         record(r),
@@ -312,6 +317,8 @@ struct FlightLoop {
       AddEvent("EJECTION", t);
     }
     Command(out, t, t + delay);
+    // The motor's roll-torque noise, held over the tick.
+    if (roll_noise_rms_nm > 0.0) roll_noise_nm = roll_noise_rms_nm * roll_rng.Normal();
     metrics.AddTick(t, sim, gimbal.saturated(), {out.gimbal_x_rad, out.gimbal_y_rad});
     Record(t, out);
   }
@@ -353,6 +360,7 @@ struct FlightLoop {
       in.wind_W = wind.wind_W();
       in.drogue = drogue;
       in.main = main;
+      in.motor_roll_noise_nm = roll_noise_nm;
       sim.Step(in);
       if (sim.phase() == FlightPhase::kLanded) break;
     }

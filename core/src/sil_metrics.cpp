@@ -36,6 +36,7 @@ void SilMetrics::AddTick(double t, const RocketSim& sim, bool gimbal_saturated,
   if (Powered(t, sim)) AddPowered(sim.tilt() * kRadToDeg, gimbal_saturated, cmd_rad);
   last_cmd_ = cmd_rad;
   have_last_cmd_ = true;
+  max_roll_rate_ = std::max(max_roll_rate_, std::abs(sim.w_B().z()));
   if (!apogee_seen_ && sim.events().apogee_time >= 0.0) {
     apogee_seen_ = true;
     drift_at_apogee_m_ = sim.p_W().head<2>().norm();
@@ -64,6 +65,7 @@ void SilMetrics::Finish(const RocketSim& sim, const Vehicle& vehicle, bool finit
   m.burnout_speed_mps = ev.burnout_speed;
   m.rail_exit_speed_mps = ev.rail_exit_speed;
   m.max_mach = ev.max_mach;
+  m.max_roll_rate_radps = max_roll_rate_;
   m.max_dynamic_pressure_pa = ev.max_dynamic_pressure;
   m.static_margin_liftoff_cal = vehicle.static_margin_liftoff_cal;
   m.static_margin_burnout_cal = vehicle.static_margin_burnout_cal;

@@ -2,7 +2,8 @@
 //
 // Over the powered ascent (from rail exit to burnout, in free flight): the tilt's RMS and maximum,
 // the control ticks the gimbal sat saturated, the RMS rate of the commanded gimbal angles, and a
-// tilt beyond the loss-of-control limit; the horizontal drift at the first tick past apogee.
+// tilt beyond the loss-of-control limit; the horizontal drift at the first tick past apogee; the
+// largest roll rate of the whole flight.
 // Finish turns them and the simulator's events into the figures of FlightMetrics.
 #pragma once
 
@@ -47,6 +48,7 @@ class SilMetrics {
   bool loss_of_control_ = false;
   bool apogee_seen_ = false;
   double drift_at_apogee_m_ = 0.0;
+  double max_roll_rate_ = 0.0;
 };
 
 }  // namespace tvc

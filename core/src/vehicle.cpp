@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/thrust_curve.hpp"
 
@@ -119,6 +120,34 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
   v.thrust_offset_motor =
       Eigen::Vector3d(var.thrust_offset_m * std::cos(var.thrust_offset_azimuth_rad),
                       var.thrust_offset_m * std::sin(var.thrust_offset_azimuth_rad), 0.0);
+
+  // Roll: each fin set at the body radius Barrowman's method takes (its mid-root station), the
+  // flight's drawn misalignments dealt out to the fins in order.
+  if (!a.fin_sets.empty()) {
+    const BodyProfile profile(a.body, a.nose, a.transitions);
+    std::size_t next_fin = 0;
+    for (const FinParams& f : a.fin_sets) {
+      if (f.count <= 0) continue;
+      std::vector<double> drawn;
+      for (int i = 0; i < f.count; ++i, ++next_fin) {
+        drawn.push_back(
+            next_fin < var.fin_misalignment_rad.size() ? var.fin_misalignment_rad[next_fin] : 0.0);
+      }
+      const double root_radius = profile.RadiusAt(f.position_m + 0.5 * Planform(f).length_m);
+      v.roll.sets.push_back(RollFinSetOf(f, root_radius, drawn));
+      v.roll.forcing = v.roll.forcing || v.roll.sets.back().cant_sum_rad != 0.0;
+    }
+  }
+  v.motor_roll_torque_nm = var.motor_roll_torque_nm;
+  v.average_thrust_n = v.burn_time > 0.0 ? v.total_impulse / v.burn_time : 0.0;
+  v.gimbal_roll_rad = var.gimbal_roll_rad;
+  v.held_roll_rate_radps = var.held_roll_rate_radps;
+  Require(std::isfinite(var.motor_roll_torque_nm) && std::isfinite(var.gimbal_roll_rad) &&
+              (!var.held_roll_rate_radps || std::isfinite(*var.held_roll_rate_radps)),
+          a, "variation: roll torque, gimbal roll and held roll rate must be finite");
+  v.roll_active = v.roll.forcing || var.motor_roll_torque_nm != 0.0 || var.motor_roll_noise ||
+                  var.thrust_offset_m != 0.0 || var.gimbal_roll_rad != 0.0 ||
+                  var.held_roll_rate_radps.has_value();
 
   v.rail_length = a.rail.length_m;
   v.initial_attitude = TiltedAttitude(var.rail_tilt_rad, var.rail_tilt_azimuth_rad);

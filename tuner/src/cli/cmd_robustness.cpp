@@ -1,6 +1,6 @@
 // tvc-tune robustness: two gains headers flown on the same Monte Carlo flights under one plant
 // change at a time (servo rate and lag, servo refresh, loop latency, inertia, thrust,
-// vibration), so a team sees where one header is more fragile than the other. Each change is
+// vibration, roll), so a team sees where one header is more fragile than the other. Each change is
 // applied on top of the scenario's own draws (servo rate x0.5 halves every flight's drawn rate);
 // "latency" is a pure delay added to the loop (SilOptions::margin.extra_delay_s).
 #include <fmt/format.h>
@@ -8,6 +8,7 @@
 #include <chrono>
 #include <functional>
 
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
@@ -60,6 +61,24 @@ std::vector<PlantChange> Changes() {
     out.push_back({"vibration", fmt::format("x{:g}", f), [f](Airframe&, FlightSet& s, SilOptions&) {
                      for (Disturbances& d : s.draws) d.vibration.scale *= f;
                    }});
+  // Roll (docs/DESIGN.md, "Roll"): the motor's roll torque added to every flight's (N m at its
+  // average thrust, scaled with the thrust), every fin misaligned the same way (a cant, the
+  // worst case of a per-fin error), and a roll rate held from rail exit.
+  for (double nm : {0.01, 0.05})
+    out.push_back(
+        {"roll torque", fmt::format("+{:g} N m", nm), [nm](Airframe&, FlightSet& s, SilOptions&) {
+           for (Disturbances& d : s.draws) d.vehicle.motor_roll_torque_nm += nm;
+         }});
+  for (double deg : {0.5, 1.0})
+    out.push_back({"fin misalignment", fmt::format("+{:g} deg", deg),
+                   [deg](Airframe& a, FlightSet&, SilOptions&) {
+                     for (FinParams& f : a.fin_sets) f.cant_deg += deg;
+                   }});
+  for (double rps : {1.0, 2.0, 3.0})
+    out.push_back(
+        {"roll rate", fmt::format("{:g} rev/s", rps), [rps](Airframe&, FlightSet& s, SilOptions&) {
+           for (Disturbances& d : s.draws) d.vehicle.held_roll_rate_radps = 2.0 * kPi * rps;
+         }});
   return out;
 }
 

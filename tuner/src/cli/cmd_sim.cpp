@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/cli/commands.hpp"
 #include "tvc/tuner/cli/world.hpp"
@@ -41,6 +42,7 @@ int RunSim(const SimArgs& args) {
   report["disturbances"] = DescribeDisturbances(draw);
   // The flight's figures at the top level of the report (apogee_m, tilt_rms_deg, events, ...).
   AddMetricsJson(report, m);
+  report["max_roll_rate_radps"] = m.max_roll_rate_radps;  // |w_z| at the control ticks
   const std::string report_text = DumpJson(report);
   const std::string truth_text = TruthCsv(rec.truth);
 
@@ -69,6 +71,9 @@ int RunSim(const SimArgs& args) {
                m.static_margin_liftoff_cal, m.static_margin_burnout_cal);
     fmt::print("  powered ascent: tilt RMS {:.3f} deg, max {:.3f} deg, gimbal saturated {:.1f} %\n",
                m.tilt_rms_deg, m.tilt_max_deg, 100.0 * m.gimbal_saturated_fraction);
+    if (m.max_roll_rate_radps >= 0.05)  // below: no roll to speak of (round-off, a slow drift)
+      fmt::print("  largest roll rate {:.2f} rad/s ({:.2f} rev/s)\n", m.max_roll_rate_radps,
+                 m.max_roll_rate_radps / (2.0 * kPi));
     for (int i = 0; i < m.event_count; ++i) {
       const FlightEvent& e = m.events[static_cast<size_t>(i)];
       // Touchdown is interpolated to z = 0 within rounding: print it as 0.0, not -0.0.

@@ -10,6 +10,7 @@
 #include "config_reader.hpp"
 #include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/drag_estimate.hpp"
+#include "tvc/core/roll_aero.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/config_schema.hpp"
@@ -216,6 +217,15 @@ class AirframeLoader {
           r_.NonNegative(f + ".tip_chord_m", fins.tip_chord_m);
       }
     }
+    // Each fin's own misalignment: at most one per fin, within the cant's bounds.
+    const std::string mis = f + ".misalignment_deg";
+    fins.misalignment_deg = r_.NumberList(mis);
+    if (fins.misalignment_deg.size() > static_cast<std::size_t>(fins.count)) {
+      r_.Fail(mis, std::to_string(fins.misalignment_deg.size()) + " values for " +
+                       std::to_string(fins.count) + " fins (at most one per fin)");
+    }
+    const Limits cant{-kMaxFinCantDeg, kMaxFinCantDeg, false, false, "OpenRocket's own limit", ""};
+    for (double m : fins.misalignment_deg) r_.Check(mis, m, cant, "deg");
     if (!needed) return;
     WithinBody(f + ".position_m", fins.position_m);
     try {

@@ -1,6 +1,7 @@
 #include "config_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -406,6 +407,29 @@ std::vector<std::array<double, 2>> Reader::PointTable(const std::string& key,
     const std::string at = "point " + std::to_string(i + 1) + ": ";
     if (p == nullptr || p->size() != 2) Fail(key, at + "expected a pair [" + what + "]");
     out.push_back(PairOf(key, *p, at, "[" + what + "]"));
+  }
+  return out;
+}
+
+std::vector<double> Reader::NumberList(const std::string& key) const {
+  std::vector<double> out;
+  const toml::node* n = Find(key);
+  if (n == nullptr) return out;
+  const auto* a = n->as_array();
+  if (a == nullptr) Fail(key, "expected an array of numbers, got " + TypeName(*n));
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    const std::string at = "element " + std::to_string(i + 1) + ": ";
+    double v = 0.0;
+    if (const auto* iv = e.as_integer()) {
+      v = static_cast<double>(iv->get());
+    } else if (const auto* fv = e.as_floating_point()) {
+      v = fv->get();
+    } else {
+      Fail(key, at + "expected a number, got " + TypeName(e));
+    }
+    if (!std::isfinite(v)) Fail(key, at + "must be finite, got " + Num(v));
+    out.push_back(v);
   }
   return out;
 }

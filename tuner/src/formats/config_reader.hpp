@@ -70,6 +70,9 @@ class Reader {
   std::vector<std::array<double, 2>> PointTable(const std::string& key,
                                                 const std::string& what) const;
 
+  // An array of finite numbers, [a, b, ...]; {} when absent.
+  std::vector<double> NumberList(const std::string& key) const;
+
   // Tuning bounds: 0 < lo < hi (they are searched in log space).
   std::array<double, 2> Bounds(const std::string& key, std::array<double, 2> fallback) const;
   // A filter cutoff range below the Nyquist frequency of the flight computer's loop.

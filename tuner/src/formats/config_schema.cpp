@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "tvc/core/fault_params.hpp"
+#include "tvc/core/roll_aero.hpp"
 #include "tvc/core/sensors.hpp"
 #include "tvc/core/vehicle_variation.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
@@ -240,6 +241,13 @@ AirframeSchema MakeAirframeSchema() {
       F::Optional("fins.cd", AT(cd), "", "estimated", NonNegative(),
                   "a stated C_d of the whole set on the reference area, in place of its estimated "
                   "friction and edge drag (lift unchanged)"),
+      F::Number("fins.cant_deg", AT(cant_deg), "deg",
+                Within(-kMaxFinCantDeg, kMaxFinCantDeg, "OpenRocket's own limit"),
+                "every fin turned from the rocket's axis (roll forcing); positive rolls the "
+                "rocket positively about body z, as OpenRocket's positive cant"),
+      F::Hand("fins.misalignment_deg", K::kNumbers, "deg", "none (0)",
+              Within(-kMaxFinCantDeg, kMaxFinCantDeg, "OpenRocket's own limit"),
+              "each fin's own error on top of cant_deg, one per fin in order (at most count)"),
   };
 
   using P = Rows<ProtuberanceParams>;
@@ -390,6 +398,22 @@ ScenarioSchema MakeScenarioSchema() {
       S::Number("vibration.gyro_broadband_dps", AT(vibration.gyro_broadband_dps), "deg/s",
                 Within(0.0, 2000.0, "deg/s"),
                 "white part, RMS per axis per sample, at the average thrust"),
+      S::Drawn("roll.fin_misalignment_deg", AT(roll.fin_misalignment_deg), "deg",
+               Within(-kMaxFinCantDeg, kMaxFinCantDeg, "degrees, OpenRocket's cant limit"),
+               "each fin's own error on top of the airframe's, one draw per fin"),
+      S::Drawn("roll.motor_torque_nm", AT(roll.motor_torque_nm), "N m",
+               Within(-10.0, 10.0, "a roll torque in N m"),
+               "the motor's roll torque about body z at its average thrust, scaled with the "
+               "thrust; one per flight"),
+      S::Number("roll.motor_torque_noise_nm", AT(roll.motor_torque_noise_nm), "N m",
+                Within(0.0, 10.0, "an RMS torque in N m"),
+                "white noise on it, RMS per control tick at the average thrust"),
+      S::Drawn("roll.gimbal_deg", AT(roll.gimbal_deg), "deg", Within(-45.0, 45.0, "degrees"),
+               "the gimbal's two axes turned about the rocket's axis"),
+      S::Drawn("roll.imu_deg", AT(roll.imu_deg), "deg", Within(-45.0, 45.0, "degrees"),
+               "the IMU turned about the rocket's axis, on top of imu.mounting_error_deg"),
+      S::Drawn("roll.rate_rps", AT(roll.rate_rps), "rev/s", Within(-20.0, 20.0, "rev/s"),
+               "a roll rate held from rail exit on (a spin test; off: the rocket rolls freely)"),
       S::Drawn("rail.tilt_deg", AT(rail.tilt_deg), "deg",
                Within(0.0, 30.0, "degrees from vertical"), "rail tilt from vertical"),
       S::Drawn("rail.tilt_direction_deg", AT(rail.tilt_direction_deg), "deg", NoLimits(),
@@ -502,6 +526,8 @@ const char* TypeText(KeyType t) {
       return "[lo, hi]";
     case KeyType::kPoints:
       return "[[x, y], ...]";
+    case KeyType::kNumbers:
+      return "[a, b, ...]";
   }
   return "";
 }

@@ -12,6 +12,7 @@
 #include "ork_importer.hpp"
 #include "tvc/core/airframe_geometry.hpp"
 #include "tvc/core/math.hpp"
+#include "tvc/core/roll_aero.hpp"
 #include "tvc/tuner/formats/motor_file.hpp"
 
 namespace tvc::tuner::ork {
@@ -406,8 +407,10 @@ void Importer::Fins(pugi::xml_node c, double px, double plen, double body_r,
   f.root = root;
   const double len = root;
   f.x = Place(c, px, plen, len);
-  if (Num(c, "cant") != 0.0)
-    Unmapped(Name(c) + ": fin cant " + c.child_value("cant") + " (not modelled)");
+  f.cant = Num(c, "cant");
+  if (!(std::abs(f.cant) <= kMaxFinCantDeg))
+    Fail(Name(c) +
+         fmt::format(": fin cant {} deg beyond +-{} deg", c.child_value("cant"), kMaxFinCantDeg));
   if (Num(c, "filletradius") > 0.0) Unmapped(Name(c) + ": fin fillets (neither mass nor drag)");
   // Mass: planform area (polygon) times thickness, plus the tab; at the planform's centroid.
   double area = 0.0, cx = 0.0, cy = 0.0;
@@ -525,7 +528,8 @@ void Importer::MergeLoneFins() {
       const bool same = !used[j] && a.shape == b.shape && a.root == b.root && a.tip == b.tip &&
                         a.span == b.span && a.sweep == b.sweep && a.thickness == b.thickness &&
                         a.points == b.points && std::abs(a.x - b.x) < 1e-6 &&
-                        a.roughness == b.roughness && a.cd.has_value() == b.cd.has_value();
+                        a.roughness == b.roughness && a.cd.has_value() == b.cd.has_value() &&
+                        a.cant == b.cant;
       if (!same) continue;
       used[j] = true;
       merged.count += b.count;

@@ -187,6 +187,7 @@ class Importer {
     std::vector<std::array<double, 2>> points;
     double roughness = 0.0;
     std::optional<double> cd;
+    double cant = 0.0;  // deg, OpenRocket's <cant>
   };
   std::vector<FinSet> fins_;
   std::vector<std::pair<FinSet, std::string>> lone_fins_;  // sets of 1 or 2 fins, with names

@@ -134,6 +134,7 @@ std::string Importer::Toml() {
                      tuner::Name(f.cross_section));
     if (f.roughness != roughness) t += fmt::format("surface_roughness_m = {}\n", F(f.roughness));
     if (f.cd) t += fmt::format("cd = {}   # stated in the design\n", F(*f.cd));
+    if (f.cant != 0.0) t += fmt::format("cant_deg = {}\n", F(f.cant));
     t += "\n";
   }
   for (const Protuberance& q : protuberances_) {

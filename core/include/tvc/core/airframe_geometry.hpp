@@ -79,4 +79,8 @@ struct FinPlanform {
 // points that do not start at (0, 0) and end on the root).
 FinPlanform Planform(const FinParams& fins);
 
+// One fin's chord at the height y above its root (0 outside [0, span]); freeform fins by the
+// outline's crossings there.
+double FinChordAt(const FinParams& fins, double y);
+
 }  // namespace tvc

@@ -27,7 +27,13 @@
 //     scenario's figure;
 //   vibration (ImuVibration): scale the draw floored at 0 (none: off), tone frequency the draw
 //     floored at 1 Hz (none: ImuVibration's 60 Hz), amplitudes the scenario's figures;
-//   loop jitter: the scenario's figure (the SIL draws each tick's delay from loop_key).
+//   loop jitter: the scenario's figure (the SIL draws each tick's delay from loop_key);
+//   roll (RollScenario): each fin's misalignment its own draw (deg; fin k of the airframe, counted
+//     through the sets, from sub-stream k of its tag, up to kMaxDrawnFins), the motor's roll
+//     torque the draw (N m at the average thrust), its noise the scenario's RMS (the SIL draws each
+//     tick's from roll_torque_key), the gimbal's and the IMU's turn about the rocket's axis the
+//     draws (deg; the IMU's added to its mounting error about body z), a held roll rate the draw
+//     (rev/s) when given.
 // Scenario::nominal turns every disturbance off (unity scales, zero offsets, no wind, no
 // turbulence, the nominal gimbal, 10 ms IMU latency without jitter, no vibration, no loop jitter).
 // The sensors keep the scenario's [sensors] settings: nominal means "no disturbances", not
@@ -66,9 +72,14 @@ struct Disturbances {
   uint64_t imu_key = 0;
   uint64_t baro_key = 0;
   uint64_t loop_key = 0;  // per-tick loop delays
+  // The motor's roll-torque noise: RMS per control tick at its average thrust, and its stream.
+  double motor_roll_noise_nm = 0.0;
+  uint64_t roll_torque_key = 0;
 };
 
 inline constexpr double kMinScale = 0.1;
+// Fins that draw their own misalignment (8 sets of 8).
+inline constexpr int kMaxDrawnFins = 64;
 
 // Throws std::runtime_error (naming the scenario source and key) for a spread that cannot be drawn:
 // NaN bounds, hi < lo, negative sigma.

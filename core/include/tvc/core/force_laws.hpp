@@ -8,6 +8,8 @@
 //   drag coefficient: C_d r(M), r the drag curve's shape (drag_curve.hpp; 1 without a curve), M
 //     the air speed over the ISA speed of sound at the altitude;
 //   axial drag: aero.hpp's AxialDrag;
+//   roll about the rocket's axis (fin cant forcing, roll damping): roll_aero.hpp (the point mass
+//     of the fit has no roll);
 //   rail: the motion is along the rail; the pad (its lower stop) holds the rocket, a = 0, while
 //     it sits at the bottom, not moving up, and the net force does not point up the rail;
 //   kinks: the times where these laws have a kink (a discontinuous slope): the curve's points, the

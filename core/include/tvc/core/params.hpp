@@ -114,6 +114,12 @@ struct FinParams {
   // A stated drag coefficient of the whole set (on the reference area), replacing its friction,
   // leading- and trailing-edge drag in the estimate (OpenRocket's component C_d override).
   std::optional<double> cd;
+  // Roll (roll_aero.hpp): every fin's chord turned from the rocket's axis by cant_deg, plus each
+  // fin's own misalignment_deg (one per fin, in order; missing ones 0). Positive rolls the rocket
+  // positively about body z (tail to nose), as OpenRocket's positive cant gives its positive roll
+  // rate.
+  double cant_deg = 0.0;
+  std::vector<double> misalignment_deg;
 };
 
 // Rail buttons and launch lugs: drag only (no lift, no mass here: the mass table holds theirs).
@@ -343,6 +349,21 @@ struct SensorScenario {
   double baro_port_cp = 0.0;
 };
 
+// What rolls the rocket in one flight (roll_aero.hpp, vehicle.hpp); every spread off by default.
+struct RollScenario {
+  Spread fin_misalignment_deg;  // each fin's own error, one draw per fin
+  // The motor's roll torque (swirl of the exhaust, a grain or nozzle off axis) at its average
+  // thrust, scaled with the thrust: one constant per flight, plus white noise of this RMS per
+  // control tick.
+  Spread motor_torque_nm;
+  double motor_torque_noise_nm = 0.0;
+  Spread gimbal_deg;  // the gimbal's two axes turned about the rocket's axis
+  Spread imu_deg;     // the IMU turned about the rocket's axis (on top of imu.mounting_error_deg)
+  // A roll rate held from rail exit on, rev/s (a spin test: whatever the fins and the motor do);
+  // none: the rocket rolls freely.
+  Spread rate_rps;
+};
+
 struct Scenario {
   std::string name = "default";
   bool nominal = false;  // true: every disturbance off (the sensors keep their [sensors] settings)
@@ -356,6 +377,7 @@ struct Scenario {
   FlightComputerScenario flight_computer;
   VibrationScenario vibration;
   RecoveryScenario recovery;
+  RollScenario roll;
   FaultScenario faults;                // [faults]: none by default
   std::optional<TuningBounds> tuning;  // overrides the airframe's bounds when given
   std::string source;

@@ -42,7 +42,8 @@ enum class RngStream : uint64_t {
   kImu = 3,
   kBaro = 4,
   kLoopTiming = 5,
-  kFaults = 12,  // faults.hpp
+  kFaults = 12,      // faults.hpp
+  kRollTorque = 13,  // the motor's roll-torque noise, per control tick (sil.cpp)
 };
 
 class Rng {

@@ -9,6 +9,9 @@
 //   thrust T(t) along d_B = Rx(gx) Ry(gy) d_motor (d_motor: the misaligned thrust line) through
 //     the pivot plus the lateral thrust-line offset;
 //   aero: axial drag, normal force at the CP, pitch/yaw damping (aero.hpp), on v_air = v_W - wind;
+//   roll (when the vehicle's roll_active): fin forcing and damping (roll_aero.hpp) and the motor's
+//     roll torque, scaled with thrust; the gimbal's axes may be turned about body z
+//     (Vehicle::gimbal_roll_rad); a held roll rate is set at rail exit and kept (dw_z/dt = 0);
 //   gravity (0, 0, -g0); mass, CG and inertia from mass_model.hpp, continuous in time.
 // Phases:
 //   pad: at rest until the thrust's component along the rail exceeds the weight's;
@@ -42,6 +45,9 @@ struct SimInputs {
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();
   bool drogue = false;
   bool main = false;
+  // The motor's roll-torque noise at its average thrust, N m (scaled with the thrust like the
+  // vehicle's constant part).
+  double motor_roll_noise_nm = 0.0;
 };
 
 struct RigidState {
@@ -113,6 +119,7 @@ class RocketSim {
     Eigen::Vector3d d_B;      // thrust direction
     Eigen::Vector3d r_off_B;  // thrust line offset from the pivot
     Eigen::Vector3d wind_W;
+    double motor_roll_noise_nm = 0.0;
   };
   State Pack() const;
   void Unpack(const State& x);
@@ -120,6 +127,11 @@ class RocketSim {
   // specific force needs, without the moments).
   template <bool kTranslationOnly = false>
   State Derivative(double t, const State& x, const StepConst& c, std::size_t& hint) const;
+  // The roll moment about body z beyond the thrust line's (roll_aero.hpp and the motor's torque)
+  // at air density rho, air speed `speed` (body air velocity (bx, by, bz)), altitude above sea
+  // level alt_msl, roll rate wz and thrust.
+  double RollMoment(double rho, double speed, double bx, double by, double bz, double alt_msl,
+                    double wz, double thrust, const StepConst& c) const;
   // Refreshes c_ for the inputs (the gimbal rotation only when the angles changed).
   void UpdateConst(const SimInputs& in);
   double ChuteCds(double t) const;
@@ -133,6 +145,7 @@ class RocketSim {
 
   const Vehicle& veh_;
   double h_;
+  bool roll_active_;  // the vehicle's roll_active, or a free start spinning (SetFreeFlightState)
   double t_ = 0.0;
   long step_count_ = 0;
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero();

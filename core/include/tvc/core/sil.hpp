@@ -131,6 +131,7 @@ struct FlightMetrics {
   double burnout_speed_mps = 0.0;
   double rail_exit_speed_mps = 0.0;
   double max_mach = 0.0;
+  double max_roll_rate_radps = 0.0;  // |w_z| over the flight, at the control ticks
   double max_dynamic_pressure_pa = 0.0;
   double static_margin_liftoff_cal = 0.0;
   double static_margin_burnout_cal = 0.0;

@@ -7,12 +7,14 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <vector>
 
 #include "tvc/core/barrowman.hpp"
 #include "tvc/core/drag_curve.hpp"
 #include "tvc/core/mass_model.hpp"
 #include "tvc/core/params.hpp"
+#include "tvc/core/roll_aero.hpp"
 #include "tvc/core/thrust_curve.hpp"
 #include "tvc/core/translational.hpp"
 #include "tvc/core/vehicle_variation.hpp"
@@ -38,6 +40,18 @@ struct Vehicle {
   double pivot_m = 0.0;
   Eigen::Vector3d thrust_dir_motor = Eigen::Vector3d::UnitZ();  // misaligned thrust line
   Eigen::Vector3d thrust_offset_motor = Eigen::Vector3d::Zero();
+
+  // Roll about the rocket's axis (roll_aero.hpp) and what rolls it in this flight. roll_active:
+  // something does (a turned fin, the motor's torque, a thrust line offset sideways, the gimbal
+  // turned about the axis, a held rate); without it the roll rate stays at round-off (1e-20 rad/s
+  // from Euler's cross terms), so the roll moments are left out and such a flight is the same bit
+  // for bit as one of a model without them.
+  RollAero roll;
+  bool roll_active = false;
+  double motor_roll_torque_nm = 0.0;  // at average_thrust_n, scaled with the thrust
+  double average_thrust_n = 0.0;      // total impulse / burn time
+  double gimbal_roll_rad = 0.0;       // the gimbal's axes turned about body z
+  std::optional<double> held_roll_rate_radps;
 
   double rail_length = 0.0;
   Eigen::Quaterniond initial_attitude = Eigen::Quaterniond::Identity();

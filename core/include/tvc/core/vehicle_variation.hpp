@@ -8,6 +8,9 @@
 // frame (for the rail tilt: the direction the rail top leans toward).
 #pragma once
 
+#include <optional>
+#include <vector>
+
 namespace tvc {
 
 // Largest |shape_warp|: the warp's slope 1 + a cos(pi tau / T) stays >= 0.5.
@@ -37,6 +40,14 @@ struct VehicleVariation {
   double cg_shift_m = 0.0;  // rocket-without-motor CG station shift, positive aft
   double rail_tilt_rad = 0.0;
   double rail_tilt_azimuth_rad = 0.0;  // clockwise from North: 0 leans North, pi/2 leans East
+  // Roll (RollScenario): each fin's drawn misalignment, counted through the fin sets in order
+  // (fins past the end: 0); the motor's roll torque at its average thrust, and whether noise is
+  // added to it per tick; the gimbal's axes turned about body z; a roll rate held from rail exit.
+  std::vector<double> fin_misalignment_rad;
+  double motor_roll_torque_nm = 0.0;
+  bool motor_roll_noise = false;
+  double gimbal_roll_rad = 0.0;
+  std::optional<double> held_roll_rate_radps;
 };
 
 }  // namespace tvc

@@ -36,6 +36,7 @@ enum class KeyType {
   kBounds,   // [lo, hi] with 0 < lo < hi (searched in log space)
   kRange,    // [lo, hi] with lo <= hi
   kPoints,   // [[x, y], ...], at least two points
+  kNumbers,  // [a, b, ...], numbers
 };
 
 // The values a number (or every value a spread can draw) may take. NaN: no bound on that side.
