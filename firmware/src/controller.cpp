@@ -24,6 +24,28 @@ Vec3 TiltError(const Quat& q_WB) {
   return {scale * u.y, -scale * u.x, 0.0f};
 }
 
+float RollLead(const Config& config) {
+  if (!(config.roll_lead_s > 0.0f)) return 0.0f;
+  float lead = config.roll_lead_s;
+  if (config.control_rate_hz > 0.0f) lead += 0.5f / config.control_rate_hz;
+  if (config.cutoff_hz > 0.0f)
+    lead += 1.41421356f / (2.0f * units::kPiF * config.cutoff_hz);  // sqrt(2) / omega_c
+  return lead;
+}
+
+GimbalCommand TurnAgainstRoll(const GimbalCommand& cmd, float roll_rate_radps, float lead_s,
+                              float max_gimbal_rad) {
+  const float angle = -roll_rate_radps * lead_s;
+  if (!(lead_s > 0.0f) || !std::isfinite(angle)) return cmd;
+  const float c = std::cos(angle), s = std::sin(angle);
+  GimbalCommand out = cmd;
+  const float x = c * cmd.x_rad - s * cmd.y_rad;
+  const float y = s * cmd.x_rad + c * cmd.y_rad;
+  out.x_rad = Clamp(x, -max_gimbal_rad, max_gimbal_rad);
+  out.y_rad = Clamp(y, -max_gimbal_rad, max_gimbal_rad);
+  return out;
+}
+
 AttitudeController::AttitudeController(const Config& config)
     : kp_(config.kp_per_s2),
       ki_(config.ki_per_s3),

@@ -387,8 +387,11 @@ Outputs FlightComputer::Update(const Inputs& in, LogSink* log) {
     const GimbalCommand cmd = controller_.Update(
         error_filtered_B_, rate_filtered_B_, estimator_.inertia_transverse_kgm2(),
         estimator_.thrust_n(), estimator_.moment_arm_m(), dt);
-    out.gimbal_x_rad = cmd.x_rad;
-    out.gimbal_y_rad = cmd.y_rad;
+    // A rolling rocket turns the command on before the nozzle answers: turned back against it.
+    const GimbalCommand turned =
+        TurnAgainstRoll(cmd, w_B_.z, RollLead(config_), config_.max_gimbal_rad);
+    out.gimbal_x_rad = turned.x_rad;
+    out.gimbal_y_rad = turned.y_rad;
   } else {
     controller_.Reset();  // centred, and the integral starts from zero at launch
   }

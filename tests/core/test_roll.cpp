@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core_test_util.hpp"
 #include "tvc/core/atmosphere.hpp"
@@ -13,6 +14,7 @@
 #include "tvc/core/math.hpp"
 #include "tvc/core/rocket_sim.hpp"
 #include "tvc/core/roll_aero.hpp"
+#include "tvc/core/sil.hpp"
 #include "tvc/core/vehicle.hpp"
 
 namespace tvc {
@@ -209,6 +211,32 @@ TEST(Roll, ScenarioRollDrawsAreNewStreamsOffByDefault) {
   EXPECT_NE(d1.vehicle.gimbal_roll_rad, 0.0);
   // Misaligned fins force the roll like a cant: the vehicle now rolls.
   EXPECT_TRUE(BuildVehicle(test::DefaultAirframe(), d1.vehicle).roll.forcing);
+}
+
+// The flight software on a rocket held at 2 rev/s (nominal otherwise, sensors as the default
+// scenario's): without the roll lead its commands land turned by the roll over the loop's lag,
+// some 70 deg at this rate, and the tilt grows; with the lead they land where they were meant.
+TEST(Roll, TheRollLeadHoldsTheTiltOfASpinningRocket) {
+  const Airframe a = test::DefaultAirframe();
+  Scenario s;
+  s.nominal = true;
+  s.sensors = test::ClubFieldSensors();
+  Disturbances d = SampleDisturbances(s, 1, 0);
+  d.vehicle.held_roll_rate_radps = 2.0 * 2.0 * kPi;
+  SilOptions o;
+  o.stop = StopAt::kApogee;
+  fw::Config without = fw::DefaultConfig();
+  fw::Config with = without;
+  with.roll_lead_s = 0.03f;  // the nominal IMU age (10 ms) and servo lag (25 ms), rounded down
+  const FlightMetrics m0 = FlySil(a, without, d, o).metrics;
+  const FlightMetrics m1 = FlySil(a, with, d, o).metrics;
+  std::printf("  2 rev/s: tilt RMS %.3f deg without the roll lead, %.3f deg with it\n",
+              m0.tilt_rms_deg, m1.tilt_rms_deg);
+  EXPECT_LT(m1.tilt_rms_deg, 0.5 * m0.tilt_rms_deg);
+  // Not spinning, the lead changes nothing at all.
+  d.vehicle.held_roll_rate_radps.reset();
+  EXPECT_EQ(FlySil(a, with, d, o).metrics.tilt_rms_deg,
+            FlySil(a, without, d, o).metrics.tilt_rms_deg);
 }
 
 }  // namespace

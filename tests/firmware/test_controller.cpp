@@ -144,5 +144,41 @@ TEST(AttitudeController, ClosedLoopDoubleIntegratorSettlesForEveryRoll) {
   }
 }
 
+// The roll lead: the config's roll_lead_s, half a tick and the Butterworth's low-frequency delay
+// sqrt(2) / (2 pi fc); nothing at all without roll_lead_s.
+TEST(RollLead, AddsHalfATickAndTheFiltersDelay) {
+  Config c = TestConfig();
+  c.control_rate_hz = 100.0f;
+  c.cutoff_hz = 15.0f;
+  EXPECT_EQ(RollLead(c), 0.0f);
+  c.roll_lead_s = 0.05f;
+  const float expected = 0.05f + 0.005f + std::sqrt(2.0f) / (2.0f * units::kPiF * 15.0f);
+  EXPECT_NEAR(RollLead(c), expected, 1e-6f);
+}
+
+// The command turned by -p * lead about body z: its direction by exactly that angle, its length
+// kept below the limit, the per-axis limit held, and untouched without a lead or a roll.
+TEST(RollLead, TurnsTheCommandAgainstTheRoll) {
+  GimbalCommand cmd;
+  cmd.x_rad = 0.02f;
+  cmd.y_rad = -0.01f;
+  const float p = 12.0f, lead = 0.06f, limit = 0.1f;
+  const GimbalCommand t = TurnAgainstRoll(cmd, p, lead, limit);
+  const float turned = std::atan2(t.y_rad, t.x_rad) - std::atan2(cmd.y_rad, cmd.x_rad);
+  EXPECT_NEAR(turned, -p * lead, 1e-5f);
+  EXPECT_NEAR(std::hypot(t.x_rad, t.y_rad), std::hypot(cmd.x_rad, cmd.y_rad), 1e-7f);
+  const GimbalCommand same = TurnAgainstRoll(cmd, 0.0f, lead, limit);
+  EXPECT_EQ(same.x_rad, cmd.x_rad);
+  EXPECT_EQ(same.y_rad, cmd.y_rad);
+  const GimbalCommand off = TurnAgainstRoll(cmd, p, 0.0f, limit);
+  EXPECT_EQ(off.x_rad, cmd.x_rad);
+  EXPECT_EQ(off.y_rad, cmd.y_rad);
+  GimbalCommand corner;
+  corner.x_rad = corner.y_rad = limit;  // both axes at the stop: the turn may not exceed it
+  const GimbalCommand c2 = TurnAgainstRoll(corner, 10.0f, 0.05f, limit);
+  EXPECT_LE(std::abs(c2.x_rad), limit);
+  EXPECT_LE(std::abs(c2.y_rad), limit);
+}
+
 }  // namespace
 }  // namespace tvc::fw

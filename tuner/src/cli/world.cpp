@@ -92,12 +92,17 @@ std::vector<std::string> HeaderMismatchWarnings(const GainsHeader& header,
   };
   std::vector<std::string> airframe_diffs, motor_diffs;
   for (std::size_t i = 0; i < kVehicleFigureCount; ++i) {
-    const std::string name = kVehicleFigures[i].name;
-    const double value = expected.Number(name);
+    const HeaderFigure& figure = kVehicleFigures[i];
+    const std::string name = figure.name;
+    // An optional figure a header leaves out is its fallback (config_table.hpp).
+    auto value_in = [&](const GainsHeader& g) {
+      return figure.optional && !g.HasNumber(name) ? figure.fallback : g.Number(name);
+    };
+    const double value = value_in(expected);
     std::string text;
-    if (!header.HasNumber(name)) {
+    if (!figure.optional && !header.HasNumber(name)) {
       text = fmt::format("{} missing in the header ({:.6g} flown)", name, value);
-    } else if (const double h = header.Number(name); !Same(h, value)) {
+    } else if (const double h = value_in(header); !Same(h, value)) {
       text = fmt::format("{} {:.6g} in the header, {:.6g} flown", name, h, value);
     } else {
       continue;

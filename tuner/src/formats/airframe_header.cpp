@@ -51,6 +51,7 @@ AirframeFigures FiguresFor(const Airframe& a) {
   f.kServoUpdate_hz = a.gimbal.update_hz;
   f.kSiteElevation_m = a.site.elevation_m;
   f.kMainAltitude_m = a.recovery.main_altitude_m;
+  f.kRollLead_s = a.gimbal.roll_lead_s;
   return f;
 }
 
@@ -76,15 +77,15 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   };
   for (const std::string& note : p.notes) h.comment_lines.push_back(note);
   auto num = [&](const char* name, double value) { h.numbers.emplace_back(name, value); };
-  // The table's order: the tuned figures (an optional one only when not at its fallback), the
-  // loop's, the biquad, the vehicle's.
+  // The table's order: the tuned figures, the loop's, the biquad, the vehicle's (an optional
+  // figure only when not at its fallback).
   for (std::size_t i = 0; i < kTunedFigureCount; ++i) {
     const TunedFigure& t = kTunedFigures[i];
     if (!t.figure.optional || g.*t.gain != t.figure.fallback) num(t.figure.name, g.*t.gain);
   }
 #define TVC_TUNER_WRITE(member, name, label, unit, scale, lo, hi, what, optional, fallback, \
                         tuning)                                                             \
-  num(#name, f.name);
+  if (!(optional) || f.name != (fallback)) num(#name, f.name);
   TVC_FW_LOOP_FIGURES(TVC_TUNER_WRITE)
   num("kBiquadB0", bq.b0);
   num("kBiquadB1", bq.b1);

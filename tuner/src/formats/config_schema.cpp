@@ -181,6 +181,10 @@ AirframeSchema MakeAirframeSchema() {
       A::Number("gimbal.resolution_deg", AT(gimbal.resolution_deg), "deg", NonNegative(),
                 "command quantisation"),
       A::Number("gimbal.update_hz", AT(gimbal.update_hz), "Hz", Positive(), "servo frame rate"),
+      A::Number("gimbal.roll_lead_s", AT(gimbal.roll_lead_s), "s", Within(0.0, 0.5),
+                "the sensor age plus the servo's lag: the flight software turns each command "
+                "against the measured roll rate for it (with its own half tick and filter delay); "
+                "0: no turn"),
       A::Required("rail.length_m", AT(rail.length_m), "m", NonNegative(), "launch rail length"),
       A::Required("recovery.drogue_cds_m2", AT(recovery.drogue_cds_m2), "m^2", NonNegative(),
                   "drogue drag area C_d S"),

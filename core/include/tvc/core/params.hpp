@@ -186,6 +186,9 @@ struct GimbalParams {
   double deadband_deg = 0.1;
   double resolution_deg = 0.05;
   double update_hz = 100.0;
+  // The sensor age plus the servo's lag the flight software turns each command against the roll
+  // for (the header's kRollLead_s; docs/DESIGN.md, "Roll"); 0: no turn.
+  double roll_lead_s = 0.0;
 };
 
 struct RailParams {

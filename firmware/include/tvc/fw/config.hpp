@@ -37,6 +37,11 @@ struct Config {
   // Servo PWM frame rate (the header's kServoUpdate_hz, from the airframe's gimbal.update_hz):
   // the Teensy glue drives the servo pins at it; the simulator's gimbal latches at it.
   float servo_update_hz = 0.0f;
+  // Roll lead (the header's kRollLead_s, from the airframe's gimbal.roll_lead_s): the sensor age
+  // plus the servo's lag. Above 0, each gimbal command is turned about body z by minus the
+  // measured roll rate times this lead, half a control tick and the filter's delay, so it lands
+  // where the error was when the rocket has rolled on (docs/DESIGN.md, "Roll"); 0: no turn.
+  float roll_lead_s = 0.0f;
   float thrust_floor_n = 0.0f;      // K = I'/(T l) uses max(T, this): bounded as T falls
   float moment_arm_floor_m = 0.0f;  // and max(l, this)
 

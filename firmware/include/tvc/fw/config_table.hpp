@@ -96,7 +96,12 @@ constexpr FigureBound OpenTimes(double v, const char* figure) { return {v, true,
   X(site_elevation_m, kSiteElevation_m, "elevation", "m", 1.0, Closed(-500.0), Closed(9000.0),     \
     "m, dry land on Earth", false, 0.0, none)                                                      \
   X(main_altitude_m, kMainAltitude_m, "main", "m", 1.0, Closed(0.0), Closed(1e4),                  \
-    "m above the pad", false, 0.0, none)
+    "m above the pad", false, 0.0, none)                                                           \
+  /* The roll lead (gimbal.roll_lead_s): the sensor age and the servo's lag the flight software   \
+     turns each command against the measured roll for, with its own half tick and filter delay   \
+     (docs/DESIGN.md, "Roll"); 0, the fallback: no turn. */                                       \
+  X(roll_lead_s, kRollLead_s, "roll lead", "s", 1.0, Closed(0.0), Closed(0.5),                     \
+    "s, the sensor age plus the servo's lag", true, 0.0, none)
 
 // Every numeric figure, in the header's order less the biquad.
 #define TVC_FW_HEADER_FIGURES(X) \

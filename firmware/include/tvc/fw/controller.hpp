@@ -29,6 +29,18 @@ struct GimbalCommand {
   bool saturated_y = false;
 };
 
+// The whole lag from a sensor sample to the nozzle's answer that a roll turns the command by
+// (docs/DESIGN.md, "Roll"): the config's roll_lead_s (the sensor age and the servo's lag, the
+// airframe's), half a control tick (the command holds over the tick) and the Butterworth's delay
+// at low frequency, sqrt(2) / (2 pi cutoff). 0 when roll_lead_s is 0: no turn.
+float RollLead(const Config& config);
+
+// The command turned about body z by -roll_rate * lead (the body rolls by +roll_rate * lead before
+// the nozzle answers; the world-fixed push the command meant lands where it was meant), clamped
+// again at the gimbal limit per axis. lead 0 (or a NaN rate): the command as it is.
+GimbalCommand TurnAgainstRoll(const GimbalCommand& cmd, float roll_rate_radps, float lead_s,
+                              float max_gimbal_rad);
+
 class AttitudeController {
  public:
   explicit AttitudeController(const Config& config);
