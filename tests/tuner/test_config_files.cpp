@@ -290,7 +290,7 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
 
   auto p = dir.Write("typo.toml", Replace(base, "span_m = 0.060", "span_m = 0.060\nspam = 1"));
   std::string e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":25: fins.spam: unknown key fins.spam")) << e;
+  EXPECT_TRUE(Contains(e, p.string() + ":26: fins.spam: unknown key fins.spam")) << e;
 
   p = dir.Write("table.toml", base + "\n[extras]\nx = 1\n");
   e = ErrorOf([&] { LoadAirframe(p); });
@@ -298,11 +298,11 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
 
   p = dir.Write("type.toml", Replace(base, "mass_kg = 1.9", "mass_kg = \"1.9\""));
   e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":11: mass.mass_kg: expected a number, got a string")) << e;
+  EXPECT_TRUE(Contains(e, p.string() + ":12: mass.mass_kg: expected a number, got a string")) << e;
 
   p = dir.Write("neg.toml", Replace(base, "mass_kg = 1.9", "mass_kg = -1.9"));
   e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":11: mass.mass_kg: must be > 0, got -1.9")) << e;
+  EXPECT_TRUE(Contains(e, p.string() + ":12: mass.mass_kg: must be > 0, got -1.9")) << e;
 
   p = dir.Write("nan.toml", Replace(base, "cd = 0.45", "cd = nan"));
   e = ErrorOf([&] { LoadAirframe(p); });
@@ -310,7 +310,7 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
 
   p = dir.Write("syntax.toml", Replace(base, "length_m = 1.45", "length_m = = 1.45"));
   e = ErrorOf([&] { LoadAirframe(p); });
-  EXPECT_TRUE(Contains(e, p.string() + ":8:")) << e;
+  EXPECT_TRUE(Contains(e, p.string() + ":9:")) << e;
   EXPECT_TRUE(Contains(e, "TOML parse error")) << e;
 
   e = ErrorOf([&] { LoadAirframe(dir.path() / "absent.toml"); });
