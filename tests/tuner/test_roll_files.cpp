@@ -14,6 +14,7 @@
 #include "tvc/tuner/formats/airframe_header.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/formats/gains.hpp"
+#include "tvc/tuner/formats/gains_header.hpp"
 #include "tvc/tuner/formats/ork_import.hpp"
 
 namespace tvc::tuner {
@@ -62,6 +63,23 @@ TEST(RollFiles, BadCantIsRefusedNamingFileAndKey) {
     EXPECT_TRUE(Contains(e, c.what)) << c.set << " -> " << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;  // one line
   }
+}
+
+// gimbal.roll_lead_s reaches the header as kRollLead_s, and the flight software's Config; at its
+// default 0 the header carries no such line (headers as before, bit for bit).
+TEST(RollFiles, RollLeadGoesIntoTheHeaderOnlyWhenGiven) {
+  const Gains g = GainsFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+  const GainsHeader plain = MakeGainsHeader(LoadAirframe(kDefaultAirframe), g, {});
+  EXPECT_FALSE(plain.HasNumber("kRollLead_s"));
+  EXPECT_EQ(ConfigFromHeader(plain).roll_lead_s, 0.0f);
+  const GainsHeader led =
+      MakeGainsHeader(LoadAirframe(kDefaultAirframe, {"gimbal.roll_lead_s=0.05"}), g, {});
+  ASSERT_TRUE(led.HasNumber("kRollLead_s"));
+  EXPECT_EQ(led.Number("kRollLead_s"), 0.05);
+  EXPECT_EQ(ConfigFromHeader(led).roll_lead_s, 0.05f);
+  const std::string e =
+      ErrorOf([&] { LoadAirframe(kDefaultAirframe, {"gimbal.roll_lead_s=0.6"}); });
+  EXPECT_TRUE(Contains(e, "gimbal.roll_lead_s: must lie in [0, 0.5]")) << e;
 }
 
 // OpenRocket's stored series of one simulation: column -> values.
