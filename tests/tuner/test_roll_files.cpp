@@ -9,6 +9,8 @@
 
 #include "io_test_util.hpp"
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
+#include "tvc/core/sil.hpp"
 #include "tvc/core/vehicle.hpp"
 #include "tvc/tuner/cli/world.hpp"
 #include "tvc/tuner/formats/airframe_header.hpp"
@@ -154,6 +156,59 @@ TEST(RollFiles, SimulationExtensionsRollsAsOpenRocketStoredIt) {
   EXPECT_NEAR(our_peak, p[peak], 0.15 * p[peak]);
   EXPECT_NEAR(ours(t[burnout]), p[burnout], 0.15 * p[burnout]);
   EXPECT_NEAR(f.metrics.max_roll_rate_radps, our_peak, 1e-12);
+}
+
+// The SIL's delay margin on a rocket held at a roll rate: the least extra loop delay at which the
+// nominal flight (sensor noise on, 1 ms physics step) loses its loop, the gimbal saturated 0.1 s
+// of the powered ascent (as test_margins.cpp judges it), to 1 ms; -1: lost with none.
+double SilDelayMargin(const Airframe& a, const fw::Config& c, double rps) {
+  Scenario s =
+      LoadScenario(std::filesystem::path(TVC_SOURCE_DIR) / "data" / "scenarios" / "default.toml");
+  s.nominal = true;
+  Disturbances d = SampleDisturbances(s, 1, 0);
+  if (rps > 0.0) d.vehicle.held_roll_rate_radps = 2.0 * kPi * rps;
+  auto lost = [&](double delay) {
+    SilOptions o;
+    o.stop = StopAt::kApogee;
+    o.end_once_judged = true;
+    o.step_s = 0.001;
+    o.margin.extra_delay_s = delay;
+    const FlightMetrics m = FlySil(a, c, d, o).metrics;
+    return m.failed() || m.gimbal_saturated_time_s >= 0.1;
+  };
+  if (lost(0.0)) return -1.0;
+  double lo = 0.0, hi = 0.08;
+  if (!lost(hi)) return hi;
+  while (hi - lo > 0.001) {
+    const double mid = 0.5 * (lo + hi);
+    (lost(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+// A roll rate eats the loop's delay margin (the command lands turned by p times the lag); the
+// roll lead gives it back. The reference gains on the default airframe, 0 to 2 rev/s.
+TEST(RollFiles, RollLeadGivesTheDelayMarginBack) {
+  const Airframe a = LoadAirframe(kDefaultAirframe);
+  fw::Config plain = ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
+  fw::Config led = plain;
+  led.roll_lead_s = 0.05f;
+  const double m0 = SilDelayMargin(a, plain, 0.0);
+  const double m1 = SilDelayMargin(a, plain, 1.0);
+  const double m2 = SilDelayMargin(a, plain, 2.0);
+  const double l1 = SilDelayMargin(a, led, 1.0);
+  const double l2 = SilDelayMargin(a, led, 2.0);
+  std::printf(
+      "  SIL delay margin, ms (-1000: lost without extra delay): 0 rev/s %.1f; 1 rev/s "
+      "%.1f without the lead, %.1f with it; 2 rev/s %.1f, %.1f\n",
+      1e3 * m0, 1e3 * m1, 1e3 * l1, 1e3 * m2, 1e3 * l2);
+  ASSERT_GT(m0, 0.01);
+  EXPECT_LT(m1, m0 - 0.01);  // 1 rev/s turns the command ~20 deg: more than half the margin
+  EXPECT_LT(m2, m1);
+  // With the lead, the margin of the rocket that does not roll, to the search's 1 ms and the
+  // 1 ms of the flight's own timing either side.
+  EXPECT_GE(l1, m0 - 0.002);
+  EXPECT_GE(l2, m0 - 0.002);
 }
 
 }  // namespace
