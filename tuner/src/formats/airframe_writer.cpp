@@ -142,6 +142,13 @@ std::optional<std::string> FinHandValue(const std::string& key, const FinParams&
   if (key == "fins.sweep_m") return trapezoidal ? std::optional(F(f.sweep_m)) : std::nullopt;
   if (key == "fins.points") return freeform ? std::optional(Points(f.points)) : std::nullopt;
   if (key == "fins.cross_section") return Quoted(Name(f.cross_section));
+  if (key == "fins.misalignment_deg") {
+    if (f.misalignment_deg.empty()) return std::nullopt;
+    std::string list = "[";
+    for (std::size_t i = 0; i < f.misalignment_deg.size(); ++i)
+      list += (i ? ", " : "") + F(f.misalignment_deg[i]);
+    return list + "]";
+  }
   NoRule(key);
 }
 

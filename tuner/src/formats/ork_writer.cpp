@@ -133,6 +133,7 @@ Airframe Importer::Build(AirframeComments& comments) {
     p.cross_section = f.cross_section;
     p.surface_roughness_m = own(f.roughness);
     p.cd = f.cd;
+    p.cant_deg = f.cant;
     a.fin_sets.push_back(p);
     comments.fin_sets.push_back("\"" + f.name + "\"");
   }
