@@ -1,5 +1,6 @@
 // Airframe and scenario loading: the shipped files map onto the struct defaults (which equal them
 // by contract), --set overrides, and every kind of bad input names file, key (and line).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -292,7 +293,7 @@ TEST(AirframeFile, FileErrorsNameFileLineAndKey) {
     const auto at = base.find(text);
     EXPECT_NE(at, std::string::npos) << text;
     const auto line = 1 + after + std::count(base.begin(), base.begin() + at, '\n');
-    return ":" + std::to_string(line) + ":";
+    return fmt::format(":{}:", line);
   };
 
   auto p = dir.Write("typo.toml", Replace(base, "span_m = 0.060", "span_m = 0.060\nspam = 1"));
