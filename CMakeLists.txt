@@ -33,6 +33,8 @@ find_package(pugixml REQUIRED)  # RockSim .rse motors and OpenRocket .ork design
 # zipcmp/zipmerge tools, which libzip-dev does not install.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# ERA5 / ECMWF weather files (netCDF C library), read by the formats room only.
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 
 # Warnings for everything we compile; -Werror is left to CI's choice of flags.
 add_library(tvc_warnings INTERFACE)

@@ -5,7 +5,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libceres-dev libnlopt-cxx-dev libfmt-dev libcli11-dev libtomlplusplus-dev
   nlohmann-json3-dev
-  libgtest-dev libbenchmark-dev libpugixml-dev libzip-dev
+  libgtest-dev libbenchmark-dev libpugixml-dev libzip-dev libnetcdf-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   python3 python3-matplotlib
   libopenmpi-dev openmpi-bin

@@ -19,6 +19,10 @@ if(TARGET test_core)
   target_link_libraries(test_core PRIVATE Ceres::ceres)
 endif()
 if(TARGET test_tuner)
+  # The weather reader's test reads the netCDF file itself, beside the reader.
+  target_link_libraries(test_tuner PRIVATE PkgConfig::NETCDF)
+endif()
+if(TARGET test_tuner)
   target_link_libraries(test_tuner PRIVATE PkgConfig::LIBZIP)  # hostile .ork archives
 endif()
 

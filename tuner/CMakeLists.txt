@@ -48,7 +48,7 @@ tvc_tuner_room(formats)
 target_compile_definitions(tvc_tuner_formats PRIVATE TVC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tvc_tuner_formats PUBLIC tvc_tuner_base tvc_core nlohmann_json::nlohmann_json
                                         PRIVATE tomlplusplus::tomlplusplus pugixml::pugixml
-                                                PkgConfig::LIBZIP)
+                                                PkgConfig::LIBZIP PkgConfig::NETCDF)
 
 # campaign: sets of SIL flights and what is measured on them (Monte Carlo on OpenMP threads and
 # MPI processes, objectives, stability margins, processor in the loop).

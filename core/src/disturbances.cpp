@@ -132,6 +132,7 @@ Disturbances SampleDisturbances(const Scenario& s, uint64_t seed, uint64_t fligh
   d.vibration.gyro_tone_dps = vs.gyro_tone_dps;
   d.vibration.gyro_broadband_dps = vs.gyro_broadband_dps;
   d.ejection_delay_s = s.recovery.ejection_delay_s;
+  d.atmosphere = s.atmosphere.profile;
   d.faults = SampleFaults(s.faults, seed, flight_index);
   if (s.nominal) return d;
 

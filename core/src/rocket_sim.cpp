@@ -25,7 +25,11 @@ constexpr double kKinkTolerance = 1e-9;
 }  // namespace
 
 RocketSim::RocketSim(const Vehicle& vehicle, double step_s)
-    : veh_(vehicle), h_(step_s), roll_active_(vehicle.roll_active) {
+    : veh_(vehicle),
+      h_(step_s),
+      roll_active_(vehicle.roll_active),
+      atm_(vehicle.atmosphere.get()),
+      atm_offset_(atm_ != nullptr ? atm_->Offset(vehicle.site_elevation_m) : 0.0) {
   if (!IsValidPhysicsStep(step_s)) {
     throw std::runtime_error("simulation step must divide the 0.01 s control tick");
   }
@@ -145,7 +149,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   const double r10 = txy + twz, r11 = 1.0 - (txx + tzz), r12 = tyz - twx;
   const double r20 = txz - twy, r21 = tyz + twx, r22 = 1.0 - (txx + tyy);
   const double ax = vx - c.wind_W.x(), ay = vy - c.wind_W.y(), az = vz - c.wind_W.z();
-  const double rho = density_(veh_.site_elevation_m + x[2]);
+  const double rho = Density(x[2]);
   const double area = veh_.reference_area;
 
   State dx;
@@ -217,7 +221,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   double tauz = (rpx * fty - rpy * ftx) + (0.0 * fny - 0.0 * fnx);
   const double wx = x[10], wy = x[11], wz = x[12];
   if (roll_active_) {
-    tauz += RollMoment(rho, speed, bx, by, bz, veh_.site_elevation_m + x[2], wz, thrust, c);
+    tauz += RollMoment(rho, speed, bx, by, bz, x[2], wz, thrust, c);
   }
   const double damping = PitchDamping(veh_, rho, speed, cg);
   taux += damping * wx;
@@ -239,14 +243,14 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   return dx;
 }
 
-double RocketSim::RollMoment(double rho, double speed, double bx, double by, double bz,
-                             double alt_msl, double wz, double thrust, const StepConst& c) const {
+double RocketSim::RollMoment(double rho, double speed, double bx, double by, double bz, double z,
+                             double wz, double thrust, const StepConst& c) const {
   double m = 0.0;
   if (veh_.average_thrust_n > 0.0) {
     m += (veh_.motor_roll_torque_nm + c.motor_roll_noise_nm) * (thrust / veh_.average_thrust_n);
   }
   if (speed > kTinySpeed && !veh_.roll.sets.empty()) {
-    const double beta = RollBeta(speed / SpeedOfSound(alt_msl));
+    const double beta = RollBeta(speed / SoundSpeed(z));
     const double alpha = std::atan2(std::sqrt(bx * bx + by * by), bz);
     m += RollForcingMoment(veh_.roll, 0.5 * rho * speed * speed, beta, alpha) +
          RollDampingMoment(veh_.roll, rho, speed, beta, wz);
@@ -370,12 +374,10 @@ double RocketSim::angle_of_attack() const {
   return std::atan2(v_air_B.head<2>().norm(), v_air_B.z());
 }
 
-double RocketSim::mach() const {
-  return (v_ - last_in_.wind_W).norm() / SpeedOfSound(veh_.site_elevation_m + p_.z());
-}
+double RocketSim::mach() const { return (v_ - last_in_.wind_W).norm() / SoundSpeed(p_.z()); }
 
 double RocketSim::dynamic_pressure() const {
-  const double rho = density_(veh_.site_elevation_m + p_.z());
+  const double rho = Density(p_.z());
   return 0.5 * rho * (v_ - last_in_.wind_W).squaredNorm();
 }
 

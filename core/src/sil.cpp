@@ -117,7 +117,7 @@ struct FlightLoop {
       : opt(o),
         vehicle(v),
         sim(v, o.step_s),
-        wind(MakeWindField(d)),
+        wind(MakeWindField(d, a.site.elevation_m)),
         imu(MakeImu(d)),
         baro(MakeBarometer(d, a.site.elevation_m)),
         gimbal(MakeGimbalActuator(a.gimbal, d)),
@@ -435,6 +435,7 @@ long DrawnResetTick(const Airframe& airframe, const fw::Config& config,
 FlightRecord FlySil(const Airframe& airframe, const fw::Config& config,
                     const Disturbances& disturbances, const SilOptions& options) {
   Vehicle vehicle = BuildVehicle(airframe, disturbances.vehicle);
+  vehicle.atmosphere = disturbances.atmosphere;
   if (options.test.free_start) vehicle.ignition_time_s = -options.test.free_start->motor_time_s;
   FlightRecord record;
   if (options.record_truth) record.truth.reserve(static_cast<size_t>(options.max_time_s * 100.0));

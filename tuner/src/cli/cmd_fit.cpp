@@ -79,6 +79,7 @@ int RunFit(const FitArgs& args) {
   CheckFormat(args, log);
 
   FitOptions opt;
+  if (args.scenario) opt.atmosphere = LoadScenario(*args.scenario).atmosphere.profile;
   opt.fit_thrust_scale = args.fit_thrust_scale;
   opt.fit_baro_port = args.fit_baro_port;
   // The ignition time is always fitted: held at its first estimate, that estimate's error would

@@ -267,6 +267,9 @@ int Run(int argc, char** argv) {
   fit_cmd->add_option("--write-airframe", fit.write_airframe,
                       "Write a copy of the airframe file with the fitted C_d and v_e ('-': "
                       "standard output)");
+  fit_cmd->add_option("--scenario", fit.scenario,
+                      "Scenario file whose [atmosphere] (the launch day's weather) the fit flies "
+                      "in (default: ISA, no wind)");
   fit_cmd->add_flag("--fit-thrust-scale", fit.fit_thrust_scale, "Also fit a thrust scale");
   fit_cmd->add_flag("--fit-baro-port", fit.fit_baro_port,
                     "Also fit the barometer's static-port error C_p (altitude low by C_p V^2/2g0)");

@@ -44,7 +44,8 @@ void RefuseRunaway(const FitResult& r) {
 
 FitResult FitFlight(const Airframe& airframe, const LoggedFlight& log, const FitOptions& options) {
   const auto clock_start = std::chrono::steady_clock::now();
-  const Vehicle vehicle = BuildVehicle(airframe);
+  Vehicle vehicle = BuildVehicle(airframe);
+  vehicle.atmosphere = options.atmosphere;
   fit_detail::PreparedFit prepared = fit_detail::Prepare(vehicle, airframe, log, options);
   const fit_detail::Solved solved = fit_detail::SolveStages(prepared, options);
   fit_detail::Report(prepared, solved, vehicle, log, options);

@@ -334,6 +334,23 @@ ScenarioSchema MakeScenarioSchema() {
           Limits{0.0, kNaN, false, false, "a non-negative factor", ""},
           "multiplies the MIL-HDBK-1797 low-altitude intensity (off: 0, no turbulence even with "
           "turbulence = true)"),
+      S::Hand("atmosphere.file", K::kString, "", "none (ISA and the [wind] power law)", NoLimits(),
+              "the launch day's weather: an ERA5/ECMWF pressure-level netCDF file (geopotential z, "
+              "temperature t, winds u, v), relative to the scenario file; with time_utc, "
+              "latitude_deg and longitude_deg"),
+      S::Hand("atmosphere.time_utc", K::kString, "", "required with file", NoLimits(),
+              "the launch time, ISO 8601 (2022-08-27T17:00:00Z; no zone: UTC), within the file's "
+              "times"),
+      S::Optional("atmosphere.latitude_deg", AT(atmosphere.latitude_deg), "deg",
+                  "required with file", Within(-90.0, 90.0, "a latitude"),
+                  "the pad's latitude, within the file's grid"),
+      S::Optional("atmosphere.longitude_deg", AT(atmosphere.longitude_deg), "deg",
+                  "required with file", Within(-180.0, 360.0, "a longitude"),
+                  "the pad's longitude (east positive), within the file's grid"),
+      S::Hand("atmosphere.profile", K::kRows, "", "none", NoLimits(),
+              "instead of a file: [[height_m, temperature_K, pressure_Pa, wind_speed_mps, "
+              "wind_from_deg], ...], heights above the pad ascending from <= 0, the wind "
+              "blowing from wind_from_deg clockwise from North"),
       S::Drawn("thrust.misalignment_deg", AT(thrust.misalignment_deg), "deg",
                Within(-10.0, 10.0, "degrees"), "angle of the thrust line from the motor axis"),
       S::Drawn("thrust.offset_m", AT(thrust.offset_m), "m",
@@ -538,6 +555,8 @@ const char* TypeText(KeyType t) {
       return "[[x, y], ...]";
     case KeyType::kNumbers:
       return "[a, b, ...]";
+    case KeyType::kRows:
+      return "[[a, b, ...], ...]";
   }
   return "";
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "atmosphere_loader.hpp"
 #include "config_reader.hpp"
 #include "tvc/core/fault_params.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
@@ -70,6 +71,8 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
   r.ReadRows(ScenarioKeySchema().top, sc);
 
   ReadFaults(r, sc.faults);
+  std::uint64_t hash = HashWithSets(text, sets);
+  ReadAtmosphere(r, path, sc.atmosphere, hash);
 
   if (r.Has("tuning")) {
     TuningBounds b;
@@ -88,7 +91,7 @@ Scenario LoadScenario(const std::filesystem::path& path, const std::vector<std::
     sc.tuning = b;
   }
 
-  sc.content_hash = HexHash(HashWithSets(text, sets));
+  sc.content_hash = HexHash(hash);
   return sc;
 }
 

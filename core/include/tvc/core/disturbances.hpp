@@ -34,6 +34,8 @@
 //     tick's from roll_torque_key), the gimbal's and the IMU's turn about the rocket's axis the
 //     draws (deg; the IMU's added to its mounting error about body z), a held roll rate the draw
 //     (rev/s) when given.
+//   atmosphere (Scenario::atmosphere): the profile itself, not drawn; the drawn [wind] is added to
+//   its wind (wind.hpp).
 // Scenario::nominal turns every disturbance off (unity scales, zero offsets, no wind, no
 // turbulence, the nominal gimbal, 10 ms IMU latency without jitter, no vibration, no loop jitter).
 // The sensors keep the scenario's [sensors] settings: nominal means "no disturbances", not
@@ -43,6 +45,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "tvc/core/faults.hpp"
@@ -67,6 +70,9 @@ struct Disturbances {
   double loop_jitter_s = 0.0;
   std::optional<double> ejection_delay_s;  // Scenario::recovery, not drawn
   FaultDraw faults;  // drawn whether or not the scenario is nominal (faults.hpp)
+  // The launch day's atmosphere (Scenario::atmosphere.profile, not drawn, kept by a nominal
+  // scenario: it is the day's air, not a disturbance); nullptr: ISA and the power-law wind.
+  std::shared_ptr<const AtmosphereProfile> atmosphere;
   // Keys of the flight's sub-streams (Rng::FromKey).
   uint64_t turbulence_key = 0;
   uint64_t imu_key = 0;
@@ -89,8 +95,11 @@ Disturbances SampleDisturbances(const Scenario& scenario, uint64_t seed, uint64_
 std::string DescribeDisturbances(const Disturbances& d);
 
 // The world models of the flight, built from its draw.
-inline WindField MakeWindField(const Disturbances& d) {
-  return WindField(d.wind, Rng::FromKey(d.turbulence_key));
+// site_elevation_m: the pad's, for a sea-level atmosphere profile.
+inline WindField MakeWindField(const Disturbances& d, double site_elevation_m = 0.0) {
+  if (d.atmosphere == nullptr) return WindField(d.wind, Rng::FromKey(d.turbulence_key));
+  return WindField(d.wind, Rng::FromKey(d.turbulence_key), d.atmosphere.get(),
+                   d.atmosphere->Offset(site_elevation_m));
 }
 inline ImuModel MakeImu(const Disturbances& d, const ImuSpec& spec = {}) {
   return ImuModel(d.sensors, d.imu_mounting_rotvec_rad, Rng::FromKey(d.imu_key), spec, d.imu_timing,

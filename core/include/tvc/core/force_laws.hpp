@@ -58,6 +58,16 @@ T DragCoefficientAt(const T& cd, const DragCurve* curve, const T& speed2, const 
   return cd * curve->Ratio(mach);
 }
 
+// The same with the speed of sound given (the launch day's atmosphere, atmosphere_profile.hpp).
+template <class T>
+T DragCoefficientAtSoundSpeed(const T& cd, const DragCurve* curve, const T& speed2,
+                              const T& speed_of_sound) {
+  if (curve == nullptr || curve->empty()) return cd;
+  using std::sqrt;
+  const T mach = speed2 > 0.0 ? T(sqrt(speed2) / speed_of_sound) : T(0.0);
+  return cd * curve->Ratio(mach);
+}
+
 // Acceleration along the rail given the unconstrained one's component a_along there, the
 // distance s travelled up the rail and the speed along it.
 template <class T>

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@
 #include "tvc/core/tuning_limits.hpp"
 
 namespace tvc {
+
+class AtmosphereProfile;  // atmosphere_profile.hpp
 
 // A motor file's figures (RASP .eng header, or RockSim .rse attributes) and its thrust curve,
 // which starts at (0, 0).
@@ -253,6 +256,20 @@ struct WindScenario {
   Spread turbulence_scale;  // none: 0, i.e. no turbulence even with `turbulence` on
 };
 
+// The launch day's atmosphere (atmosphere_profile.hpp): a weather file's column at a time and
+// place, or a table of levels; absent (profile nullptr): the ISA at the site's elevation and the
+// [wind] table's power-law wind. The loader reads the keys and builds `profile`; the flight uses
+// `profile` only.
+struct AtmosphereScenario {
+  std::string file;      // an ERA5/ECMWF pressure-level netCDF file, relative to the scenario
+  std::string time_utc;  // ISO 8601
+  std::optional<double> latitude_deg;
+  std::optional<double> longitude_deg;
+  // [[height_m, temperature_K, pressure_Pa, wind_speed_mps, wind_from_deg], ...]
+  std::vector<std::vector<double>> rows;
+  std::shared_ptr<const AtmosphereProfile> profile;
+};
+
 struct ThrustScenario {
   Spread misalignment_deg;
   Spread offset_m;
@@ -355,6 +372,7 @@ struct Scenario {
   std::string name = "default";
   bool nominal = false;  // true: every disturbance off (the sensors keep their [sensors] settings)
   WindScenario wind;
+  AtmosphereScenario atmosphere;
   ThrustScenario thrust;
   GimbalScenario gimbal;
   ImuScenario imu;

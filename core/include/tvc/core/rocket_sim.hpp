@@ -24,7 +24,9 @@
 //     inflation time;
 //   landed: z <= 0 after liftoff while descending; the touchdown time and speed are interpolated.
 // Step() allocates nothing and searches no tables (the thrust curve keeps a cursor; the air
-// density comes from the uniform DensityTable, within 1.3e-11 relative of the ISA's).
+// density comes from the uniform DensityTable, within 1.3e-11 relative of the ISA's). With the
+// vehicle's launch-day atmosphere (atmosphere_profile.hpp) the density and the speed of sound come
+// from it instead, at the height above the pad (a bisection over its few dozen levels).
 #pragma once
 
 #include <Eigen/Core>
@@ -128,16 +130,28 @@ class RocketSim {
   template <bool kTranslationOnly = false>
   State Derivative(double t, const State& x, const StepConst& c, std::size_t& hint) const;
   // The roll moment about body z beyond the thrust line's (roll_aero.hpp and the motor's torque)
-  // at air density rho, air speed `speed` (body air velocity (bx, by, bz)), altitude above sea
-  // level alt_msl, roll rate wz and thrust.
-  double RollMoment(double rho, double speed, double bx, double by, double bz, double alt_msl,
-                    double wz, double thrust, const StepConst& c) const;
+  // at air density rho, air speed `speed` (body air velocity (bx, by, bz)), height z above the
+  // pad, roll rate wz and thrust.
+  double RollMoment(double rho, double speed, double bx, double by, double bz, double z, double wz,
+                    double thrust, const StepConst& c) const;
   // Refreshes c_ for the inputs (the gimbal rotation only when the angles changed).
   void UpdateConst(const SimInputs& in);
   double ChuteCds(double t) const;
   // Axial C_d at air speed squared `speed2` and height z above the site (force_laws.hpp).
   double DragCoefficient(double speed2, double z) const {
+    if (atm_ != nullptr) {
+      return DragCoefficientAtSoundSpeed(veh_.cd, &veh_.drag_curve, speed2,
+                                         atm_->SpeedOfSound(z + atm_offset_));
+    }
     return DragCoefficientAt(veh_.cd, &veh_.drag_curve, speed2, veh_.site_elevation_m + z);
+  }
+  // Air density and speed of sound at height z above the pad.
+  double Density(double z) const {
+    return atm_ != nullptr ? atm_->Density(z + atm_offset_) : density_(veh_.site_elevation_m + z);
+  }
+  double SoundSpeed(double z) const {
+    return atm_ != nullptr ? atm_->SpeedOfSound(z + atm_offset_)
+                           : SpeedOfSound(veh_.site_elevation_m + z);
   }
   double GravityAt(double z) const {
     return veh_.gravity_inverse_square ? isa::Gravity(veh_.site_elevation_m + z, true) : kG0;
@@ -159,6 +173,8 @@ class RocketSim {
   StepConst c_;  // of last_in_
   bool have_c_ = false;
   const DensityTable& density_ = DensityTable::Standard();
+  const AtmosphereProfile* atm_ = nullptr;  // the vehicle's, or nullptr: ISA
+  double atm_offset_ = 0.0;                 // height above the pad to the profile's datum
   mutable std::size_t hint_ = 0;
   // Simulation times where the forcing has a kink: the thrust curve's points (piecewise linear in
   // time) and the moment the propellant runs out (the mass stops falling). A step that holds one

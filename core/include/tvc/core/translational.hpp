@@ -5,7 +5,8 @@
 //   F_thrust = s F((t - t_ign)) along the rocket axis;  m(t) = m_dry + m_p - min(s I(t - t_ign) /
 //   v_e, m_p) (mass_model.hpp);  D = axial drag on the air-relative velocity (aero.hpp) with
 //   C_d(M) = C_d r(M) (drag_curve.hpp; r = 1 without a curve), air density and speed of sound
-//   from ISA at site elevation + z (atmosphere.hpp).
+//   from ISA at site elevation + z (atmosphere.hpp), or from the launch day's profile at z
+//   (atmosphere_profile.hpp), whose steady wind is then added to the caller's wind_W.
 // The rocket axis comes from the caller: a logged attitude, or the flight-path direction.
 // The thrust, mass, drag and rail laws are force_laws.hpp's, the ones the 6-DoF RocketSim calls,
 // without normal force and rotation.
@@ -15,6 +16,7 @@
 
 #include "tvc/core/aero.hpp"
 #include "tvc/core/atmosphere.hpp"
+#include "tvc/core/atmosphere_profile.hpp"
 #include "tvc/core/drag_curve.hpp"
 #include "tvc/core/force_laws.hpp"
 #include "tvc/core/mass_model.hpp"
@@ -29,8 +31,9 @@ struct TranslationalModel {
   MassModel mass;
   double reference_area = 0.0;
   double site_elevation_m = 0.0;
-  bool gravity_inverse_square = false;    // eq. 5.8, docs/DESIGN.md; false: g0
-  const DragCurve* drag_curve = nullptr;  // nullptr or empty: constant C_d
+  bool gravity_inverse_square = false;            // eq. 5.8, docs/DESIGN.md; false: g0
+  const DragCurve* drag_curve = nullptr;          // nullptr or empty: constant C_d
+  const AtmosphereProfile* atmosphere = nullptr;  // nullptr: ISA, no steady wind of its own
 };
 
 // The parameters a fit may estimate.
@@ -49,9 +52,21 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
   const MotorSample<T> motor = MotorAt(*model.curve, prm.thrust_scale, T(t - prm.ignition_time));
   const T mass = model.mass.Mass(motor.impulse, prm.exhaust_velocity);
   const T altitude = T(model.site_elevation_m) + p_W.z();
-  const T rho = AirDensity(altitude);
-  const Vec3<T> v_air = v_W - wind_W;
-  const T cd = DragCoefficientAt(prm.cd, model.drag_curve, T(v_air.squaredNorm()), altitude);
+  T rho;
+  T cd;
+  Vec3<T> v_air;
+  if (model.atmosphere == nullptr) {
+    rho = AirDensity(altitude);
+    v_air = v_W - wind_W;
+    cd = DragCoefficientAt(prm.cd, model.drag_curve, T(v_air.squaredNorm()), altitude);
+  } else {
+    const T h = p_W.z() + model.atmosphere->Offset(model.site_elevation_m);
+    const AtmosphereState<T> air = model.atmosphere->At(h);
+    rho = air.density;
+    v_air = v_W - wind_W - model.atmosphere->Wind(h);
+    cd = DragCoefficientAtSoundSpeed(prm.cd, model.drag_curve, T(v_air.squaredNorm()),
+                                     air.speed_of_sound);
+  }
   const Vec3<T> drag = AxialDrag(rho, v_air, axis_W, T(cd * model.reference_area));
   Vec3<T> a = (motor.thrust * axis_W + drag) / mass;
   a.z() -= isa::Gravity(altitude, model.gravity_inverse_square);

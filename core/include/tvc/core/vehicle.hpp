@@ -7,9 +7,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "tvc/core/atmosphere_profile.hpp"
 #include "tvc/core/barrowman.hpp"
 #include "tvc/core/drag_curve.hpp"
 #include "tvc/core/mass_model.hpp"
@@ -61,6 +63,9 @@ struct Vehicle {
   double inflation_time = 0.0;
   double site_elevation_m = 0.0;
   bool gravity_inverse_square = false;
+  // The launch day's atmosphere (the scenario's [atmosphere]); nullptr: the ISA at the site's
+  // elevation. Not set by BuildVehicle: the flight (FlySil) sets it from its disturbances.
+  std::shared_ptr<const AtmosphereProfile> atmosphere;
 
   // Reported figures.
   double total_impulse = 0.0;
@@ -72,7 +77,13 @@ struct Vehicle {
 
   // The point-mass model of this vehicle (for fits and quick checks).
   TranslationalModel Translational() const {
-    return {&curve, mass, reference_area, site_elevation_m, gravity_inverse_square, &drag_curve};
+    return {&curve,
+            mass,
+            reference_area,
+            site_elevation_m,
+            gravity_inverse_square,
+            &drag_curve,
+            atmosphere.get()};
   }
 };
 

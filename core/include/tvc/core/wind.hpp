@@ -17,10 +17,18 @@
 // Turbulence (dryden.hpp): along-wind u, cross-wind v (horizontal, 90 deg to the left of the mean
 // wind looking downwind), vertical w, scaled by the flight's turbulence scale and driven by the
 // flight's own random stream. W20, the 20 ft wind of the MIL-HDBK-1797 intensities, is U(6.096 m).
+//
+// With the launch day's atmosphere (atmosphere_profile.hpp) the steady wind is the profile's wind
+// at the height, interpolated in its east and north components, plus the draw's power-law wind
+// (the scenario's [wind] speed and direction: with a profile they are the error of the day's wind,
+// added as a vector; a scenario without [wind] keys adds nothing). The turbulence's along-wind
+// axis is then the direction of that total steady wind at the height (refreshed with the Dryden
+// scales; the draw's direction while it is calm), and W20 is its magnitude at 6.096 m.
 #pragma once
 
 #include <Eigen/Core>
 
+#include "tvc/core/atmosphere_profile.hpp"
 #include "tvc/core/dryden.hpp"
 #include "tvc/core/rng.hpp"
 
@@ -43,7 +51,10 @@ class WindField {
   static constexpr double kRefreshFraction = 0.01;
 
   // Throws std::runtime_error when the draw is not physical (negative speed or height, NaN).
-  WindField(const WindDraw& draw, Rng rng);
+  // profile: the launch day's atmosphere, or nullptr; profile_offset_m: what to add to a height
+  // above the pad to reach its datum (AtmosphereProfile::Offset). The profile must outlive this.
+  WindField(const WindDraw& draw, Rng rng, const AtmosphereProfile* profile = nullptr,
+            double profile_offset_m = 0.0);
 
   // Advances the turbulence by dt at the vehicle's height above ground and airspeed, and
   // evaluates the wind there. O(1), no allocation.
@@ -52,18 +63,22 @@ class WindField {
   Eigen::Vector3d wind_W() const { return wind_W_; }
   // Turbulence alone, (u along-wind, v cross-wind, w vertical), m/s.
   Eigen::Vector3d turbulence_uvw() const { return turbulence_.uvw(); }
-  // Steady wind speed at height h (no turbulence).
+  // Steady wind speed of the draw's power law at height h (no turbulence, no profile).
   double SteadySpeed(double altitude_agl_m) const;
+  // The steady wind vector at height h: the profile's (if any) plus the draw's (no turbulence).
+  Eigen::Vector3d SteadyWind(double altitude_agl_m) const;
   const WindDraw& draw() const { return draw_; }
 
  private:
   void Refresh(double h);
-  void Evaluate(double altitude_agl_m);
+  // h: the height floored at kProfileFloor; z: the height itself (for the profile).
+  void Evaluate(double h, double z);
 
   WindDraw draw_;
   DrydenTurbulence turbulence_;
-  Eigen::Vector3d along_W_;  // unit vector the air moves toward
-  Eigen::Vector3d cross_W_;  // z x along
+  Eigen::Vector3d along_W_;       // unit vector the air moves toward
+  Eigen::Vector3d cross_W_;       // z x along
+  Eigen::Vector3d draw_along_W_;  // the draw's: the power-law wind moves the air this way
   double w20_mps_ = 0.0;
   bool turbulent_ = false;
   // Cache of the height-dependent terms, evaluated at h_cached_ (already floored).
@@ -71,6 +86,8 @@ class WindField {
   double speed_cached_ = 0.0;
   double dspeed_dh_ = 0.0;
   DrydenParams dryden_;
+  const AtmosphereProfile* profile_ = nullptr;
+  double profile_offset_m_ = 0.0;
   Eigen::Vector3d wind_W_ = Eigen::Vector3d::Zero();
 };
 

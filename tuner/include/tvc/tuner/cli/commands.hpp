@@ -111,8 +111,9 @@ struct FitArgs {
   std::optional<std::string> airframe;
   std::optional<std::string> motor;
   std::vector<std::string> sets;
-  std::optional<std::string> format;   // auto (default) | tvc | altos | csv
-  std::optional<std::string> columns;  // generic CSV column mapping
+  std::optional<std::string> scenario;  // its [atmosphere] only: the launch day's air
+  std::optional<std::string> format;    // auto (default) | tvc | altos | csv
+  std::optional<std::string> columns;   // generic CSV column mapping
   std::optional<std::string> report;
   std::optional<std::string> write_airframe;
   std::optional<std::string> residuals;  // CSV of every sample against the model

@@ -65,6 +65,7 @@
 // One-sigma values of C_d, v_e, s are the log-sigma times the value (first order).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +76,9 @@
 namespace tvc::tuner {
 
 struct FitOptions {
+  // The launch day's atmosphere (a scenario's [atmosphere], atmosphere_profile.hpp): the point
+  // mass flies in its density, speed of sound and steady wind; nullptr: ISA, no wind.
+  std::shared_ptr<const AtmosphereProfile> atmosphere;
   bool fit_thrust_scale = false;
   // The barometer's static-port error: the altitude reads C_p V^2 / (2 g0) low (a port in a
   // pressure field p + C_p q; core SensorScenario::baro_port_cp), C_p fitted from a prior 0 +-

@@ -37,6 +37,7 @@ enum class KeyType {
   kRange,    // [lo, hi] with lo <= hi
   kPoints,   // [[x, y], ...], at least two points
   kNumbers,  // [a, b, ...], numbers
+  kRows,     // [[a, b, ...], ...], rows of numbers
 };
 
 // The values a number (or every value a spread can draw) may take. NaN: no bound on that side.
