@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -166,6 +167,12 @@ TEST(Era5Reader, ScenarioProfileAtThePadFollowsTheFile) {
     EXPECT_NEAR(p.Pressure(z + offset), pa[l], 1e-9 * pa[l]) << pa[l];
     EXPECT_NEAR(p.Wind(z + offset).x(), u[l], 1e-9) << pa[l];
     EXPECT_NEAR(p.Wind(z + offset).y(), v[l], 1e-9) << pa[l];
+    // The figures of docs/VALIDATION.md ("Launch-day weather").
+    std::printf(
+        "%6.0f hPa  z %7.1f m  T %.4f / %.4f K  p %.1f / %.1f Pa  u %.4f / %.4f  v %.4f / "
+        "%.4f m/s (file by hand / reader)\n",
+        pa[l] / 100.0, z, t[l], p.Temperature(z + offset), pa[l], p.Pressure(z + offset), u[l],
+        p.Wind(z + offset).x(), v[l], p.Wind(z + offset).y());
     ++checked;
   }
   EXPECT_GE(checked, 3);
@@ -194,6 +201,11 @@ TEST(Era5Reader, ScenarioProfileAtThePadFollowsTheFile) {
     EXPECT_NEAR(p.Temperature(x), lin_t, bound(t, i)) << x;
     EXPECT_NEAR(std::log(p.Pressure(x)), lin_lp, bound(lp, i)) << x;
     EXPECT_NEAR(p.Wind(x).x(), lin_u, bound(u, i)) << x;
+    std::printf(
+        "midway z %7.1f m  T %.4f / %.4f K (bound %.4f)  p %.1f / %.1f Pa  u %.4f / %.4f "
+        "m/s (linear by hand / reader)\n",
+        x - kSite, lin_t, p.Temperature(x), bound(t, i), std::exp(lin_lp), p.Pressure(x), lin_u,
+        p.Wind(x).x());
     ++checked;
   }
   EXPECT_GE(checked, 3);
