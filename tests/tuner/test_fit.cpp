@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <string>
 
+#include "tvc/core/atmosphere.hpp"
+#include "tvc/core/atmosphere_profile.hpp"
 #include "tvc/core/disturbances.hpp"
 #include "tvc/core/sil.hpp"
 #include "tvc/tuner/fit/fit.hpp"
@@ -26,7 +30,8 @@ constexpr double kFileVe = 1789.36;
 constexpr double kTrueVe = 0.92 * kFileVe;
 
 LoggedFlight SilLog(uint64_t seed, const std::vector<std::string>& airframe_sets = {},
-                    double baro_port_cp = 0.0) {
+                    double baro_port_cp = 0.0,
+                    std::shared_ptr<const AtmosphereProfile> atmosphere = nullptr) {
   std::vector<std::string> sets = {"aero.cd=" + std::to_string(kTrueCd),
                                    "motor.exhaust_velocity_mps=" + std::to_string(kTrueVe)};
   sets.insert(sets.end(), airframe_sets.begin(), airframe_sets.end());
@@ -34,6 +39,7 @@ LoggedFlight SilLog(uint64_t seed, const std::vector<std::string>& airframe_sets
   Scenario scenario = LoadScenario(kScenario);
   scenario.nominal = true;
   scenario.sensors.baro_port_cp = baro_port_cp;
+  scenario.atmosphere.profile = atmosphere;
   const fw::Config config = ConfigFromHeader(ReadGainsHeader(ReferenceGainsHeaderPath()));
   SilOptions options;
   options.stop = StopAt::kApogee;
@@ -84,6 +90,34 @@ TEST(FitTest, RecoversDragAndExhaustVelocityFromSilLog) {
   // measured quantities within 4 prior sigmas).
   for (const std::string& note : r.notes)
     EXPECT_EQ(note.find("does not describe"), std::string::npos) << note;
+}
+
+TEST(FitTest, FitsInTheLaunchDaysAir) {
+  // A hot, high-pressure-low day: 313 K and 95000 Pa at the pad, a 7 K/km lapse, calm. Its
+  // density is 0.86 of the ISA's at the site: a fit in the ISA reads the same drag as a C_d that
+  // much lower; in the day's air (FitOptions::atmosphere, as `fit --scenario` gives it) it
+  // recovers C_d to the ISA fit's own 2 %.
+  std::vector<std::vector<double>> rows;
+  for (double h = 0.0; h <= 2000.0; h += 250.0) {
+    const double t = 313.0 - 0.007 * h;
+    const double p = 95000.0 * std::pow(t / 313.0, 9.80665 / (287.05287 * 0.007));
+    rows.push_back({h, t, p, 0.0, 0.0});
+  }
+  const auto day =
+      std::make_shared<const AtmosphereProfile>(AtmosphereProfile::FromRows(rows, "day"));
+  const LoggedFlight log = SilLog(7, {}, 0.0, day);
+  const Airframe file = LoadAirframe(kAirframe);
+  FitOptions in_day;
+  in_day.atmosphere = day;
+  const FitResult r = FitFlight(file, log, in_day);
+  EXPECT_NEAR(r.Get("cd").value, kTrueCd, 0.02 * kTrueCd);
+  const double ratio = day->Density(0.0) / Atmosphere(file.site.elevation_m).density;
+  EXPECT_NEAR(ratio, 0.86, 0.01);
+  const FitResult isa = FitFlight(file, log);
+  // The drag's mean density over the climb, not the pad's: the ratio within 3 %.
+  EXPECT_NEAR(isa.Get("cd").value / kTrueCd, ratio, 0.03);
+  std::printf("true C_d %.4f: in the day's air %.4f, in the ISA %.4f (density ratio %.4f)\n",
+              kTrueCd, r.Get("cd").value, isa.Get("cd").value, ratio);
 }
 
 TEST(FitTest, AltitudeOnlyStillRecoversDrag) {

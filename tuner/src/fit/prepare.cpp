@@ -12,6 +12,8 @@
 #include <string>
 
 #include "noise.hpp"
+#include "tvc/core/atmosphere_profile.hpp"
+#include "tvc/tuner/base/fs_util.hpp"
 
 namespace tvc::tuner::fit_detail {
 
@@ -60,6 +62,14 @@ void SetUpModel(const Vehicle& vehicle, const Airframe& airframe, const LoggedFl
     d.model.site_elevation_m = *log.site_elevation_m;
     res.notes.push_back("site elevation from the log: " + std::to_string(*log.site_elevation_m) +
                         " m");
+  }
+  if (d.model.atmosphere != nullptr) {
+    const AtmosphereProfile& air = *d.model.atmosphere;
+    const double pad = air.Offset(d.model.site_elevation_m);
+    res.notes.push_back(
+        "air from the scenario's [atmosphere] (" + std::to_string(air.levels().size()) +
+        " levels): at the pad " + FormatDouble(air.Temperature(pad)) + " K, " +
+        FormatDouble(air.Pressure(pad)) + " Pa, " + FormatDouble(air.Density(pad)) + " kg/m^3");
   }
   d.rail_axis_W = (vehicle.initial_attitude * Eigen::Vector3d::UnitZ()).normalized();
   if (options.rail_tilt_deg >= 0.0) {

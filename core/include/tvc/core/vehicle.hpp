@@ -77,13 +77,10 @@ struct Vehicle {
 
   // The point-mass model of this vehicle (for fits and quick checks).
   TranslationalModel Translational() const {
-    return {&curve,
-            mass,
-            reference_area,
-            site_elevation_m,
-            gravity_inverse_square,
-            &drag_curve,
-            atmosphere.get()};
+    TranslationalModel m{&curve,     mass, reference_area, site_elevation_m, gravity_inverse_square,
+                         &drag_curve};
+    m.atmosphere = atmosphere.get();
+    return m;
   }
 };
 
