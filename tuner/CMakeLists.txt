@@ -1,5 +1,5 @@
 # tvc-tune: the tuner, in rooms with one-way dependencies (docs/ARCHITECTURE.md):
-#   cli -> tune, fit -> report -> campaign, formats -> base -> tvc_core -> tvc_fw
+#   cli -> tune, fit, identify -> report -> campaign, formats -> base -> tvc_core -> tvc_fw
 # Each room is a static library that links only the rooms below it and the packages it uses;
 # tvc_tuner is all of them, for the tests, benchmarks and fuzzers.
 set(TVC_TUNER_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -68,9 +68,14 @@ target_link_libraries(tvc_tuner_tune PUBLIC tvc_tuner_report tvc_tuner_campaign 
 tvc_tuner_room(fit)
 target_link_libraries(tvc_tuner_fit PUBLIC tvc_tuner_formats tvc_core PRIVATE Ceres::ceres)
 
+# identify: the pitch/yaw plant of the flown loop from the flight computer's log (Ceres).
+tvc_tuner_room(identify)
+target_link_libraries(tvc_tuner_identify PUBLIC tvc_tuner_formats tvc_core PRIVATE Ceres::ceres)
+
 # cli: the subcommands (argument structs of cli/commands.hpp) and what they share (cli/world.hpp).
 tvc_tuner_room(cli)
-target_link_libraries(tvc_tuner_cli PUBLIC tvc_tuner_tune tvc_tuner_fit tvc_tuner_report
+target_link_libraries(tvc_tuner_cli PUBLIC tvc_tuner_tune tvc_tuner_fit tvc_tuner_identify
+                                    tvc_tuner_report
                                     tvc_tuner_campaign tvc_tuner_formats)
 
 add_library(tvc_tuner INTERFACE)

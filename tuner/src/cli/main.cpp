@@ -278,6 +278,26 @@ int Run(int argc, char** argv) {
       ->check(CLI::Range(0.0, 45.0));
   fit_cmd->add_flag("--quiet", fit.quiet, "No summary on stdout");
 
+  IdentifyArgs ident;
+  CLI::App* ident_cmd = app.add_subcommand(
+      "identify",
+      "Identify the servo, the delay, the control effectiveness and the gimbal zero from the "
+      "flight computer's log (Ceres)");
+  ident_cmd->add_option("--log", ident.log, "The flight computer's log (tvc-flight-log)")
+      ->required();
+  ident_cmd->add_option("--airframe", ident.airframe,
+                        "Airframe TOML file (the model's figures; default: the default airframe)");
+  ident_cmd->add_option("--motor", ident.motor, "RASP .eng motor file, replacing the airframe's");
+  ident_cmd->add_option("--set", ident.sets,
+                        "Override an airframe key: section.key=value (repeatable)");
+  ident_cmd->add_option("--report", ident.report, "JSON report file ('-': standard output)");
+  ident_cmd->add_option("--write-scenario", ident.write_scenario,
+                        "Write a scenario whose hardware draws are centred on the identified "
+                        "values ('-': standard output)");
+  ident_cmd->add_option("--scenario", ident.scenario,
+                        "The scenario --write-scenario starts from (default: the default one)");
+  ident_cmd->add_flag("--quiet", ident.quiet, "No summary on stdout");
+
   ImportOrkArgs import_ork;
   CLI::App* import_cmd = app.add_subcommand(
       "import-ork", "Turn an OpenRocket design (.ork) into an airframe file (and a scenario)");
@@ -323,13 +343,15 @@ int Run(int argc, char** argv) {
         (sens_cmd->parsed() && (dash(sens.report) || dash(sens.csv))) ||
         (fit_cmd->parsed() &&
          (dash(fit.report) || dash(fit.residuals) || dash(fit.write_airframe))) ||
+        (ident_cmd->parsed() && (dash(ident.report) || dash(ident.write_scenario))) ||
         (!sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed() &&
          (dash(tune.report) || dash(tune.trace_csv) || dash(tune.out))))
       ReserveStdout();
     // Tuning polls the stop flag (it ends the search early and writes nothing), and so do
     // evaluate and sensitivity between their batches of flights (evaluate's flights CSV is being
     // written); the other commands stop at once, their outputs untouched.
-    const bool tuning = !sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed();
+    const bool tuning = !sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed() &&
+                        !ident_cmd->parsed();
     InstallStopSignalHandlers(tuning || eval_cmd->parsed() || sens_cmd->parsed());
     if (sim_cmd->parsed()) {
       sim.control = sim_control == "on";
@@ -342,6 +364,7 @@ int Run(int argc, char** argv) {
     }
     if (sens_cmd->parsed()) return RunSensitivity(sens);
     if (fit_cmd->parsed()) return RunFit(fit);
+    if (ident_cmd->parsed()) return RunIdentify(ident);
     if (margins_cmd->parsed()) return RunMargins(margins);
     if (robust_cmd->parsed()) return RunRobustness(robust);
     if (import_cmd->parsed()) return RunImportOrk(import_ork);

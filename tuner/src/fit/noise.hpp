@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "problem.hpp"
+#include "tvc/tuner/base/residual_stats.hpp"
 
 namespace tvc::tuner::fit_detail {
 
@@ -16,25 +17,11 @@ namespace tvc::tuner::fit_detail {
 constexpr std::array<double, kChannelCount> kSigmaFloor = {0.01 / 3.4641, 0.01 / 3.4641,
                                                            0.01 / 3.4641};
 
-// Noise level of samples y(t) at `idx` from their high-frequency content (see fit.hpp).
-double HighFrequencySigma(const std::vector<double>& t, const std::vector<double>& y,
-                          const std::vector<int>& idx);
-
-// The rounding error of a quantised channel, resolution / sqrt(12), the resolution taken as the
-// smallest non-zero step between consecutive samples at `idx`. A coarse sensor whose noise is
-// below its step (an AltOS TeleMetrum's accelerometer: 0.53 m/s^2 steps) repeats values, so the
-// high-frequency estimate of its noise comes out near zero; its rounding error is the floor.
-double ResolutionSigma(const std::vector<double>& y, const std::vector<int>& idx);
-
-// The pad mean of y over the rows `idx` and its standard error (the sample standard deviation,
-// at least `floor`, over the square root of the count); count 0 when idx is empty.
-struct PadMean {
-  double mean = 0.0;
-  double standard_error = 0.0;
-  int count = 0;
-};
-PadMean MeanOfPadRows(const std::vector<double>& y, const std::vector<std::size_t>& idx,
-                      double floor);
+// The shared statistics (base/residual_stats.hpp).
+using tvc::tuner::HighFrequencySigma;
+using tvc::tuner::MeanOfPadRows;
+using tvc::tuner::PadMean;
+using tvc::tuner::ResolutionSigma;
 
 // Each channel's sigma for the final solve from the residuals at pb.x: the larger of its noise
 // level and its residual RMS (model error counted as noise, so the covariance is not

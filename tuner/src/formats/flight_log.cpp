@@ -212,6 +212,28 @@ constexpr std::string_view kColTime = "time_s", kColState = "state", kColBaro = 
                            kColAxialAccel = "accel_z_mps2",
                            kColVerticalSpeed = "vertical_speed_mps";
 constexpr std::array<std::string_view, 4> kColQuaternion = {"q_w", "q_x", "q_y", "q_z"};
+constexpr std::array<std::string_view, 3> kColGyro = {"gyro_x_radps", "gyro_y_radps",
+                                                      "gyro_z_radps"};
+constexpr std::array<std::string_view, 2> kColGimbal = {"gimbal_x_rad", "gimbal_y_rad"};
+constexpr std::array<std::string_view, 3> kColVelocity = {"vel_x_mps", "vel_y_mps", "vel_z_mps"};
+constexpr std::string_view kColThrust = "thrust_n", kColMass = "mass_kg";
+static_assert(IsOwnLogColumn(kColGyro[0]) && IsOwnLogColumn(kColGyro[1]) &&
+              IsOwnLogColumn(kColGyro[2]) && IsOwnLogColumn(kColGimbal[0]) &&
+              IsOwnLogColumn(kColGimbal[1]) && IsOwnLogColumn(kColVelocity[0]) &&
+              IsOwnLogColumn(kColVelocity[1]) && IsOwnLogColumn(kColVelocity[2]) &&
+              IsOwnLogColumn(kColThrust) && IsOwnLogColumn(kColMass));
+
+// The columns of `names` found in t: all of them, or none (then empty).
+template <std::size_t N>
+std::optional<std::array<int, N>> FindAll(const Table& t,
+                                          const std::array<std::string_view, N>& names) {
+  std::array<int, N> c{};
+  for (std::size_t k = 0; k < N; ++k) {
+    c[k] = t.Find(names[k]);
+    if (c[k] < 0) return std::nullopt;
+  }
+  return c;
+}
 static_assert(IsOwnLogColumn(kColTime) && IsOwnLogColumn(kColState) && IsOwnLogColumn(kColBaro) &&
               IsOwnLogColumn(kColAxialAccel) && IsOwnLogColumn(kColVerticalSpeed) &&
               IsOwnLogColumn(kColQuaternion[0]) && IsOwnLogColumn(kColQuaternion[1]) &&
@@ -266,6 +288,16 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
   }
   if (c_vz >= 0) f.vertical_speed_mps.emplace();
   if (q_found == 4) f.q_WB.emplace();
+  const auto c_gyro = FindAll(t, kColGyro);
+  const auto c_gimbal = FindAll(t, kColGimbal);
+  const auto c_vel = FindAll(t, kColVelocity);
+  const int c_thrust = t.Find(kColThrust);
+  const int c_mass = t.Find(kColMass);
+  if (c_gyro) f.gyro_radps.emplace();
+  if (c_gimbal) f.gimbal_cmd_rad.emplace();
+  if (c_vel) f.vel_W_mps.emplace();
+  if (c_thrust >= 0) f.thrust_n.emplace();
+  if (c_mass >= 0) f.mass_kg.emplace();
   for (std::size_t r = 0; r < n; ++r) {
     const double time = t.Number(r, c_time);
     if (r > 0) CheckIncreasing(t, r, f.time_s.back(), time);
@@ -289,6 +321,19 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
       f.q_WB->push_back(
           {t.Number(r, c_q[0]), t.Number(r, c_q[1]), t.Number(r, c_q[2]), t.Number(r, c_q[3])});
     }
+    if (c_gyro) {
+      const auto& c = *c_gyro;
+      f.gyro_radps->push_back({t.Number(r, c[0]), t.Number(r, c[1]), t.Number(r, c[2])});
+    }
+    if (c_gimbal) {
+      f.gimbal_cmd_rad->push_back({t.Number(r, (*c_gimbal)[0]), t.Number(r, (*c_gimbal)[1])});
+    }
+    if (c_vel) {
+      const auto& c = *c_vel;
+      f.vel_W_mps->push_back({t.Number(r, c[0]), t.Number(r, c[1]), t.Number(r, c[2])});
+    }
+    if (c_thrust >= 0) f.thrust_n->push_back(t.Number(r, c_thrust));
+    if (c_mass >= 0) f.mass_kg->push_back(t.Number(r, c_mass));
   }
   double pad_sum = 0.0;
   std::size_t pad_rows = 0;

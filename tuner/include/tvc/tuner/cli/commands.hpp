@@ -123,6 +123,17 @@ struct FitArgs {
   bool quiet = false;
 };
 
+struct IdentifyArgs {
+  std::string log;
+  std::optional<std::string> airframe;
+  std::optional<std::string> motor;
+  std::vector<std::string> sets;
+  std::optional<std::string> report;
+  std::optional<std::string> write_scenario;  // the scenario centred on the identified plant
+  std::optional<std::string> scenario;        // its base (default: the default scenario)
+  bool quiet = false;
+};
+
 struct MarginsArgs {
   WorldArgs world;
   std::optional<std::string> gains;
@@ -156,6 +167,7 @@ int RunEvaluate(const EvaluateArgs& args);
 int RunSensitivity(const SensitivityArgs& args);
 int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted);
 int RunFit(const FitArgs& args);
+int RunIdentify(const IdentifyArgs& args);
 int RunImportOrk(const ImportOrkArgs& args);
 
 }  // namespace tvc::tuner

@@ -81,6 +81,15 @@ struct LoggedFlight {
   std::optional<std::vector<double>> axial_accel_mps2;
   ChannelFacts altitude_facts, vertical_speed_facts, axial_accel_facts;
   std::optional<std::vector<std::array<double, 4>>> q_WB;  // w, x, y, z as logged
+  // The own log's control channels (tvc-tune identify), each present when all its columns are:
+  // the raw gyro rates (body x, y, z, rad/s, with the chip's bias, latency ImuTiming's), the
+  // flight computer's gimbal command of the tick (x, y, rad, before the servo), and the
+  // estimator's thrust (N), mass (kg) and velocity (launch frame, m/s).
+  std::optional<std::vector<std::array<double, 3>>> gyro_radps;
+  std::optional<std::vector<std::array<double, 2>>> gimbal_cmd_rad;
+  std::optional<std::vector<double>> thrust_n;
+  std::optional<std::vector<double>> mass_kg;
+  std::optional<std::vector<std::array<double, 3>>> vel_W_mps;
   std::vector<std::string> state;  // per row, as logged (upper-case for the own log); or empty
   std::optional<double> launch_time_s;
   std::optional<double> burnout_time_s;
