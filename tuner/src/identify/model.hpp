@@ -106,6 +106,7 @@ void SegmentResiduals(const IdData& d, int a, const Segment& s, const T* g, cons
     const int steps = std::max(1, static_cast<int>(std::ceil((t1 - t0) / d.substep_s - 1e-9)));
     const double h = (t1 - t0) / steps;
     const T drive = T(d.stiffness[k]) * (ax.incidence[k] + p[kIncidence] +
+                                         (p[kBias] - ax.pad_bias) * (d.t[k] - d.t.front()) +
                                          ax.wind_coef[k][0] * g[kWindX] +
                                          ax.wind_coef[k][1] * g[kWindY]);
     for (int j = 1; j <= steps; ++j) {

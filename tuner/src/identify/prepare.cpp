@@ -137,6 +137,7 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
     p.res.notes.push_back("no quaternion columns: the pad attitude taken as vertical");
   }
   for (int a = 0; a < kAxes; ++a) {
+    d.axis[a].pad_bias = p.pad_bias[static_cast<std::size_t>(a)];
     d.axis[a].incidence.assign(m, 0.0);
     d.axis[a].wind_coef.assign(m, {0.0, 0.0});
   }

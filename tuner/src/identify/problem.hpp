@@ -34,6 +34,9 @@ struct AxisData {
   // incidence the estimator's velocity's in the gyro's attitude (rad), c the wind's (s/m).
   std::vector<double> incidence;
   std::vector<std::array<double, 2>> wind_coef;
+  // The bias the attitude was integrated with (the pad's): a fitted bias b moves the attitude,
+  // and with it the incidence, by (b - pad_bias) (t - t[0]).
+  double pad_bias = 0.0;
 };
 
 struct Segment {
