@@ -20,8 +20,8 @@ namespace tvc::tuner {
 namespace fs = std::filesystem;
 
 int RunIdentify(const IdentifyArgs& args) {
-  const fs::path airframe_path = AirframePathOrDefault(
-      args.airframe ? std::optional<fs::path>(*args.airframe) : std::nullopt);
+  const fs::path airframe_path =
+      AirframePathOrDefault(args.airframe ? std::optional<fs::path>(*args.airframe) : std::nullopt);
   const Airframe airframe = LoadAirframe(
       airframe_path, args.sets, args.motor ? std::optional<fs::path>(*args.motor) : std::nullopt);
   const LoggedFlight log = ReadFlightLog(args.log);

@@ -350,8 +350,8 @@ int Run(int argc, char** argv) {
     // Tuning polls the stop flag (it ends the search early and writes nothing), and so do
     // evaluate and sensitivity between their batches of flights (evaluate's flights CSV is being
     // written); the other commands stop at once, their outputs untouched.
-    const bool tuning = !sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed() &&
-                        !ident_cmd->parsed();
+    const bool tuning =
+        !sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed() && !ident_cmd->parsed();
     InstallStopSignalHandlers(tuning || eval_cmd->parsed() || sens_cmd->parsed());
     if (sim_cmd->parsed()) {
       sim.control = sim_control == "on";

@@ -89,8 +89,8 @@ Eigen::MatrixXd ProfiledCovariance(const Eigen::MatrixXd& naive, const Eigen::Ma
   delay_open = open_lo || open_hi;
   const double sigma_prof = std::max(0.5 * (hi - lo), 1e-6);
   const double d0 = pr.delay[pr.best];
-  Eigen::VectorXd g = (ProfileAt(pr, d0 + sigma_prof) - ProfileAt(pr, d0 - sigma_prof)) /
-                      (2.0 * sigma_prof);
+  Eigen::VectorXd g =
+      (ProfileAt(pr, d0 + sigma_prof) - ProfileAt(pr, d0 - sigma_prof)) / (2.0 * sigma_prof);
   g[GlobalIndex(kDelay)] = 1.0;
   const int D = GlobalIndex(kDelay);
   const double extra = std::max(0.0, sigma_prof * sigma_prof - naive(D, D)) *
@@ -98,8 +98,8 @@ Eigen::MatrixXd ProfiledCovariance(const Eigen::MatrixXd& naive, const Eigen::Ma
   return robust + extra * g * g.transpose();
 }
 
-void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok,
-                      bool delay_open, IdentifyResult& res) {
+void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok, bool delay_open,
+                      IdentifyResult& res) {
   const Problem& pb = p.pb;
   const Parameters& x = pb.x;
   const Priors& pr = pb.prior;
@@ -117,18 +117,21 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   };
   log_param("servo_time_constant_s", "s", kLnTau, 1.0);
   log_param("servo_rate_dps", "deg/s", kLnRate, kRadToDeg);
+  // The rate limit only shows when the commands ask for more than it.
+  if (res.parameters.back().value > res.command_rate_max_dps)
+    res.parameters.back().identifiable = false;
   const double s_delay = sd(GlobalIndex(kDelay));
   // The delay has no prior: identifiable when its profile closes on both sides within the range
   // and its sigma is under a control tick. The IMU latency's sigma adds the loop part's own
   // uncertainty: the servo frame's phase against the loop (uniform over a frame).
   const bool delay_ok = cov_ok && !delay_open && s_delay < 1.0 / res.control_rate_hz;
   const double s_latency = std::hypot(s_delay, res.loop_delay_sigma_s);
-  res.parameters.push_back({"delay_total_s", "s", x.global[kDelay], s_delay, 0.0, 0.0, true,
-                            delay_ok, false});
-  res.parameters.push_back({"imu_latency_s", "s", x.global[kDelay] - res.loop_delay_s,
-                            s_latency, 0.0, 0.0, true, delay_ok, false});
-  res.parameters.push_back({"loop_delay_s", "s", res.loop_delay_s, 0.0, res.loop_delay_s, 0.0,
-                            false, false, false});
+  res.parameters.push_back(
+      {"delay_total_s", "s", x.global[kDelay], s_delay, 0.0, 0.0, true, delay_ok, false});
+  res.parameters.push_back({"imu_latency_s", "s", x.global[kDelay] - res.loop_delay_s, s_latency,
+                            0.0, 0.0, true, delay_ok, false});
+  res.parameters.push_back(
+      {"loop_delay_s", "s", res.loop_delay_s, 0.0, res.loop_delay_s, 0.0, false, false, false});
   log_param("control_effectiveness_scale", "", kLnScale, 1.0);
   {
     const double s_play = sd(GlobalIndex(kPlay));
@@ -141,10 +144,10 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   for (int a = 0; a < kAxes; ++a) {
     const auto ua = static_cast<std::size_t>(a);
     const double s0 = sd(AxisIndex(a, kZero));
-    res.parameters.push_back({std::string("gimbal_zero_") + axis_names[a] + "_deg", "deg",
-                              x.axis[ua][kZero] * kRadToDeg, s0 * kRadToDeg, 0.0,
-                              pr.axis_w[ua][kZero] * kRadToDeg, true,
-                              cov_ok && s0 < 0.5 * pr.axis_w[ua][kZero], false});
+    res.parameters.push_back(
+        {std::string("gimbal_zero_") + axis_names[a] + "_deg", "deg", x.axis[ua][kZero] * kRadToDeg,
+         std::hypot(s0 * kRadToDeg, res.zero_floor_deg), 0.0, pr.axis_w[ua][kZero] * kRadToDeg,
+         true, cov_ok && s0 < 0.5 * pr.axis_w[ua][kZero], false});
   }
   for (int a = 0; a < kAxes; ++a) {
     const auto ua = static_cast<std::size_t>(a);
@@ -167,9 +170,9 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
                               true, cov_ok, true});
   }
   // The correlation of the fitted parameters (global, then per axis).
-  const char* global_names[kGlobalCount] = {"servo_time_constant_s", "servo_rate_dps",
-                                            "delay_total_s", "control_effectiveness_scale",
-                                            "servo_play_deg", "wind_x_mps", "wind_y_mps"};
+  const char* global_names[kGlobalCount] = {
+      "servo_time_constant_s", "servo_rate_dps", "delay_total_s", "control_effectiveness_scale",
+      "servo_play_deg",        "wind_x_mps",     "wind_y_mps"};
   const char* axis_param[kPerAxisCount] = {"gimbal_zero_", "gyro_bias_", "incidence_offset_"};
   for (int g = 0; g < kGlobalCount; ++g) res.correlation_names.emplace_back(global_names[g]);
   for (int a = 0; a < kAxes; ++a)
@@ -209,9 +212,9 @@ IdentifyResult IdentifyFlight(const Airframe& airframe, const LoggedFlight& log,
   if (!res.covariance_ok)
     res.notes.push_back("covariance rank deficient: no parameter is identifiable as posed");
   bool delay_open = false;
-  const Eigen::MatrixXd cov =
-      res.covariance_ok ? ProfiledCovariance(naive, robust, solved.profile, delay_open)
-                        : Eigen::MatrixXd::Zero(kCovSize, kCovSize);
+  const Eigen::MatrixXd cov = res.covariance_ok
+                                  ? ProfiledCovariance(naive, robust, solved.profile, delay_open)
+                                  : Eigen::MatrixXd::Zero(kCovSize, kCovSize);
   if (delay_open)
     res.notes.push_back("the delay's profile does not close within 0-" +
                         Figure(options.max_delay_s + 0.02) +
@@ -258,11 +261,12 @@ IdentifyResult IdentifyFlight(const Airframe& airframe, const LoggedFlight& log,
   }
   if (!res.Get("servo_rate_dps").identifiable)
     res.notes.push_back(
-        "servo rate limit not identifiable: the commands never asked the servo for its rate "
-        "(the value is the airframe's, as the prior)");
+        "servo rate limit not identifiable from this log (the commands moved at most " +
+        Figure(res.command_rate_max_dps) +
+        " deg/s row to row; a controlled flight seldom drives the servo at its rate): the value "
+        "stays near the airframe's, its prior");
   res.notes.insert(res.notes.end(), log.notes.begin(), log.notes.end());
-  res.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 

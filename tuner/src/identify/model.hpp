@@ -16,8 +16,8 @@ namespace tvc::tuner::identify_detail {
 
 // The residuals' low-pass: a 9-row Hann window (half power near a tenth of the row rate: 10 Hz
 // at 100 Hz), centred (no phase).
-inline constexpr std::array<double, 9> kLowPass = {0.0, 0.1464, 0.5, 0.8536, 1.0,
-                                                   0.8536, 0.5, 0.1464, 0.0};
+inline constexpr std::array<double, 9> kLowPass = {0.0,    0.1464, 0.5,    0.8536, 1.0,
+                                                   0.8536, 0.5,    0.1464, 0.0};
 
 inline double Scalar(double x) { return x; }
 template <class T, int N>
@@ -62,10 +62,11 @@ void PlayStep(const T& in, const T& width, T& out) {
 }
 
 // The residuals (gyro - model) / sigma * sqrt(weight) of segment s on axis a.
-// g: ln tau, ln R, D, ln s, play, wind; p: d0, b, incidence offset; w0: the rate at the segment's first row.
+// g: ln tau, ln R, D, ln s, play, wind; p: d0, b, incidence offset; w0: the rate at the segment's
+// first row.
 template <class T>
-void SegmentResiduals(const IdData& d, int a, const Segment& s, const T* g, const T* p,
-                      const T& w0, double sigma, const std::vector<double>& weight, T* out) {
+void SegmentResiduals(const IdData& d, int a, const Segment& s, const T* g, const T* p, const T& w0,
+                      double sigma, const std::vector<double>& weight, T* out) {
   using std::exp;
   const AxisData& ax = d.axis[static_cast<std::size_t>(a)];
   const T tau = exp(g[kLnTau]);
@@ -105,10 +106,10 @@ void SegmentResiduals(const IdData& d, int a, const Segment& s, const T* g, cons
     const double t0 = d.t[k], t1 = d.t[k + 1];
     const int steps = std::max(1, static_cast<int>(std::ceil((t1 - t0) / d.substep_s - 1e-9)));
     const double h = (t1 - t0) / steps;
-    const T drive = T(d.stiffness[k]) * (ax.incidence[k] + p[kIncidence] +
-                                         (p[kBias] - ax.pad_bias) * (d.t[k] - d.t.front()) +
-                                         ax.wind_coef[k][0] * g[kWindX] +
-                                         ax.wind_coef[k][1] * g[kWindY]);
+    const T drive =
+        T(d.stiffness[k]) *
+        (ax.incidence[k] + p[kIncidence] + (p[kBias] - ax.pad_bias) * (d.t[k] - d.t.front()) +
+         ax.wind_coef[k][0] * g[kWindX] + ax.wind_coef[k][1] * g[kWindY]);
     for (int j = 1; j <= steps; ++j) {
       const T before = servo;
       step(t0 + j * h, h);

@@ -1,14 +1,13 @@
 // The identification's problem; see prepare.hpp.
 #include "prepare.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "tvc/core/atmosphere.hpp"
 #include "tvc/core/math.hpp"
@@ -30,6 +29,8 @@ constexpr double kGyroFloor = (kDegToRad / 16.0) / 3.4641;
 constexpr double kLeastWindowS = 1.0;
 // Rows further apart than this many ticks start a new segment (lost rows).
 constexpr double kGapTicks = 3.0;
+// The BNO055's gyro range: 2000 deg/s.
+constexpr double kGyroClipRadps = 2000.0 * kDegToRad;
 // The wind's profile: the power law above the reference height (data/scenarios/default.toml).
 constexpr double kWindReferenceM = 10.0;
 constexpr double kShear = 0.14;
@@ -151,8 +152,8 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
                       gyro[i - 1][static_cast<std::size_t>(c)]) -
                pad_bias3[static_cast<std::size_t>(c)];
       const double angle = w.norm() * h;
-      if (angle > 0.0) q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w.normalized())))
-                               .normalized();
+      if (angle > 0.0)
+        q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w.normalized()))).normalized();
     }
     const Eigen::Matrix3d R = q.toRotationMatrix();  // body to launch frame
     const auto& vel = (*log.vel_W_mps)[i];
@@ -181,6 +182,7 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
   // The frame's phase against the loop is the servo's own (its PWM timer runs free): the wait
   // is uniform over a frame, its sigma frame / sqrt(12).
   p.res.loop_delay_sigma_s = 1.0 / (airframe.gimbal.update_hz * std::sqrt(12.0));
+  p.res.zero_floor_deg = airframe.gimbal.resolution_deg / std::sqrt(12.0);
   d.substep_s = 0.5 * tick;
 
   // Noise and activity per axis over the predicted rows.
@@ -201,6 +203,12 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
       sq += e * e;
     }
     p.command_rms[a] = std::sqrt(sq / static_cast<double>(idx.size()));
+    for (std::size_t j = 1; j < idx.size(); ++j) {
+      const auto k = static_cast<std::size_t>(idx[j]);
+      p.res.command_rate_max_dps =
+          std::max(p.res.command_rate_max_dps,
+                   std::abs(ax.command[k] - ax.command[k - 1]) / (d.t[k] - d.t[k - 1]) * kRadToDeg);
+    }
     activity = std::max(activity, p.command_rms[a]);
   }
   if (!(activity >= kLeastActivityRad)) {
@@ -210,15 +218,42 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
                   " deg at least; was the control off?)");
   }
 
+  // Clipped gyro rows weigh nothing: at the chip's range, or on a plateau at the largest |rate|
+  // of the window (five rows or more at exactly that value: a range set below the chip's).
+  for (int a = 0; a < kAxes; ++a) {
+    const AxisData& ax = d.axis[a];
+    std::vector<double>& w = p.pb.row_weight[static_cast<std::size_t>(a)];
+    w.assign(m, 1.0);
+    double peak = 0.0;
+    for (int k : idx) peak = std::max(peak, std::abs(ax.gyro[static_cast<std::size_t>(k)]));
+    int at_peak = 0;
+    for (int k : idx) at_peak += std::abs(ax.gyro[static_cast<std::size_t>(k)]) == peak ? 1 : 0;
+    const double clip = at_peak >= 5 ? peak : kGyroClipRadps;
+    int clipped = 0;
+    for (int k : idx) {
+      if (std::abs(ax.gyro[static_cast<std::size_t>(k)]) >= clip * (1.0 - 1e-9)) {
+        w[static_cast<std::size_t>(k)] = 0.0;
+        ++clipped;
+      }
+    }
+    if (clipped > 0) {
+      p.res.notes.push_back(std::to_string(clipped) + " rows of gyro_" + (a == 0 ? "x" : "y") +
+                            " clipped at " + std::to_string(clip) +
+                            " rad/s: left out of the comparison");
+    }
+    p.res.clipped_rows += clipped;
+  }
+
   // Segments: every segment_s, and anew after lost rows.
   int start = first;
   for (int k = first + 1; k <= static_cast<int>(m); ++k) {
     const bool end = k == static_cast<int>(m);
-    const bool gap = !end && d.t[static_cast<std::size_t>(k)] - d.t[static_cast<std::size_t>(k - 1)] >
-                                 kGapTicks * tick;
+    const bool gap =
+        !end &&
+        d.t[static_cast<std::size_t>(k)] - d.t[static_cast<std::size_t>(k - 1)] > kGapTicks * tick;
     const bool full =
-        !end && d.t[static_cast<std::size_t>(k)] - d.t[static_cast<std::size_t>(start)] >=
-                    opt.segment_s;
+        !end &&
+        d.t[static_cast<std::size_t>(k)] - d.t[static_cast<std::size_t>(start)] >= opt.segment_s;
     if (end || gap || full) {
       if (k - 1 > start) d.segments.push_back({start, k - 1});
       start = k;
@@ -233,14 +268,20 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
   // Priors and the starting point.
   Problem& pb = p.pb;
   Priors& pr = pb.prior;
-  pr.centre.global = {std::log(airframe.gimbal.time_constant_s > 0.0
-                                   ? airframe.gimbal.time_constant_s
-                                   : 0.02),
-                      std::log(airframe.gimbal.rate_limit_dps * kDegToRad), 0.0, 0.0,
-                      airframe.gimbal.deadband_deg * kDegToRad, 0.0, 0.0};
-  pr.global_w = {opt.prior_tau_rel,   opt.prior_rate_rel,
-                 0.0,                 opt.prior_scale_rel,
-                 opt.prior_play_deg * kDegToRad, opt.prior_wind_mps,
+  pr.centre.global = {
+      std::log(airframe.gimbal.time_constant_s > 0.0 ? airframe.gimbal.time_constant_s : 0.02),
+      std::log(airframe.gimbal.rate_limit_dps * kDegToRad),
+      0.0,
+      0.0,
+      airframe.gimbal.deadband_deg * kDegToRad,
+      0.0,
+      0.0};
+  pr.global_w = {opt.prior_tau_rel,
+                 opt.prior_rate_rel,
+                 0.0,
+                 opt.prior_scale_rel,
+                 opt.prior_play_deg * kDegToRad,
+                 opt.prior_wind_mps,
                  opt.prior_wind_mps};
   for (int a = 0; a < kAxes; ++a) {
     pr.centre.axis[a] = {0.0, p.pad_bias[a], 0.0};

@@ -13,10 +13,10 @@ namespace tvc::tuner::identify_detail {
 
 struct Prepared {
   Problem pb;
-  std::array<double, kAxes> noise{};      // gyro noise per axis (high-frequency), rad/s
-  std::array<double, kAxes> pad_bias{};   // mean over the INITIAL rows
+  std::array<double, kAxes> noise{};     // gyro noise per axis (high-frequency), rad/s
+  std::array<double, kAxes> pad_bias{};  // mean over the INITIAL rows
   std::array<double, kAxes> command_rms{};
-  IdentifyResult res;                     // window, timing, notes so far
+  IdentifyResult res;  // window, timing, notes so far
 };
 
 // Throws std::runtime_error naming the log when it cannot be identified from.

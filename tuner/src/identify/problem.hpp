@@ -73,8 +73,10 @@ struct Problem {
   Parameters x;
   Priors prior;
   std::array<double, kAxes> sigma{};  // the gyro residuals' sigma per axis
-  // Per row and axis: the Huber loss's weight (iteratively reweighted; 1 in least squares).
+  // Per row and axis: the Huber loss's weight (iteratively reweighted; 1 in least squares) times
+  // the row's own (0: the gyro clipped there).
   std::array<std::vector<double>, kAxes> weight;
+  std::array<std::vector<double>, kAxes> row_weight;
   bool delay_free = true;
 };
 

@@ -55,6 +55,8 @@ Json IdentifyReportJson(const IdentifyResult& r, const std::string& log_path,
   j["window_s"] = Json(std::vector<double>{r.t_start_s, r.t_end_s});
   j["control_rate_hz"] = r.control_rate_hz;
   j["segments"] = r.segments;
+  j["clipped_rows"] = r.clipped_rows;
+  j["command_rate_max_dps"] = r.command_rate_max_dps;
   j["iterations"] = r.iterations;
   j["converged"] = r.converged;
   j["solve_time_s"] = r.solve_time_s;

@@ -22,6 +22,35 @@ std::string Uniform(double value, double sigma, double floor) {
   return fmt::format("[{:.6g}, {:.6g}]", lo, hi);
 }
 
+// The text with the line of `section`'s `key` turned into a comment (the scenario allows a
+// spread or its _sigma form, not both: the identified draw replaces the other form).
+std::string CommentOutKey(const std::string& text, const std::string& section,
+                          const std::string& key) {
+  std::string out;
+  std::string current;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    const std::size_t first = line.find_first_not_of(" \t");
+    const std::string body = first == std::string::npos ? "" : line.substr(first);
+    if (!body.empty() && body[0] == '[') {
+      const std::size_t close = body.find(']');
+      current = close == std::string::npos ? "" : body.substr(1, close - 1);
+    } else if (current == section && body.rfind(key, 0) == 0) {
+      const std::string rest = body.substr(key.size());
+      const std::size_t eq = rest.find_first_not_of(" \t");
+      if (eq != std::string::npos && rest[eq] == '=')
+        line = "# " + line + "  (replaced by the identified draw)";
+    }
+    out += line;
+    if (end < text.size()) out += '\n';
+    pos = end + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string IdentifiedScenarioToml(const IdentifyResult& r, const Airframe& airframe,
@@ -51,16 +80,22 @@ std::string IdentifiedScenarioToml(const IdentifyResult& r, const Airframe& airf
   updates.emplace_back("gimbal.zero_offset_deg",
                        fmt::format("[{:.6g}, {:.6g}]", std::min(zx.value, zy.value) - half,
                                    std::max(zx.value, zy.value) + half));
-  updates.emplace_back("name", fmt::format("\"{} (hardware identified from {})\"",
-                                           base.name, log_path));
-  std::string text = UpdateTomlKeys(base_text, updates);
+  updates.emplace_back("name",
+                       fmt::format("\"{} (hardware identified from {})\"", base.name, log_path));
+  std::string text = base_text;
+  for (const auto& [dotted, value] : updates) {
+    const std::size_t dot = dotted.find('.');
+    if (dot == std::string::npos) continue;
+    text = CommentOutKey(text, dotted.substr(0, dot), dotted.substr(dot + 1) + "_sigma");
+  }
+  text = UpdateTomlKeys(text, updates);
   const std::string head = fmt::format(
       "# Written by tvc-tune identify from {}: the [gimbal] time constant{}, the gimbal zero\n"
       "# offset and the [imu] latency draw the identified values (uniform, the identified mean\n"
       "# and sigma); identified servo time constant {:.4g} +- {:.2g} s, IMU latency (mean read\n"
       "# age) {:.4g} +- {:.2g} s, gimbal zero x {:.3g} +- {:.2g} deg, y {:.3g} +- {:.2g} deg.\n",
-      log_path, rate.identifiable ? ", rate limit" : "", tau.value, tau.sigma, lat.value,
-      lat.sigma, zx.value, zx.sigma, zy.value, zy.sigma);
+      log_path, rate.identifiable ? ", rate limit" : "", tau.value, tau.sigma, lat.value, lat.sigma,
+      zx.value, zx.sigma, zy.value, zy.sigma);
   return head + text;
 }
 

@@ -25,8 +25,8 @@ struct SegmentCost {
   const std::vector<double>* weight;
   template <class T>
   bool operator()(const T* ln_tau, const T* ln_rate, const T* delay, const T* ln_scale,
-                  const T* play, const T* wind_x, const T* wind_y, const T* zero,
-                  const T* bias, const T* incidence, const T* w0, T* r) const {
+                  const T* play, const T* wind_x, const T* wind_y, const T* zero, const T* bias,
+                  const T* incidence, const T* w0, T* r) const {
     const T g[kGlobalCount] = {*ln_tau, *ln_rate, *delay, *ln_scale, *play, *wind_x, *wind_y};
     const T p[kPerAxisCount] = {*zero, *bias, *incidence};
     SegmentResiduals(*d, axis, seg, g, p, *w0, sigma, *weight, r);
@@ -58,35 +58,35 @@ Blocks BuildProblem(Problem& pb, ceres::Problem& problem) {
   for (std::size_t j = 0; j < d.segments.size(); ++j) {
     const Segment& s = d.segments[j];
     for (int a = 0; a < kAxes; ++a) {
-      auto* cost = new ceres::AutoDiffCostFunction<SegmentCost, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1,
-                                                   1, 1, 1, 1, 1>(
+      auto* cost = new ceres::AutoDiffCostFunction<SegmentCost, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1,
+                                                   1, 1, 1, 1>(
           new SegmentCost{&d, a, s, pb.sigma[static_cast<std::size_t>(a)],
                           &pb.weight[static_cast<std::size_t>(a)]},
           s.last - s.first + 1);
       auto& ax = x.axis[static_cast<std::size_t>(a)];
       blocks.segment.push_back(static_cast<int>(j));
-      blocks.data.push_back(problem.AddResidualBlock(cost, nullptr, &x.global[kLnTau], &x.global[kLnRate],
-                               &x.global[kDelay], &x.global[kLnScale], &x.global[kPlay],
-                               &x.global[kWindX], &x.global[kWindY], &ax[kZero], &ax[kBias], &ax[kIncidence],
-                               &x.start_rate[j][static_cast<std::size_t>(a)]));
+      blocks.data.push_back(problem.AddResidualBlock(
+          cost, nullptr, &x.global[kLnTau], &x.global[kLnRate], &x.global[kDelay],
+          &x.global[kLnScale], &x.global[kPlay], &x.global[kWindX], &x.global[kWindY], &ax[kZero],
+          &ax[kBias], &ax[kIncidence], &x.start_rate[j][static_cast<std::size_t>(a)]));
     }
   }
   const Priors& pr = pb.prior;
   for (int i = 0; i < kGlobalCount; ++i) {
     if (pr.global_w[static_cast<std::size_t>(i)] <= 0.0) continue;
-    blocks.prior.push_back(problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
-            new PriorCost{pr.centre.global[static_cast<std::size_t>(i)],
-                          pr.global_w[static_cast<std::size_t>(i)]}),
-        nullptr, &x.global[static_cast<std::size_t>(i)]));
+    blocks.prior.push_back(
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
+                                     new PriorCost{pr.centre.global[static_cast<std::size_t>(i)],
+                                                   pr.global_w[static_cast<std::size_t>(i)]}),
+                                 nullptr, &x.global[static_cast<std::size_t>(i)]));
   }
   for (std::size_t a = 0; a < kAxes; ++a) {
     for (std::size_t i = 0; i < kPerAxisCount; ++i) {
       if (pr.axis_w[a][i] <= 0.0) continue;
-      blocks.prior.push_back(problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
-              new PriorCost{pr.centre.axis[a][i], pr.axis_w[a][i]}),
-          nullptr, &x.axis[a][i]));
+      blocks.prior.push_back(
+          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
+                                       new PriorCost{pr.centre.axis[a][i], pr.axis_w[a][i]}),
+                                   nullptr, &x.axis[a][i]));
     }
   }
   // The delay is a time: never negative (the loop's part alone is positive), never beyond the
@@ -131,7 +131,9 @@ void HuberWeights(Problem& pb, double k) {
     for (const Segment& s : pb.data.segments) {
       for (int row = s.first; row <= s.last; ++row, ++j) {
         const double e = std::abs(r[j]) / pb.sigma[static_cast<std::size_t>(a)];
-        w[static_cast<std::size_t>(row)] = e > k ? k / e : 1.0;
+        w[static_cast<std::size_t>(row)] =
+            pb.row_weight[static_cast<std::size_t>(a)][static_cast<std::size_t>(row)] *
+            (e > k ? k / e : 1.0);
       }
     }
   }
@@ -156,7 +158,7 @@ std::vector<double> RawResiduals(const Problem& pb, int a) {
 Solved SolveStages(Prepared& p, const IdentifyOptions& opt) {
   Problem& pb = p.pb;
   Solved solved;
-  for (auto& w : pb.weight) w.assign(pb.data.t.size(), 1.0);
+  pb.weight = pb.row_weight;
   // 1. The delay scan: the rest fitted at each delay, warm-started along the grid.
   pb.delay_free = false;
   const Parameters start = pb.x;
@@ -248,7 +250,8 @@ bool ParameterCovariances(Problem& pb, Eigen::MatrixXd& naive, Eigen::MatrixXd& 
   const int n = static_cast<int>(params.size());
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, n);
   for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[static_cast<std::size_t>(r)]; k < crs.rows[static_cast<std::size_t>(r) + 1]; ++k)
+    for (int k = crs.rows[static_cast<std::size_t>(r)];
+         k < crs.rows[static_cast<std::size_t>(r) + 1]; ++k)
       J(r, crs.cols[static_cast<std::size_t>(k)]) = crs.values[static_cast<std::size_t>(k)];
   const Eigen::MatrixXd H = J.transpose() * J;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -259,8 +262,7 @@ bool ParameterCovariances(Problem& pb, Eigen::MatrixXd& naive, Eigen::MatrixXd& 
   // The meat: each segment's score (both axes: they share the flight's moments) as one cluster,
   // the priors as the information they state.
   const int clusters = static_cast<int>(pb.data.segments.size());
-  std::vector<Eigen::VectorXd> score(static_cast<std::size_t>(clusters),
-                                     Eigen::VectorXd::Zero(n));
+  std::vector<Eigen::VectorXd> score(static_cast<std::size_t>(clusters), Eigen::VectorXd::Zero(n));
   int row = 0;
   for (std::size_t b = 0; b < blocks.data.size(); ++b) {
     const Segment& seg = pb.data.segments[static_cast<std::size_t>(blocks.segment[b])];

@@ -79,11 +79,18 @@ struct IdentifyResult {
   double control_rate_hz = 0.0;           // from the rows' spacing
   double loop_delay_s = 0.0;              // the firmware's schedule's part of D
   double loop_delay_sigma_s = 0.0;        // its uncertainty: the servo frame's phase
+  // The gimbal zero's floor: the servo's resolution (the command is rounded to it, so a zero
+  // below it is not observable), resolution / sqrt(12), deg.
+  double zero_floor_deg = 0.0;
   std::vector<IdentifiedParameter> parameters;
   std::vector<IdentifyAxis> axes;
   std::vector<std::string> correlation_names;
   std::vector<std::vector<double>> correlation;
   int segments = 0;
+  int clipped_rows = 0;  // gyro rows left out (both axes)
+  // The fastest the commands moved from one row to the next: a servo rate limit above it was
+  // never asked for, so not identifiable.
+  double command_rate_max_dps = 0.0;
   int iterations = 0;
   bool converged = false;
   bool covariance_ok = false;
