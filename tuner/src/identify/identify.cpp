@@ -117,8 +117,9 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   };
   log_param("servo_time_constant_s", "s", kLnTau, 1.0);
   log_param("servo_rate_dps", "deg/s", kLnRate, kRadToDeg);
-  // The rate limit only shows when the commands ask for more than it.
-  if (res.parameters.back().value > res.command_rate_max_dps)
+  // The rate limit only shows when the commands ask for well more than it (twice, row to row:
+  // a move at the rate alone is taken up by the lag).
+  if (2.0 * res.parameters.back().value > res.command_rate_max_dps)
     res.parameters.back().identifiable = false;
   const double s_delay = sd(GlobalIndex(kDelay));
   // The delay has no prior: identifiable when its profile closes on both sides within the range
