@@ -59,7 +59,7 @@ def truths(rep):
 
 names = ["servo_time_constant_s", "servo_rate_dps", "imu_latency_s", "servo_play_deg",
          "gimbal_zero_x_deg", "gimbal_zero_y_deg"]
-stats = {k: {"err": [], "z": [], "flagged": 0} for k in names}
+stats = {k: {"err": [], "z": [], "zi": [], "flagged": 0} for k in names}
 scale, times, rows = [], [], []
 for seed in range(first, first + flights):
     sim = json.load(open(f"{work}/seed{seed}/report.json"))
@@ -71,11 +71,13 @@ for seed in range(first, first + flights):
         e = p[k]["value"] - t[k]
         line += [f"{t[k]:.6g}", f"{p[k]['value']:.6g}", f"{p[k]['sigma']:.4g}",
                  str(int(p[k]["identifiable"]))]
-        if not p[k]["identifiable"]:
-            stats[k]["flagged"] += 1
-            continue
+        z = abs(e) / p[k]["sigma"] if p[k]["sigma"] > 0 else math.inf
         stats[k]["err"].append(abs(e))
-        stats[k]["z"].append(abs(e) / p[k]["sigma"] if p[k]["sigma"] > 0 else math.inf)
+        stats[k]["z"].append(z)
+        if p[k]["identifiable"]:
+            stats[k]["zi"].append(z)
+        else:
+            stats[k]["flagged"] += 1
     scale.append(p["control_effectiveness_scale"]["value"])
     times.append(rep["solve_time_s"])
     rows.append(",".join(line + [f"{scale[-1]:.4f}", f"{rep['solve_time_s']:.4f}"]))
@@ -87,18 +89,18 @@ with open(f"{work}/calibration.csv", "w") as f:
 
 print(f"{flights} flights of the default scenario, seeds {first}-{first + flights - 1}; identify "
       f"time mean {sum(times) / len(times):.3f} s, max {max(times):.3f} s")
+print("every flight (identifiable: the flights not flagged; the last column over those only)")
 print(f"{'parameter':<24} {'identifiable':>12} {'mean |err|':>11} {'max |err|':>10} "
-      f"{'in 1 sigma':>10} {'in 2 sigma':>10}")
+      f"{'in 1 sigma':>10} {'in 2 sigma':>10} {'(identifiable)':>14}")
 for k in names:
     s = stats[k]
     n = len(s["z"])
-    if n == 0:
-        print(f"{k:<24} {0:>6}/{flights:<5} (flagged not identifiable on every flight)")
-        continue
     in1 = sum(z <= 1.0 for z in s["z"]) / n * 100.0
     in2 = sum(z <= 2.0 for z in s["z"]) / n * 100.0
-    print(f"{k:<24} {n:>6}/{flights:<5} {sum(s['err']) / n:>11.4g} {max(s['err']):>10.4g} "
-          f"{in1:>9.0f}% {in2:>9.0f}%")
+    ni = len(s["zi"])
+    in2i = f"{sum(z <= 2.0 for z in s['zi']) / ni * 100.0:.0f}%" if ni else "-"
+    print(f"{k:<24} {ni:>6}/{flights:<5} {sum(s['err']) / n:>11.4g} {max(s['err']):>10.4g} "
+          f"{in1:>9.0f}% {in2:>9.0f}% {in2i:>14}")
 ms = sum(scale) / len(scale)
 sd = math.sqrt(sum((x - ms) ** 2 for x in scale) / max(1, len(scale) - 1))
 print(f"control_effectiveness_scale: mean {ms:.3f}, spread (sd) {sd:.3f} over the flights")

@@ -117,10 +117,11 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   };
   log_param("servo_time_constant_s", "s", kLnTau, 1.0);
   log_param("servo_rate_dps", "deg/s", kLnRate, kRadToDeg);
-  // The rate limit only shows when the commands ask for well more than it (twice, row to row:
-  // a move at the rate alone is taken up by the lag).
-  if (2.0 * res.parameters.back().value > res.command_rate_max_dps)
-    res.parameters.back().identifiable = false;
+  // The rate limit is fitted (a log whose commands drive the servo at its rate moves it), but a
+  // controlled flight does not identify it: on the calibration's 50 flights (docs/commands/
+  // identify.md) none of its truths lay within its sigma, the smoothed limit taking up the
+  // unmodelled servo's share. Flagged, and left out of --write-scenario.
+  res.parameters.back().identifiable = false;
   const double s_delay = sd(GlobalIndex(kDelay));
   // The delay has no prior: identifiable when its profile closes on both sides within the range
   // and its sigma is under a control tick. The IMU latency's sigma adds the loop part's own
@@ -260,12 +261,11 @@ IdentifyResult IdentifyFlight(const Airframe& airframe, const LoggedFlight& log,
                           " times the gyro's noise: the model does not describe this flight "
                           "fully (deadband, backlash, turbulence); the sigmas carry it");
   }
-  if (!res.Get("servo_rate_dps").identifiable)
-    res.notes.push_back(
-        "servo rate limit not identifiable from this log (the commands moved at most " +
-        Figure(res.command_rate_max_dps) +
-        " deg/s row to row; a controlled flight seldom drives the servo at its rate): the value "
-        "stays near the airframe's, its prior");
+  res.notes.push_back(
+      "servo rate limit not identifiable from a flight log (the commands moved at "
+      "most " +
+      Figure(res.command_rate_max_dps) +
+      " deg/s row to row; the value stays near the airframe's, its prior)");
   res.notes.insert(res.notes.end(), log.notes.begin(), log.notes.end());
   res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -1,6 +1,8 @@
 // The identification's problem; see prepare.hpp.
 #include "prepare.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -77,8 +79,8 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
   }
   if (log.time_s[a1] - log.time_s[exit] < kLeastWindowS) {
     Fail(log, "the controlled flight after the rail lasts " +
-                  std::to_string(log.time_s[a1] - log.time_s[exit]) + " s, under the " +
-                  std::to_string(kLeastWindowS) + " s identify needs");
+                  fmt::format("{:.3g}", log.time_s[a1] - log.time_s[exit]) + " s, under the " +
+                  fmt::format("{:.3g}", kLeastWindowS) + " s identify needs");
   }
 
   // The gyro's pad bias per axis.
@@ -213,8 +215,9 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
   }
   if (!(activity >= kLeastActivityRad)) {
     Fail(log, "no control activity to identify from: the gimbal command varies by " +
-                  std::to_string(activity * kRadToDeg) + " deg RMS over the controlled ascent (" +
-                  std::to_string(kLeastActivityRad * kRadToDeg) +
+                  fmt::format("{:.3g}", activity * kRadToDeg) +
+                  " deg RMS over the controlled ascent (" +
+                  fmt::format("{:.3g}", kLeastActivityRad * kRadToDeg) +
                   " deg at least; was the control off?)");
   }
 
@@ -238,7 +241,7 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
     }
     if (clipped > 0) {
       p.res.notes.push_back(std::to_string(clipped) + " rows of gyro_" + (a == 0 ? "x" : "y") +
-                            " clipped at " + std::to_string(clip) +
+                            " clipped at " + fmt::format("{:.4g}", clip) +
                             " rad/s: left out of the comparison");
     }
     p.res.clipped_rows += clipped;
