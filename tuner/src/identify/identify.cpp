@@ -118,9 +118,10 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   log_param("servo_time_constant_s", "s", kLnTau, 1.0);
   log_param("servo_rate_dps", "deg/s", kLnRate, kRadToDeg);
   // The rate limit is fitted (a log whose commands drive the servo at its rate moves it), but a
-  // controlled flight does not identify it: on the calibration's 50 flights (docs/commands/
-  // identify.md) none of its truths lay within its sigma, the smoothed limit taking up the
-  // unmodelled servo's share. Flagged, and left out of --write-scenario.
+  // controlled flight does not identify it: on the calibration's 50 flights
+  // (docs/commands/identify.md) its error was 17 deg/s on average, against the prior's 27 deg/s,
+  // and on the flights where its sigma looked small the truth was not within it (the smoothed
+  // limit takes up the unmodelled servo's share). Flagged, and left out of --write-scenario.
   res.parameters.back().identifiable = false;
   const double s_delay = sd(GlobalIndex(kDelay));
   // The delay has no prior: identifiable when its profile closes on both sides within the range
