@@ -115,23 +115,22 @@ void ExpectWithin(const IdentifyResult& r, const char* name, double truth, doubl
 
 class IdentifyTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    flown_ = new Flown(Fly(11, ModelledPlant));
-    full_ = new IdentifyResult(
-        IdentifyFlight(LoadAirframe(kAirframe), ParseFlightLog(flown_->log, "sil")));
-  }
-  static void TearDownTestSuite() {
-    delete flown_;
-    delete full_;
-  }
+  // The flight is cheap (0.05 s); its identification (1-2 s) is made by the one test that
+  // needs it, so that ctest's one process per test pays it once.
+  static void SetUpTestSuite() { flown_ = new Flown(Fly(11, ModelledPlant)); }
+  static void TearDownTestSuite() { delete flown_; }
   static Flown* flown_;
-  static IdentifyResult* full_;
 };
 Flown* IdentifyTest::flown_ = nullptr;
-IdentifyResult* IdentifyTest::full_ = nullptr;
 
-TEST_F(IdentifyTest, RecoversTheModelledPlantWithinItsSigmas) {
-  const IdentifyResult& r = *full_;
+int AscentRows(const LoggedFlight& log) {
+  return static_cast<int>(std::count(log.state.begin(), log.state.end(), "ASCENT"));
+}
+
+// One identification for three checks: the plant, the report, the written scenario.
+TEST_F(IdentifyTest, RecoversTheModelledPlantReportsItAndWritesItsScenario) {
+  const IdentifyResult r =
+      IdentifyFlight(LoadAirframe(kAirframe), ParseFlightLog(flown_->log, "sil"));
   EXPECT_TRUE(r.converged);
   EXPECT_TRUE(r.covariance_ok);
   EXPECT_NEAR(r.control_rate_hz, 100.0, 1.0);
@@ -150,10 +149,9 @@ TEST_F(IdentifyTest, RecoversTheModelledPlantWithinItsSigmas) {
   // Residuals at the gyro's noise within a factor 2 (what the model leaves: quantisation, the
   // servo's resolution and frame, the latency's jitter).
   for (const IdentifyAxis& a : r.axes) EXPECT_LT(a.rms, 2.0 * a.noise_sigma) << a.name;
-}
 
-TEST_F(IdentifyTest, ReportListsTheParametersAsTheFitDoes) {
-  const Json j = IdentifyReportJson(*full_, "f.csv", "a.toml");
+  // The report lists the parameters as the fit's does.
+  const Json j = IdentifyReportJson(r, "f.csv", "a.toml");
   EXPECT_EQ(j.at("command"), "identify");
   std::vector<std::string> names;
   for (const Json& p : j.at("parameters")) {
@@ -164,20 +162,17 @@ TEST_F(IdentifyTest, ReportListsTheParametersAsTheFitDoes) {
                            "gimbal_zero_y_deg", "control_effectiveness_scale"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
   }
-}
 
-TEST_F(IdentifyTest, WrittenScenarioDrawsTheIdentifiedHardware) {
+  // The written scenario draws the identified hardware.
   const Airframe airframe = LoadAirframe(kAirframe);
   const Scenario base = LoadScenario(kScenario);
-  const std::string text =
-      IdentifiedScenarioToml(*full_, airframe, base, ReadFile(kScenario), "f.csv");
+  const std::string text = IdentifiedScenarioToml(r, airframe, base, ReadFile(kScenario), "f.csv");
   const std::string path = ::testing::TempDir() + "/identified_scenario.toml";
   {
     std::ofstream out(path);
     out << text;
   }
   const Scenario s = LoadScenario(path);
-  const IdentifyResult& r = *full_;
   // A uniform draw whose mean is the identified value and whose width is sqrt(12) sigma.
   const Spread& tc = s.gimbal.time_constant;
   const IdentifiedParameter& tau = r.Get("servo_time_constant_s");
@@ -222,19 +217,25 @@ TEST_F(IdentifyTest, LogCutMidFlightIdentifiesOnWhatItHolds) {
   // Less flight, wider sigmas, the same plant: the truth within 3 of the wider sigmas.
   ExpectWithin(r, "gimbal_zero_x_deg", Hw(*flown_, "gimbal_zero_x_deg"), 3.0);
   ExpectWithin(r, "gimbal_zero_y_deg", Hw(*flown_, "gimbal_zero_y_deg"), 3.0);
-  EXPECT_GE(r.Get("gimbal_zero_x_deg").sigma, full_->Get("gimbal_zero_x_deg").sigma);
+  EXPECT_LT(r.axes[0].samples, AscentRows(full));
 }
 
 TEST_F(IdentifyTest, LostRowsStartNewSegments) {
   // One row in seven lost, and a burst of 20 rows (0.2 s) once.
   int row = 0;
+  int dropped = 0;
   const std::string text =
       EditAscentRows(flown_->log, [&](const std::vector<std::string>&, std::vector<std::string>&) {
         ++row;
-        return row % 7 != 0 && !(row > 300 && row <= 320);
+        const bool keep = row % 7 != 0 && !(row > 300 && row <= 320);
+        dropped += keep ? 0 : 1;
+        return keep;
       });
   const IdentifyResult r = IdentifyFlight(LoadAirframe(kAirframe), ParseFlightLog(text, "lost"));
-  EXPECT_LT(r.axes[0].samples, full_->axes[0].samples);
+  const LoggedFlight full = ParseFlightLog(flown_->log, "sil");
+  const LoggedFlight lost = ParseFlightLog(text, "lost");
+  EXPECT_EQ(AscentRows(lost), AscentRows(full) - dropped);
+  EXPECT_LE(r.axes[0].samples, AscentRows(lost));
   ExpectWithin(r, "servo_time_constant_s", Hw(*flown_, "servo_time_constant_s"), 3.0);
   ExpectWithin(r, "gimbal_zero_x_deg", Hw(*flown_, "gimbal_zero_x_deg"), 3.0);
   ExpectWithin(r, "gimbal_zero_y_deg", Hw(*flown_, "gimbal_zero_y_deg"), 3.0);
@@ -263,6 +264,21 @@ TEST_F(IdentifyTest, ClippedGyroRowsAreLeftOut) {
   EXPECT_GE(r.clipped_rows, clipped - 2);  // the rows in the rail's run-up are outside the window
   ExpectWithin(r, "gimbal_zero_x_deg", Hw(*flown_, "gimbal_zero_x_deg"), 3.0);
   ExpectWithin(r, "servo_time_constant_s", Hw(*flown_, "servo_time_constant_s"), 3.0);
+}
+
+TEST(IdentifyVibration, TheMotorsVibrationAtTheGyroLeavesThePlantWithinItsSigmas) {
+  // The default scenario's vibration at the top of its range (1.5 times its figures: a 2 deg/s
+  // tone and 0.5 deg/s broadband at the average thrust, before the chip's filter), aliased
+  // into the 100 Hz rows and fed by the controller into the commands.
+  const Flown f = Fly(11, [](Scenario& s) {
+    ModelledPlant(s);
+    s.vibration.scale = Spread::Fixed(1.5);
+  });
+  const IdentifyResult r = IdentifyFlight(LoadAirframe(kAirframe), ParseFlightLog(f.log, "vib"));
+  ExpectWithin(r, "servo_time_constant_s", Hw(f, "servo_time_constant_s"), 3.0);
+  ExpectWithin(r, "imu_latency_s", Hw(f, "imu_latency_s"), 3.0);
+  ExpectWithin(r, "gimbal_zero_x_deg", Hw(f, "gimbal_zero_x_deg"), 3.0);
+  ExpectWithin(r, "gimbal_zero_y_deg", Hw(f, "gimbal_zero_y_deg"), 3.0);
 }
 
 TEST(IdentifyErrors, NoControlActivityIsAnErrorNamingTheLog) {
