@@ -49,8 +49,8 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
   Require(a.mass.mass_kg > 0.0, a, "mass.mass_kg must be > 0");
   Require(a.mass.inertia_transverse_kgm2 > 0.0 && a.mass.inertia_axial_kgm2 > 0.0, a,
           "mass inertias must be > 0");
-  Require(m.loaded_kg > m.propellant_kg && m.propellant_kg > 0.0, a,
-          "motor: loaded mass must exceed propellant mass > 0");
+  Require(m.loaded_kg >= m.propellant_kg && m.propellant_kg > 0.0, a,
+          "motor: loaded mass must be at least the propellant mass > 0");
   Require(var.thrust_scale > 0.0 && var.mass_scale > 0.0 && var.inertia_scale > 0.0 &&
               var.cd_scale >= 0.0 && var.ignition_delay_s >= 0.0,
           a, "variation: scales must be positive and the ignition delay >= 0");
@@ -93,6 +93,11 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
       a.aero.reference_area_m2.value_or(0.25 * kPi * a.body.diameter_m * a.body.diameter_m);
   v.cd = a.aero.cd * var.cd_scale;
   v.drag_curve = DragCurve(a.aero.cd_mach);
+  if (!a.aero.cd_mach_power_on.empty()) {
+    Require(!a.aero.cd_mach.empty(), a,
+            "aero.cd_mach_power_on needs the power-off curve (aero.cd_mach or aero.cd_mach_file)");
+    v.drag_curve_power_on = DragCurve(a.aero.cd_mach_power_on, a.aero.cd_mach.front()[1]);
+  }
   const BarrowmanResult b = Barrowman(a);
   if (a.aero.cn_alpha_per_rad || a.aero.cp_m) {
     // Given figures replace the estimate; damping then treats them as one lifting component.

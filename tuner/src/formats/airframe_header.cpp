@@ -102,13 +102,22 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   FirmwareDragCurve drag;
   drag.mach = {0.0};
   drag.ratio = {1.0};
-  if (!a.aero.cd_mach.empty()) drag = SimplifyDragCurve(a.aero.cd_mach, fw::kMaxDragCurvePoints);
+  // The flight computer uses its drag only while the motor burns (the estimator's thrust, and so
+  // its propellant, mass and centre of mass, is the measured acceleration plus the drag; after
+  // burnout the thrust is zero whatever the drag): with two curves the header carries the power-on
+  // one, as multipliers of the same kCd (the power-off curve's first C_d).
+  const bool power_on = !a.aero.cd_mach_power_on.empty() && !a.aero.cd_mach.empty();
+  const auto& given = power_on ? a.aero.cd_mach_power_on : a.aero.cd_mach;
+  if (!given.empty()) drag = SimplifyDragCurve(given, fw::kMaxDragCurvePoints);
+  if (power_on) {
+    const double to_kcd = given.front()[1] / a.aero.cd_mach.front()[1];
+    for (double& r : drag.ratio) r *= to_kcd;
+  }
   if (drag.mach.size() < drag.given_points) {
-    h.comment_lines.push_back(
-        fmt::format("drag curve: the airframe's {} points simplified to {}; C_d within {:.3g} of "
-                    "the airframe's "
-                    "at every Mach",
-                    drag.given_points, drag.mach.size(), drag.max_cd_error));
+    h.comment_lines.push_back(fmt::format(
+        "drag curve{}: the airframe's {} points simplified to {}; C_d within {:.3g} "
+        "of the airframe's at every Mach",
+        power_on ? " (power on)" : "", drag.given_points, drag.mach.size(), drag.max_cd_error));
   }
   h.arrays.emplace_back("kDragCurveMach", drag.mach);
   h.arrays.emplace_back("kDragCurveRatio", drag.ratio);

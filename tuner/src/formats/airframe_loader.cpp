@@ -315,7 +315,8 @@ class AirframeLoader {
   void Drag() {
     DragKeysExclusive();
     const std::string curve_key = DragCurve();
-    DragCurveValid(curve_key);
+    DragCurveValid(curve_key, a_.aero.cd_mach);
+    PowerOnCurve();
     if (a_.aero.cd_mach.empty() && !r_.Has("aero.cd")) {
       try {
         a_.aero.cd_mach = GeometryDragCurve(a_);
@@ -325,6 +326,7 @@ class AirframeLoader {
       a_.aero.cd_source = DragSource::kGeometry;
     }
     for (auto& p : a_.aero.cd_mach) p[1] *= a_.aero.cd_scale;
+    for (auto& p : a_.aero.cd_mach_power_on) p[1] *= a_.aero.cd_scale;
     if (r_.Has("aero.cd")) {
       a_.aero.cd = r_.Number("aero.cd");
       if (a_.aero.cd_mach.empty()) a_.aero.cd_source = DragSource::kConstant;
@@ -366,9 +368,36 @@ class AirframeLoader {
     return "aero.cd_mach";
   }
 
+  // The power-on curve (aero.cd_mach_power_on or its _file), flown while the motor burns: beside
+  // a given power-off curve only (its first C_d is the reference of both).
+  void PowerOnCurve() {
+    const bool inline_curve = r_.Has("aero.cd_mach_power_on");
+    const bool file_curve = r_.Has("aero.cd_mach_power_on_file");
+    if (inline_curve && file_curve) {
+      r_.Fail("aero.cd_mach_power_on_file",
+              "give aero.cd_mach_power_on or aero.cd_mach_power_on_file, not both");
+    }
+    std::string key = "aero.cd_mach_power_on";
+    if (auto f = r_.OptString("aero.cd_mach_power_on_file")) {
+      key = "aero.cd_mach_power_on_file";
+      if (f->empty()) r_.Fail(key, "empty path");
+      try {
+        a_.aero.cd_mach_power_on = ReadDragCurveCsv(Beside(path_, *f));
+      } catch (const std::runtime_error& e) {
+        r_.Fail(key, e.what());
+      }
+    } else {
+      a_.aero.cd_mach_power_on = r_.PointTable("aero.cd_mach_power_on", "Mach, C_d");
+    }
+    if (a_.aero.cd_mach_power_on.empty()) return;
+    if (a_.aero.cd_mach.empty()) {
+      r_.Fail(key, "needs the power-off curve beside it (aero.cd_mach or aero.cd_mach_file)");
+    }
+    DragCurveValid(key, a_.aero.cd_mach_power_on);
+  }
+
   // C_d against Mach: Mach from >= 0 strictly increasing, C_d > 0.
-  void DragCurveValid(const std::string& key) {
-    const auto& curve = a_.aero.cd_mach;
+  void DragCurveValid(const std::string& key, const std::vector<std::array<double, 2>>& curve) {
     for (std::size_t i = 0; i < curve.size(); ++i) {
       const auto& [mach, cd] = curve[i];
       const std::string at = "point " + std::to_string(i + 1) + ": ";
@@ -411,9 +440,65 @@ class AirframeLoader {
       if (motor_override) throw;
       r_.Fail("motor.file", e.what());
     }
+    ThrustCsvFiguresOfFile(motor_path, motor_override.has_value());
     MotorPosition();
     MotorFigures(!motor_override);
     return motor_bytes;
+  }
+
+  // A thrust-curve CSV motor states no masses: the airframe gives them (motor.propellant_mass_kg,
+  // dry_mass_kg, length_m, casing_radius_m, burn_time_s). With a motor file that states its own
+  // (.eng, .rse) the keys are refused; with a --motor of that kind they are type-checked and left.
+  void ThrustCsvFiguresOfFile(const std::filesystem::path& motor_path, bool overridden) {
+    static const char* const kKeys[] = {"motor.propellant_mass_kg", "motor.dry_mass_kg",
+                                        "motor.length_m", "motor.burn_time_s"};
+    MotorMountParams& m = a_.motor;
+    m.propellant_mass_kg = r_.OptNumber("motor.propellant_mass_kg");
+    m.dry_mass_kg = r_.OptNumber("motor.dry_mass_kg");
+    m.length_m = r_.OptNumber("motor.length_m");
+    m.burn_time_s = r_.OptNumber("motor.burn_time_s");
+    if (!IsThrustCsv(motor_path)) {
+      for (const char* key : kKeys) {
+        if (r_.Has(key) && !overridden) {
+          r_.Fail(key, "only with a thrust-curve CSV motor (" + m.file +
+                           " states the motor's masses itself)");
+        }
+      }
+      m.propellant_mass_kg.reset();
+      m.dry_mass_kg.reset();
+      m.length_m.reset();
+      m.burn_time_s.reset();
+      return;
+    }
+    const auto need = [&](const char* key, const std::optional<double>& v) {
+      if (!v) {
+        r_.Fail(key, "missing: " + m.file + " is a thrust-curve CSV, which states no masses");
+      }
+      return *v;
+    };
+    ThrustCsvFigures f;
+    f.propellant_mass_kg = need("motor.propellant_mass_kg", m.propellant_mass_kg);
+    r_.Positive("motor.propellant_mass_kg", f.propellant_mass_kg);
+    f.dry_mass_kg = m.dry_mass_kg.value_or(0.0);
+    if (!(f.dry_mass_kg >= 0.0)) r_.Fail("motor.dry_mass_kg", "must be >= 0");
+    f.length_m = need("motor.length_m", m.length_m);
+    r_.Positive("motor.length_m", f.length_m);
+    const std::optional<double> radius = r_.OptNumber("motor.casing_radius_m");
+    f.diameter_m = 2.0 * need("motor.casing_radius_m", radius);
+    r_.Positive("motor.casing_radius_m", f.diameter_m);
+    f.burn_time_s = m.burn_time_s;
+    if (f.burn_time_s) {
+      const double last = a_.motor_data.time_s.back();
+      if (!(*f.burn_time_s > 0.0 && *f.burn_time_s <= last)) {
+        r_.Fail("motor.burn_time_s", "must lie in (0, the curve's last time " + Num(last) +
+                                         " s], got " + Num(*f.burn_time_s));
+      }
+    }
+    try {
+      a_.motor_data = ThrustCsvMotor(std::move(a_.motor_data), f);
+    } catch (const std::runtime_error& e) {
+      r_.Fail("motor.file", e.what());
+    }
   }
 
   // The nozzle exit: aft of the nose tip by at least the motor's length, at most a motor length

@@ -91,6 +91,11 @@ std::optional<std::string> TopHandValue(const std::string& key, const Airframe& 
   }
   if (key == "aero.cd_mach") return curve ? std::optional(Points(a.aero.cd_mach)) : std::nullopt;
   if (key == "aero.cd_mach_file") return std::nullopt;  // its curve is written inline
+  if (key == "aero.cd_mach_power_on") {
+    if (!curve || a.aero.cd_mach_power_on.empty()) return std::nullopt;
+    return Points(a.aero.cd_mach_power_on);
+  }
+  if (key == "aero.cd_mach_power_on_file") return std::nullopt;  // written inline too
   if (key == "aero.cp_m") return a.aero.cp_m ? std::optional(F(*a.aero.cp_m)) : std::nullopt;
   if (key == "motor.file")
     return own_motor ? std::optional(TomlString(a.motor.file)) : std::nullopt;
@@ -102,6 +107,14 @@ std::optional<std::string> TopHandValue(const std::string& key, const Airframe& 
   }
   if (key == "motor.casing_radius_m") {
     return own_motor ? std::optional(F(a.motor.casing_radius_m)) : std::nullopt;
+  }
+  for (const auto& [name, value] :
+       {std::pair{"motor.propellant_mass_kg", a.motor.propellant_mass_kg},
+        std::pair{"motor.dry_mass_kg", a.motor.dry_mass_kg},
+        std::pair{"motor.length_m", a.motor.length_m},
+        std::pair{"motor.burn_time_s", a.motor.burn_time_s}}) {
+    if (key != name) continue;
+    return own_motor && value ? std::optional(F(*value)) : std::nullopt;
   }
   if (key == "motor.exhaust_velocity_mps") {
     if (!own_motor || !a.motor.exhaust_velocity_mps) return std::nullopt;

@@ -138,6 +138,14 @@ AirframeSchema MakeAirframeSchema() {
       A::Hand("aero.cd_mach_file", K::kString, "", "none", NoLimits(),
               "the same curve as CSV (Mach,C_d rows, an optional header line, # comments), "
               "relative to the airframe file; not with cd_mach"),
+      A::Hand("aero.cd_mach_power_on", K::kPoints, "", "none (cd_mach throughout)", NoLimits(),
+              "C_d against Mach while the motor burns (thrust > 0), as cd_mach; needs cd_mach or "
+              "cd_mach_file (the power-off curve, whose first C_d both are multiples of); "
+              "cd_scale and cd apply to both; the header carries this one (\"Generated "
+              "header\")"),
+      A::Hand("aero.cd_mach_power_on_file", K::kString, "", "none", NoLimits(),
+              "the power-on curve as CSV (as cd_mach_file), relative to the airframe file; not "
+              "with cd_mach_power_on"),
       A::Number("aero.cd_scale", AT(aero.cd_scale), "", Positive(),
                 "multiplies every point of the curve (given or estimated); not with cd"),
       A::Number("aero.surface_roughness_m", AT(aero.surface_roughness_m), "m", NonNegative(),
@@ -155,17 +163,32 @@ AirframeSchema MakeAirframeSchema() {
       A::Number("aero.pitch_damping", AT(aero.pitch_damping), "1/rad", NoLimits(),
                 "extra damping-moment coefficient C_mq, added to the fin/body estimate"),
       A::Hand("motor.file", K::kString, "", "required (or --motor)", NoLimits(),
-              ".eng or .rse, relative to the airframe file; FILE:DESIGNATION or "
-              "FILE:MAKER:DESIGNATION picks from a multi-motor file"),
+              ".eng, .rse or a thrust-curve .csv (time_s,thrust_N rows, as RocketPy takes them; "
+              "its masses from the keys below), relative to the airframe file; FILE:DESIGNATION "
+              "or FILE:MAKER:DESIGNATION picks from a multi-motor file"),
+      A::Hand("motor.propellant_mass_kg", K::kNumber, "kg", "required with a .csv motor",
+              Positive(),
+              "a thrust-curve CSV motor's propellant (burnt in proportion to the impulse); only "
+              "with a .csv motor"),
+      A::Hand("motor.dry_mass_kg", K::kNumber, "kg", "0 (the casing in mass.mass_kg)",
+              NonNegative(), "a .csv motor's mass without propellant; only with a .csv motor"),
+      A::Hand("motor.length_m", K::kNumber, "m", "required with a .csv motor", Positive(),
+              "a .csv motor's length (the casing and propellant as tubes of it); only with a .csv "
+              "motor"),
+      A::Hand("motor.burn_time_s", K::kNumber, "s", "the curve's last point", Positive(),
+              "a .csv motor's burn: the curve is cut there (thrust interpolated, none after), as "
+              "RocketPy's burn_time crops its thrust source; in (0, the last point]; only with a "
+              ".csv motor"),
       A::Hand("motor.position_m", K::kNumber, "m", "required", NoLimits(),
               "nozzle exit station, in (0, body length + motor length]"),
       A::Hand("motor.cg_from_nozzle_m", K::kNumber, "m",
               "the .rse's centre of mass at ignition, else half the motor's length", NoLimits(),
               "motor centre of mass forward of the nozzle exit, in (0, motor length]; with "
               "--motor, the new file's"),
-      A::Hand("motor.casing_radius_m", K::kNumber, "m", "half the motor's diameter", Positive(),
-              "casing as a thin tube of the motor's length, within the body; with --motor, the "
-              "new file's"),
+      A::Hand("motor.casing_radius_m", K::kNumber, "m",
+              "half the motor's diameter (required with a .csv motor)", Positive(),
+              "casing as a thin tube of the motor's length, within the body (a .csv motor's "
+              "propellant a cylinder of this radius); with --motor, the new file's"),
       A::Hand("motor.exhaust_velocity_mps", K::kNumber, "m/s", "total impulse / propellant mass",
               Positive(),
               "effective exhaust velocity (mass flow = thrust / v_e); with --motor, the new "

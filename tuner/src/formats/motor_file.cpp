@@ -50,10 +50,114 @@ std::vector<MotorData> ParseAny(const std::filesystem::path& path, const std::st
                              "or a RockSim .rse engine list)");
   }
   if (IsRse(path)) return ParseRse(bytes, path.string());
+  if (IsThrustCsv(path)) return {ParseThrustCsv(bytes, path.string())};
   return ParseRaspLibrary(bytes, path.string(), skipped);
 }
 
 }  // namespace
+
+bool IsThrustCsv(const std::filesystem::path& path) {
+  return Lower(path.extension().string()) == ".csv";
+}
+
+MotorData ParseThrustCsv(const std::string& text, const std::string& source) {
+  MotorData m;
+  m.source = source;
+  m.designation = std::filesystem::path(source).stem().string();
+  std::size_t pos = 0;
+  int line_no = 0;
+  bool first_content = true;
+  const auto fail = [&](int line, const std::string& what) -> void {
+    throw std::runtime_error(source + ":" + std::to_string(line) + ": " + what);
+  };
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
+    std::vector<std::string> cells;
+    for (std::size_t i = 0; i < line.size();) {
+      while (i < line.size() && line[i] == ' ') ++i;
+      std::size_t j = i;
+      while (j < line.size() && line[j] != ' ') ++j;
+      if (j > i) cells.push_back(line.substr(i, j - i));
+      i = j;
+    }
+    if (cells.empty()) continue;
+    double v[2] = {0.0, 0.0};
+    bool numeric = cells.size() == 2;
+    for (std::size_t i = 0; numeric && i < 2; ++i) {
+      char* stop = nullptr;
+      v[i] = std::strtod(cells[i].c_str(), &stop);
+      numeric = stop != cells[i].c_str() && *stop == '\0' && std::isfinite(v[i]);
+    }
+    if (!numeric) {
+      if (first_content) {
+        first_content = false;
+        continue;  // a header line of names ("time,thrust")
+      }
+      fail(line_no, "expected two numbers \"time_s,thrust_N\", got \"" + line + "\"");
+    }
+    first_content = false;
+    const double t = v[0], f = v[1];
+    if (t < 0.0) fail(line_no, "time must not be negative, got " + cells[0]);
+    if (f < 0.0) fail(line_no, "thrust must not be negative, got " + cells[1]);
+    if (!m.time_s.empty() && !(t > m.time_s.back())) {
+      fail(line_no,
+           "time " + cells[0] + " s must be above the previous row's (strictly increasing)");
+    }
+    if (m.time_s.empty() && t > 0.0) {
+      m.time_s.push_back(0.0);
+      m.thrust_n.push_back(0.0);
+    }
+    m.time_s.push_back(t);
+    m.thrust_n.push_back(f);
+  }
+  if (m.time_s.size() < 2) fail(line_no, "the thrust curve needs at least 2 points");
+  if (!(*std::max_element(m.thrust_n.begin(), m.thrust_n.end()) > 0.0)) {
+    fail(line_no, "the thrust curve never rises above zero");
+  }
+  return m;
+}
+
+MotorData ThrustCsvMotor(MotorData m, const ThrustCsvFigures& f) {
+  const auto fail = [&](const std::string& what) -> void {
+    throw std::runtime_error(m.source + ": " + what);
+  };
+  if (!(f.propellant_mass_kg > 0.0)) fail("propellant mass must be > 0");
+  if (!(f.dry_mass_kg >= 0.0) || !std::isfinite(f.dry_mass_kg)) fail("dry mass must be >= 0");
+  if (!(f.length_m > 0.0) || !std::isfinite(f.length_m)) fail("length must be > 0");
+  if (!(f.diameter_m > 0.0) || !std::isfinite(f.diameter_m)) fail("diameter must be > 0");
+  m.propellant_kg = f.propellant_mass_kg;
+  m.loaded_kg = f.propellant_mass_kg + f.dry_mass_kg;
+  m.length_m = f.length_m;
+  m.diameter_m = f.diameter_m;
+  if (f.burn_time_s) {
+    const double tb = *f.burn_time_s;
+    if (!(tb > 0.0 && tb <= m.time_s.back())) {
+      fail("burn time " + std::to_string(tb) + " s must lie in (0, the curve's last time " +
+           std::to_string(m.time_s.back()) + " s]");
+    }
+    std::size_t k = 1;
+    while (k < m.time_s.size() && m.time_s[k] < tb) ++k;  // first point at or after tb
+    if (m.time_s[k] > tb) {
+      const double w = (tb - m.time_s[k - 1]) / (m.time_s[k] - m.time_s[k - 1]);
+      m.thrust_n[k] = m.thrust_n[k - 1] + w * (m.thrust_n[k] - m.thrust_n[k - 1]);
+      m.time_s[k] = tb;
+    }
+    m.time_s.resize(k + 1);
+    m.thrust_n.resize(k + 1);
+    if (!(*std::max_element(m.thrust_n.begin(), m.thrust_n.end()) > 0.0)) {
+      fail("the thrust curve cut at the burn time never rises above zero");
+    }
+  }
+  return m;
+}
 
 std::vector<MotorData> ParseRse(const std::string& text, const std::string& source) {
   pugi::xml_document doc;

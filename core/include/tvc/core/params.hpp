@@ -37,7 +37,8 @@ struct MotorData {
   double loaded_kg = 0.0;
   std::string maker;
   std::vector<double> time_s;    // strictly increasing, time_s[0] == 0
-  std::vector<double> thrust_n;  // thrust_n[0] == 0, all >= 0
+  std::vector<double> thrust_n;  // all >= 0; thrust_n[0] == 0 but for a thrust-curve CSV that
+                                 // starts at t = 0 with thrust (RocketPy's files do)
   // Centre of mass of the loaded motor, forward of the nozzle exit, when the file gives it
   // (.rse: its cg at t = 0); the airframe's motor.cg_from_nozzle_m defaults to it, else to
   // length_m / 2.
@@ -159,6 +160,10 @@ struct AeroParams {
   // (drag_curve.hpp). Empty: C_d is constant. The loader fills it from aero.cd_mach,
   // aero.cd_mach_file or the geometry estimate (drag_estimate.hpp), times aero.cd_scale.
   std::vector<std::array<double, 2>> cd_mach;
+  // Optional C_d against Mach while the motor burns (thrust > 0), from aero.cd_mach_power_on or
+  // its _file: divided by cd_mach's first C_d (one C_d0 and one fitted scale carry both), times
+  // aero.cd_scale. Empty: cd_mach in every phase. Needs a given cd_mach.
+  std::vector<std::array<double, 2>> cd_mach_power_on;
   DragSource cd_source = DragSource::kConstant;
   double cd_scale = 1.0;               // applied to the curve (given or estimated)
   double surface_roughness_m = 60e-6;  // for the geometry estimate (OpenRocket's "regular paint")
@@ -177,6 +182,12 @@ struct MotorMountParams {
   double cg_from_nozzle_m = 0.116;             // motor centre of mass forward of the nozzle
   double casing_radius_m = 0.019;              // casing as a thin tube of the motor's length
   std::optional<double> exhaust_velocity_mps;  // default: total impulse / propellant mass
+  // A thrust-curve CSV motor (its file holds only the curve): the figures the airframe states,
+  // as RocketPy's SolidMotor and GenericMotor take them (MotorData is filled from them).
+  std::optional<double> propellant_mass_kg;
+  std::optional<double> dry_mass_kg;  // default 0: the casing counted in the rocket's mass
+  std::optional<double> length_m;
+  std::optional<double> burn_time_s;  // default: the curve's last point
 };
 
 struct GimbalParams {

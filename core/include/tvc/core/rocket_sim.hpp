@@ -135,9 +135,10 @@ class RocketSim {
   // Refreshes c_ for the inputs (the gimbal rotation only when the angles changed).
   void UpdateConst(const SimInputs& in);
   double ChuteCds(double t) const;
-  // Axial C_d at air speed squared `speed2` and height z above the site (force_laws.hpp).
-  double DragCoefficient(double speed2, double z) const {
-    return DragCoefficientAt(veh_.cd, &veh_.drag_curve, speed2, veh_.site_elevation_m + z);
+  // Axial C_d at air speed squared `speed2`, height z above the site and thrust `thrust`
+  // (force_laws.hpp; the power-on curve while the motor pushes, when the airframe gives one).
+  double DragCoefficient(double speed2, double z, double thrust) const {
+    return DragCoefficientAt(veh_.cd, veh_.DragCurveAt(thrust), speed2, veh_.site_elevation_m + z);
   }
   double GravityAt(double z) const {
     return veh_.gravity_inverse_square ? isa::Gravity(veh_.site_elevation_m + z, true) : kG0;

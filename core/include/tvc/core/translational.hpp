@@ -4,7 +4,8 @@
 //   m(t) a_W = F_thrust + D + m g,  g = (0, 0, -g0)
 //   F_thrust = s F((t - t_ign)) along the rocket axis;  m(t) = m_dry + m_p - min(s I(t - t_ign) /
 //   v_e, m_p) (mass_model.hpp);  D = axial drag on the air-relative velocity (aero.hpp) with
-//   C_d(M) = C_d r(M) (drag_curve.hpp; r = 1 without a curve), air density and speed of sound
+//   C_d(M) = C_d r(M) (drag_curve.hpp; r = 1 without a curve; the power-on curve's r while the
+//   thrust is positive, when given), air density and speed of sound
 //   from ISA at site elevation + z (atmosphere.hpp).
 // The rocket axis comes from the caller: a logged attitude, or the flight-path direction.
 // The thrust, mass, drag and rail laws are force_laws.hpp's, the ones the 6-DoF RocketSim calls,
@@ -31,6 +32,8 @@ struct TranslationalModel {
   double site_elevation_m = 0.0;
   bool gravity_inverse_square = false;    // eq. 5.8, docs/DESIGN.md; false: g0
   const DragCurve* drag_curve = nullptr;  // nullptr or empty: constant C_d
+  // While the motor burns (thrust > 0), when given: the power-on curve (drag_curve.hpp).
+  const DragCurve* drag_curve_power_on = nullptr;
 };
 
 // The parameters a fit may estimate.
@@ -51,7 +54,10 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
   const T altitude = T(model.site_elevation_m) + p_W.z();
   const T rho = AirDensity(altitude);
   const Vec3<T> v_air = v_W - wind_W;
-  const T cd = DragCoefficientAt(prm.cd, model.drag_curve, T(v_air.squaredNorm()), altitude);
+  const DragCurve* drag_curve = model.drag_curve_power_on != nullptr && motor.thrust > 0.0
+                                    ? model.drag_curve_power_on
+                                    : model.drag_curve;
+  const T cd = DragCoefficientAt(prm.cd, drag_curve, T(v_air.squaredNorm()), altitude);
   const Vec3<T> drag = AxialDrag(rho, v_air, axis_W, T(cd * model.reference_area));
   Vec3<T> a = (motor.thrust * axis_W + drag) / mass;
   a.z() -= isa::Gravity(altitude, model.gravity_inverse_square);

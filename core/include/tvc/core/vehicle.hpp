@@ -30,7 +30,8 @@ struct Vehicle {
   double reference_area = 0.0;
   double reference_diameter = 0.0;
   double cd = 0.0;       // axial, at low Mach; scaled by the variation
-  DragCurve drag_curve;  // C_d(M) / C_d (empty: constant)
+  DragCurve drag_curve;  // C_d(M) / C_d (empty: constant); power off, and on without the next
+  DragCurve drag_curve_power_on;  // while the motor burns, on the same C_d (empty: drag_curve)
   double cn_alpha = 0.0;
   double cp_m = 0.0;
   // Damping sums over the lifting components: sum(CNa_i), sum(CNa_i x_i), sum(CNa_i x_i^2).
@@ -72,7 +73,15 @@ struct Vehicle {
 
   // The point-mass model of this vehicle (for fits and quick checks).
   TranslationalModel Translational() const {
-    return {&curve, mass, reference_area, site_elevation_m, gravity_inverse_square, &drag_curve};
+    return {&curve,      mass,          reference_area, site_elevation_m, gravity_inverse_square,
+            &drag_curve, PowerOnCurve()};
+  }
+  // The drag curve at thrust `thrust_n`: the power-on one while the motor pushes, when given.
+  const DragCurve* DragCurveAt(double thrust_n) const {
+    return thrust_n > 0.0 && !drag_curve_power_on.empty() ? &drag_curve_power_on : &drag_curve;
+  }
+  const DragCurve* PowerOnCurve() const {
+    return drag_curve_power_on.empty() ? nullptr : &drag_curve_power_on;
   }
 };
 
