@@ -346,8 +346,14 @@ def build(name, fl, src, out):
         "[rail]",
         f"length_m = {fmt(fl['rail'])}",
         "",
-        "[recovery]        # the flights are compared at apogee",
-        f"drogue_cds_m2 = {fmt(fl['drogue'] or 0.0)}",
+        "# The flights are compared at apogee. No drogue: the flight computer flown in the loop",
+        "# judges apogee with the estimator figures of its header (made for another rocket) and",
+        "# would open a drogue early; the notebook's parachutes: "
+        + (f"drogue C_d S {fmt(fl['drogue'])} m^2" if fl["drogue"] else "none")
+        + (f", main {fmt(fl['main'])} m^2 at {fmt(fl['main_altitude'])} m" if fl["main"] else "")
+        + ".",
+        "[recovery]",
+        "drogue_cds_m2 = 0.0",
         f"main_cds_m2 = {fmt(fl['main'] or 1.0)}",
         f"main_altitude_m = {fmt(fl['main_altitude'] or 0.0)}",
         "",

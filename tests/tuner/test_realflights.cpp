@@ -269,6 +269,31 @@ TEST(ThrustCsv, TheAirframeStatesTheMasses) {
   EXPECT_TRUE(Contains(g, "only with a thrust-curve CSV motor")) << g;
 }
 
+// Cavour (PoliTo Rocket Team, EuRoC 2023; measured apogee 2789 m AGL, the team's altimeter) from
+// its pre-flight inputs only, on its launch day's ERA5 column: within two sigma of the measured,
+// sigma the root sum square of what the inputs' stated uncertainty moves the apogee by (the
+// RASAero C_d +-10 %, the motor's total impulse +-3 %, each flown here) and the altimeter's 1 %.
+TEST(RealFlights, CavourFromItsPreFlightInputsOnItsLaunchDay) {
+  const Airframe a = Cavour();
+  const Scenario day = LoadScenario(kFlights / "cavour" / "scenario.toml");
+  const double measured = 2789.0;
+  const double h = FlyPassive(a, day).metrics.apogee_m;
+  Airframe draggy = a;
+  draggy.aero.cd *= 1.10;  // both curves are multiples of it
+  Airframe strong = a;
+  for (double& f : strong.motor_data.thrust_n) f *= 1.03;
+  const double d_cd = FlyPassive(draggy, day).metrics.apogee_m - h;
+  const double d_impulse = FlyPassive(strong, day).metrics.apogee_m - h;
+  EXPECT_LT(d_cd, 0.0);
+  EXPECT_GT(d_impulse, 0.0);
+  const double sigma =
+      std::sqrt(d_cd * d_cd + d_impulse * d_impulse + (0.01 * measured) * (0.01 * measured));
+  EXPECT_NEAR(h, measured, 2.0 * sigma) << "sigma " << sigma << " m";
+  // The day's air is not the ISA's: a warm October afternoon (296 K at the pad against ISA's
+  // 287 K) is thinner, and the flight goes higher than on ISA with the same surface wind.
+  EXPECT_GT(h, FlyPassive(a, CavourIsa()).metrics.apogee_m);
+}
+
 // Every real flight's airframe loads and writes back as the same rocket (its power-on curve and
 // CSV motor included), flown bit for bit the same to apogee.
 TEST(RealFlights, EveryAirframeLoadsBackAsTheSameRocket) {
