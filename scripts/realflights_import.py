@@ -165,7 +165,7 @@ FLIGHTS = {
         motor=dict(csv="hedy_thrust_euroc_launch.csv", burn_time=9.225280880958138 - 1.4,
                    propellant=sum(m * (9.225280880958138 - 1.4) + 0.0001
                                   for m in (0.56, 0.45, 0.03, 0.03)),
-                   cg=1.853 - 0.421, length=2.653 + 0.235 / 2, radius=0.115 / 2),
+                   cg=1.853 - 0.421, length=2.653 + 0.235 / 2, radius=0.115 / 2, liquid=True),
         drogue=0.5336875, main=0.5336875, main_altitude=450.0,
         logs=["cats_tust/filteredDataInfo.csv"],
         log_columns="time=ts:s,altitude=filteredAltitudeAGL:m",
@@ -338,6 +338,8 @@ def build(name, fl, src, out):
         f"cg_from_nozzle_m = {fmt(m['cg'])}",
         f"length_m = {fmt(m['length'])}",
         f"casing_radius_m = {fmt(m['radius'])}",
+    ] + (["constant_mass_flow = true   # LiquidMotor: tanks emptying at constant flows"]
+         if m.get("liquid") else []) + [
         "",
         "[gimbal]          # none on this rocket: flown with --control off (held centred)",
         f"pivot_m = {fmt(nozzle_station - 0.05)}",

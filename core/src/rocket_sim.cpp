@@ -119,10 +119,11 @@ const RocketSim::MotorState& RocketSim::MotorAt(double t, std::size_t& hint) con
     motor_.t = t;
     const MotorSample<double> m = tvc::MotorAt(veh_.curve, 1.0, t_motor, hint);
     motor_.thrust = m.thrust;
+    const double burnt_by = veh_.mass.DepletionImpulse(t_motor, m.impulse, 1.0);
     // After burnout (and before ignition) the impulse stands still, and so do the mass figures.
-    if (m.impulse != motor_.impulse || !(motor_.mp.mass > 0.0)) {
-      motor_.impulse = m.impulse;
-      motor_.mp = veh_.mass.Properties(m.impulse, veh_.exhaust_velocity);
+    if (burnt_by != motor_.impulse || !(motor_.mp.mass > 0.0)) {
+      motor_.impulse = burnt_by;
+      motor_.mp = veh_.mass.Properties(burnt_by, veh_.exhaust_velocity);
     }
   }
   return motor_;
@@ -352,8 +353,10 @@ void RocketSim::Step(const SimInputs& in) {
 }
 
 MassProperties RocketSim::mass_properties() const {
-  const double impulse = veh_.curve.Impulse(t_ - veh_.ignition_time_s, hint_);
-  return veh_.mass.Properties(impulse, veh_.exhaust_velocity);
+  const double t_motor = t_ - veh_.ignition_time_s;
+  const double impulse = veh_.curve.Impulse(t_motor, hint_);
+  return veh_.mass.Properties(veh_.mass.DepletionImpulse(t_motor, impulse, 1.0),
+                              veh_.exhaust_velocity);
 }
 
 double RocketSim::mass() const { return mass_properties().mass; }

@@ -87,6 +87,10 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
   mm.motor_length = m.length_m;
   mm.casing_radius = a.motor.casing_radius_m;
   mm.propellant_radius = 0.5 * m.diameter_m;
+  if (a.motor.constant_mass_flow) {
+    mm.flow_time = v.burn_time;
+    mm.flow_impulse = v.total_impulse;
+  }
 
   v.reference_diameter = a.body.diameter_m;
   v.reference_area =

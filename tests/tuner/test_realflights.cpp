@@ -294,6 +294,39 @@ TEST(RealFlights, CavourFromItsPreFlightInputsOnItsLaunchDay) {
   EXPECT_GT(h, FlyPassive(a, CavourIsa()).metrics.apogee_m);
 }
 
+// A liquid engine's tanks empty at constant flows (motor.constant_mass_flow): half way through the
+// burn half the propellant is gone, whatever the thrust did; burnt with the impulse instead, a
+// thrust falling over the burn (hedy's) has burnt more than half by then.
+TEST(ThrustCsv, AConstantMassFlowBurnsThePropellantEvenly) {
+  Airframe liquid = LoadAirframe(kFlights / "hedy" / "airframe.toml");
+  ASSERT_TRUE(liquid.motor.constant_mass_flow);
+  Airframe solid = liquid;
+  solid.motor.constant_mass_flow = false;
+  const Vehicle v = BuildVehicle(liquid);
+  const double dry =
+      liquid.mass.mass_kg + (liquid.motor_data.loaded_kg - liquid.motor_data.propellant_kg);
+  const double m_p = liquid.motor_data.propellant_kg;
+  const Scenario calm = LoadScenario(kFlights / "hedy" / "scenario_isa.toml");
+  const FlightRecord a = FlyPassive(liquid, calm);
+  const FlightRecord b = FlyPassive(solid, calm);
+  bool checked = false;
+  for (std::size_t i = 0; i < a.truth.size(); ++i) {
+    const double t = a.truth[i].t_s - v.ignition_time_s;
+    if (t < 0.5 * v.burn_time) continue;
+    const double expected = dry + m_p * (1.0 - t / v.burn_time);
+    EXPECT_NEAR(a.truth[i].mass_kg, expected, 1e-9 * expected);
+    EXPECT_LT(b.truth[i].mass_kg, a.truth[i].mass_kg);
+    checked = true;
+    break;
+  }
+  EXPECT_TRUE(checked);
+  // The point-mass model burns it the same way.
+  const TranslationalModel model = v.Translational();
+  const double t_half = 0.5 * v.burn_time;
+  EXPECT_NEAR(model.mass.Mass(model.mass.DepletionImpulse(t_half, 0.0, 1.0), v.exhaust_velocity),
+              dry + 0.5 * m_p, 1e-9);
+}
+
 // Every real flight's airframe loads and writes back as the same rocket (its power-on curve and
 // CSV motor included), flown bit for bit the same to apogee.
 TEST(RealFlights, EveryAirframeLoadsBackAsTheSameRocket) {

@@ -189,6 +189,9 @@ AirframeSchema MakeAirframeSchema() {
               "half the motor's diameter (required with a .csv motor)", Positive(),
               "casing as a thin tube of the motor's length, within the body (a .csv motor's "
               "propellant a cylinder of this radius); with --motor, the new file's"),
+      A::Flag("motor.constant_mass_flow", AT(motor.constant_mass_flow),
+              "the propellant burnt at a constant rate over the burn (a liquid engine's tanks "
+              "emptying at constant flows), not in proportion to the impulse (solid motors)"),
       A::Hand("motor.exhaust_velocity_mps", K::kNumber, "m/s", "total impulse / propellant mass",
               Positive(),
               "effective exhaust velocity (mass flow = thrust / v_e); with --motor, the new "

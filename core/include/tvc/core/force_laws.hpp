@@ -92,7 +92,8 @@ inline std::vector<double> ForcingKinks(const ThrustCurve& curve, double scale,
     double lo = 0.0, hi = curve.burn_time();
     for (int i = 0; i < 60; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (scale * curve.Impulse(mid, hint) < exhausted ? lo : hi) = mid;
+      (mass.DepletionImpulse(mid, scale * curve.Impulse(mid, hint), scale) < exhausted ? lo : hi) =
+          mid;
     }
     kinks.push_back(ignition_time + hi);
   }
@@ -100,7 +101,8 @@ inline std::vector<double> ForcingKinks(const ThrustCurve& curve, double scale,
   // bisected there.
   auto net_up = [&](double t_motor) {
     const MotorSample<double> m = MotorAt(curve, scale, t_motor, hint);
-    return m.thrust * thrust_along_rail - mass.Mass(m.impulse, v_e) * weight_along_rail;
+    return m.thrust * thrust_along_rail -
+           mass.Mass(mass.DepletionImpulse(t_motor, m.impulse, scale), v_e) * weight_along_rail;
   };
   const std::vector<double>& knots = curve.time();
   for (std::size_t i = 1; i < knots.size(); ++i) {

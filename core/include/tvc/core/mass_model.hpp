@@ -34,6 +34,22 @@ struct MassModel {
   double casing_radius = 0.0;
   double propellant_radius = 0.0;
 
+  // A constant mass flow (a liquid engine's tanks): the propellant burnt grows linearly over the
+  // burn, not with the impulse. Held as the impulse that burns the same mass (so every caller
+  // keeps the impulse argument): flow_impulse N s (the curve's whole) spread evenly over
+  // flow_time s (its burn); 0: burnt with the impulse, the law of solid motors.
+  double flow_time = 0.0;
+  double flow_impulse = 0.0;
+  // The impulse that sets the mass `t_motor` s after ignition, the curve's running impulse being
+  // `impulse` at thrust scale `scale`.
+  template <class T>
+  T DepletionImpulse(const T& t_motor, const T& impulse, const T& scale) const {
+    if (!(flow_time > 0.0)) return impulse;
+    if (!(t_motor > 0.0)) return T(0.0);
+    if (t_motor >= flow_time) return scale * flow_impulse;
+    return scale * flow_impulse * (t_motor / flow_time);
+  }
+
   // Propellant left after `impulse` N s of thrust at exhaust velocity v_e.
   template <class T>
   T PropellantLeft(const T& impulse, const T& v_e) const {

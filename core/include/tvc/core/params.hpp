@@ -191,6 +191,9 @@ struct MotorMountParams {
   std::optional<double> dry_mass_kg;  // default 0: the casing counted in the rocket's mass
   std::optional<double> length_m;
   std::optional<double> burn_time_s;  // default: the curve's last point
+  // The propellant burnt at a constant rate over the burn (a liquid engine's tanks, RocketPy's
+  // LiquidMotor with constant flows), not in proportion to the impulse (solid motors).
+  bool constant_mass_flow = false;
 };
 
 struct GimbalParams {

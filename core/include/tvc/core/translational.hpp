@@ -53,7 +53,9 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
                            const T& t, const Vec3<T>& p_W, const Vec3<T>& v_W,
                            const Vec3<T>& axis_W, const Vec3<T>& wind_W) {
   const MotorSample<T> motor = MotorAt(*model.curve, prm.thrust_scale, T(t - prm.ignition_time));
-  const T mass = model.mass.Mass(motor.impulse, prm.exhaust_velocity);
+  const T mass = model.mass.Mass(
+      model.mass.DepletionImpulse(T(t - prm.ignition_time), motor.impulse, prm.thrust_scale),
+      prm.exhaust_velocity);
   const T altitude = T(model.site_elevation_m) + p_W.z();
   const DragCurve* drag_curve = model.drag_curve_power_on != nullptr && motor.thrust > 0.0
                                     ? model.drag_curve_power_on
