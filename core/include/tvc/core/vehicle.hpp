@@ -78,14 +78,11 @@ struct Vehicle {
 
   // The point-mass model of this vehicle (for fits and quick checks).
   TranslationalModel Translational() const {
-    return {&curve,
-            mass,
-            reference_area,
-            site_elevation_m,
-            gravity_inverse_square,
-            &drag_curve,
-            atmosphere.get(),
-            PowerOnCurve()};
+    TranslationalModel m{&curve,     mass, reference_area, site_elevation_m, gravity_inverse_square,
+                         &drag_curve};
+    m.atmosphere = atmosphere.get();
+    m.drag_curve_power_on = PowerOnCurve();
+    return m;
   }
   // The drag curve at thrust `thrust_n`: the power-on one while the motor pushes, when given.
   const DragCurve* DragCurveAt(double thrust_n) const {
