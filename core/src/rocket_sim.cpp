@@ -119,10 +119,11 @@ const RocketSim::MotorState& RocketSim::MotorAt(double t, std::size_t& hint) con
     motor_.t = t;
     const MotorSample<double> m = tvc::MotorAt(veh_.curve, 1.0, t_motor, hint);
     motor_.thrust = m.thrust;
+    const double burnt_by = veh_.mass.DepletionImpulse(t_motor, m.impulse, 1.0);
     // After burnout (and before ignition) the impulse stands still, and so do the mass figures.
-    if (m.impulse != motor_.impulse || !(motor_.mp.mass > 0.0)) {
-      motor_.impulse = m.impulse;
-      motor_.mp = veh_.mass.Properties(m.impulse, veh_.exhaust_velocity);
+    if (burnt_by != motor_.impulse || !(motor_.mp.mass > 0.0)) {
+      motor_.impulse = burnt_by;
+      motor_.mp = veh_.mass.Properties(burnt_by, veh_.exhaust_velocity);
     }
   }
   return motor_;
@@ -160,7 +161,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
 
   if (phase_ == FlightPhase::kUnderChute) {
     const double speed2 = (ax * ax + ay * ay) + az * az;
-    const double cds = DragCoefficient(speed2, x[2]) * area + ChuteCds(t);
+    const double cds = DragCoefficient(speed2, x[2], thrust) * area + ChuteCds(t);
     const double k = 0.5 * rho * std::sqrt(speed2) * cds;
     const double inv_m = 1.0 / mp.mass;
     dx[3] = (thrust * r02 - k * ax) * inv_m + 0.0;
@@ -179,7 +180,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   // Forces in body axes.
   const double ftx = thrust * c.d_B.x(), fty = thrust * c.d_B.y(), ftz = thrust * c.d_B.z();
   const double f_axial =
-      (bz >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed * speed, x[2]) * area;
+      (bz >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed * speed, x[2], thrust) * area;
   double fnx = 0.0, fny = 0.0;
   if (speed > kTinySpeed) {
     const double k = -veh_.cn_alpha * qbar * area / speed;
@@ -352,8 +353,10 @@ void RocketSim::Step(const SimInputs& in) {
 }
 
 MassProperties RocketSim::mass_properties() const {
-  const double impulse = veh_.curve.Impulse(t_ - veh_.ignition_time_s, hint_);
-  return veh_.mass.Properties(impulse, veh_.exhaust_velocity);
+  const double t_motor = t_ - veh_.ignition_time_s;
+  const double impulse = veh_.curve.Impulse(t_motor, hint_);
+  return veh_.mass.Properties(veh_.mass.DepletionImpulse(t_motor, impulse, 1.0),
+                              veh_.exhaust_velocity);
 }
 
 double RocketSim::mass() const { return mass_properties().mass; }

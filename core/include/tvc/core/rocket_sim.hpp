@@ -137,13 +137,15 @@ class RocketSim {
   // Refreshes c_ for the inputs (the gimbal rotation only when the angles changed).
   void UpdateConst(const SimInputs& in);
   double ChuteCds(double t) const;
-  // Axial C_d at air speed squared `speed2` and height z above the site (force_laws.hpp).
-  double DragCoefficient(double speed2, double z) const {
+  // Axial C_d at air speed squared `speed2`, height z above the site and thrust `thrust`
+  // (force_laws.hpp; the power-on curve while the motor pushes, when the airframe gives one).
+  double DragCoefficient(double speed2, double z, double thrust) const {
+    const DragCurve* curve = veh_.DragCurveAt(thrust);
     if (atm_ != nullptr) {
-      return DragCoefficientAtSoundSpeed(veh_.cd, &veh_.drag_curve, speed2,
+      return DragCoefficientAtSoundSpeed(veh_.cd, curve, speed2,
                                          atm_->SpeedOfSound(z + atm_offset_));
     }
-    return DragCoefficientAt(veh_.cd, &veh_.drag_curve, speed2, veh_.site_elevation_m + z);
+    return DragCoefficientAt(veh_.cd, curve, speed2, veh_.site_elevation_m + z);
   }
   // Air density and speed of sound at height z above the pad.
   double Density(double z) const {

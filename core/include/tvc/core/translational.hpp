@@ -4,7 +4,8 @@
 //   m(t) a_W = F_thrust + D + m g,  g = (0, 0, -g0)
 //   F_thrust = s F((t - t_ign)) along the rocket axis;  m(t) = m_dry + m_p - min(s I(t - t_ign) /
 //   v_e, m_p) (mass_model.hpp);  D = axial drag on the air-relative velocity (aero.hpp) with
-//   C_d(M) = C_d r(M) (drag_curve.hpp; r = 1 without a curve), air density and speed of sound
+//   C_d(M) = C_d r(M) (drag_curve.hpp; r = 1 without a curve; the power-on curve's r while the
+//   thrust is positive, when given), air density and speed of sound
 //   from ISA at site elevation + z (atmosphere.hpp), or from the launch day's profile at z
 //   (atmosphere_profile.hpp), whose steady wind is then added to the caller's wind_W.
 // The rocket axis comes from the caller: a logged attitude, or the flight-path direction.
@@ -34,6 +35,8 @@ struct TranslationalModel {
   bool gravity_inverse_square = false;            // eq. 5.8, docs/DESIGN.md; false: g0
   const DragCurve* drag_curve = nullptr;          // nullptr or empty: constant C_d
   const AtmosphereProfile* atmosphere = nullptr;  // nullptr: ISA, no steady wind of its own
+  // While the motor burns (thrust > 0), when given: the power-on curve (drag_curve.hpp).
+  const DragCurve* drag_curve_power_on = nullptr;
 };
 
 // The parameters a fit may estimate.
@@ -50,22 +53,27 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
                            const T& t, const Vec3<T>& p_W, const Vec3<T>& v_W,
                            const Vec3<T>& axis_W, const Vec3<T>& wind_W) {
   const MotorSample<T> motor = MotorAt(*model.curve, prm.thrust_scale, T(t - prm.ignition_time));
-  const T mass = model.mass.Mass(motor.impulse, prm.exhaust_velocity);
+  const T mass = model.mass.Mass(
+      model.mass.DepletionImpulse(T(t - prm.ignition_time), motor.impulse, prm.thrust_scale),
+      prm.exhaust_velocity);
   const T altitude = T(model.site_elevation_m) + p_W.z();
+  const DragCurve* drag_curve = model.drag_curve_power_on != nullptr && motor.thrust > 0.0
+                                    ? model.drag_curve_power_on
+                                    : model.drag_curve;
   T rho;
   T cd;
   Vec3<T> v_air;
   if (model.atmosphere == nullptr) {
     rho = AirDensity(altitude);
     v_air = v_W - wind_W;
-    cd = DragCoefficientAt(prm.cd, model.drag_curve, T(v_air.squaredNorm()), altitude);
+    cd = DragCoefficientAt(prm.cd, drag_curve, T(v_air.squaredNorm()), altitude);
   } else {
     const T h = p_W.z() + model.atmosphere->Offset(model.site_elevation_m);
     const AtmosphereState<T> air = model.atmosphere->At(h);
     rho = air.density;
     v_air = v_W - wind_W - model.atmosphere->Wind(h);
-    cd = DragCoefficientAtSoundSpeed(prm.cd, model.drag_curve, T(v_air.squaredNorm()),
-                                     air.speed_of_sound);
+    cd =
+        DragCoefficientAtSoundSpeed(prm.cd, drag_curve, T(v_air.squaredNorm()), air.speed_of_sound);
   }
   const Vec3<T> drag = AxialDrag(rho, v_air, axis_W, T(cd * model.reference_area));
   Vec3<T> a = (motor.thrust * axis_W + drag) / mass;
