@@ -7,3 +7,6 @@ target_include_directories(tvc_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 set_target_properties(tvc_firmware PROPERTIES CXX_STANDARD 17 CXX_EXTENSIONS OFF LINKER_LANGUAGE CXX)
 target_compile_options(tvc_firmware PRIVATE -fno-exceptions -fno-rtti -Wdouble-promotion)
 target_link_libraries(tvc_firmware PRIVATE tvc_warnings)
+include(${CMAKE_CURRENT_SOURCE_DIR}/gains_hash.cmake)
+tvc_gains_hash_definition(tvc_firmware ${CMAKE_CURRENT_SOURCE_DIR}/src/gains_tag.cpp
+                          ${TVC_HOST_GAINS_DIR})

@@ -27,6 +27,11 @@ repo=$PWD
 out="${TVC_TEENSY_BUILD_DIR:-build-teensy}"
 gains="${TVC_GAINS_DIR:-$repo/firmware/generated}"
 gains=$(cd "$gains" && pwd)
+[[ -f "$gains/tvc_gains.h" ]] || { echo "teensy_build: $gains/tvc_gains.h: no such file" >&2; exit 2; }
+# The header's hash (docs/FORMATS.md, "The header's hash"): the first 16 hex digits of the SHA-256
+# of its bytes, compiled into firmware/src/gains_tag.cpp as "TVCHDR:<hash>" (boot banner, log
+# header, tvc-tune preflight --image).
+gains_hash=$(sha256sum "$gains/tvc_gains.h" | cut -c1-16)
 
 sdk=""
 if (($# >= 1)); then
@@ -118,7 +123,7 @@ add project hil "${hil_src[@]}"
 
 launcher=()
 command -v ccache >/dev/null && launcher=(ccache)
-export out repo
+export out repo gains_hash
 compile_one() {
   IFS='|' read -r kind src obj <<<"$1"
   local log="$obj.log"
@@ -130,6 +135,7 @@ compile_one() {
   esac
   if [[ $kind == project ]]; then
     flags+=("${warn[@]}" "${project_inc[@]}" "${sys_inc[@]}")
+    [[ $src == */firmware/src/gains_tag.cpp ]] && flags+=("-DTVC_GAINS_HASH=\"$gains_hash\"")
   else
     [[ $src == *.cpp ]] && flags+=(-fpermissive -Wno-error=narrowing)
     flags+=(-Wall "${inc[@]}")
@@ -238,6 +244,7 @@ print_size() {  # ELF HEX LABEL
     "$3" "$dma" "$(pct "$dma" 524288)"
 }
 printf 'teensy_build: SDK %s\n' "$sdk"
+printf 'teensy_build: gains header %s/tvc_gains.h, hash %s\n' "$gains" "$gains_hash"
 print_size "$elf" "$out/tvc_teensy41.hex" ""
 print_size "$hil_elf" "$out/tvc_teensy41_hil.hex" "HIL image: "
 printf 'teensy_build: warnings: %d in project code, %d in the SDK sources\n' \

@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 get_filename_component(TVC_FIRMWARE_DIR "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 file(GLOB TVC_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${TVC_FIRMWARE_DIR}/src/*.cpp)
+include(${TVC_FIRMWARE_DIR}/gains_hash.cmake)
 
 # tvc_firmware_m7_image(TARGET LINKER_SCRIPT GAINS_DIR SOURCE...): an .elf of the flight software
 # and SOURCE... (startup, main), built with GAINS_DIR/tvc_gains.h, linked with LINKER_SCRIPT.
@@ -22,4 +23,5 @@ function(tvc_firmware_m7_image target linker_script gains_dir)
   target_link_options(${target} PRIVATE -nostartfiles -T${linker_script})
   set_target_properties(${target} PROPERTIES LINK_DEPENDS ${linker_script})
   target_link_libraries(${target} PRIVATE m)
+  tvc_gains_hash_definition(${target} ${TVC_FIRMWARE_DIR}/src/gains_tag.cpp ${gains_dir})
 endfunction()

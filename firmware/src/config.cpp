@@ -52,6 +52,13 @@ void SetProvenance(Config& config, const char* text) {
   config.provenance[i] = '\0';
 }
 
+void SetHeaderHash(Config& config, const char* text) {
+  size_t i = 0;
+  for (; text != nullptr && text[i] != '\0' && i + 1 < sizeof(config.header_hash); ++i)
+    config.header_hash[i] = text[i];
+  config.header_hash[i] = '\0';
+}
+
 Config DefaultConfig() {
   namespace g = tvc::gains;
   Config c;
@@ -151,6 +158,8 @@ Config DefaultConfig() {
   b.Append(g::kProvenanceObjective);
   text[b.size()] = '\0';
   SetProvenance(c, text);
+  // The tag's bytes are defined in another file (gains_tag.cpp), so the image keeps them whole.
+  SetHeaderHash(c, kGainsHeaderTag + kGainsHeaderTagPrefix);
   return c;
 }
 

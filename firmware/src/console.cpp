@@ -87,8 +87,19 @@ bool Console::OnPad() const {
   return fc_.state() == FlightState::kInitial && !fc_.state_machine().launch_pending();
 }
 
+const char* Console::HeaderHashText(char* text, size_t size) const {
+  TextBuffer b(text, size - 1);
+  if (fc_.config().header_hash[0] != '\0') {
+    b.Append("; header=");
+    b.Append(fc_.config().header_hash);
+  }
+  text[b.size()] = '\0';
+  return text;
+}
+
 void Console::PrintBanner() {
-  Say("tvc flight computer; gains: ", fc_.config().provenance);
+  char hash[32];
+  Say("tvc flight computer; gains: ", fc_.config().provenance, HeaderHashText(hash, sizeof(hash)));
   Say("state ", StateName(fc_.state()), fc_.armed() ? ", ARMED" : ", disarmed");
   if (fc_.resumed()) Say("resumed a flight after a reset");
   Say("type 'help' for the bench commands");
@@ -217,7 +228,8 @@ void Console::Execute(const char* text, uint32_t now_us) {
 void Console::Status() {
   Say("state ", StateName(fc_.state()), fc_.armed() ? ", ARMED" : ", disarmed");
   if (fc_.resumed()) Say("resumed a flight after a reset");
-  Say("gains: ", fc_.config().provenance);
+  char hash[32];
+  Say("gains: ", fc_.config().provenance, HeaderHashText(hash, sizeof(hash)));
   char m[160];
   TextBuffer b(m, sizeof(m) - 1);
   b.Append("servo update ");

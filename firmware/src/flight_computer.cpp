@@ -415,10 +415,14 @@ void FlightComputer::WriteLog(const Inputs& in, const Outputs& out, LogSink* log
     log->Write(kLogVersionLine, sizeof(kLogVersionLine) - 1);
     log->Write(kLogColumns, sizeof(kLogColumns) - 1);
     if (config_.provenance[0] != '\0') {
-      char line[kProvenanceCapacity + 16];
+      char line[kProvenanceCapacity + kHeaderHashCapacity + 24];
       TextBuffer b(line, sizeof(line));
       b.Append("# gains: ");
       b.Append(config_.provenance);
+      if (config_.header_hash[0] != '\0') {
+        b.Append("; header=");
+        b.Append(config_.header_hash);
+      }
       b.Append('\n');
       log->Write(line, b.size());
     }

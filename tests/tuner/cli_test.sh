@@ -85,8 +85,10 @@ cmp -s "$work/cloneA/tvc_gains.h" "$work/other place/cloneB/tvc_gains.h" ||
 grep -q "$work" "$work/cloneA/tvc_gains.h" && fail "the header holds a path of this machine"
 
 # The firmware builds against the regenerated header: host (every portable source) ...
+gen1_hash=$(sha256sum "$work/gen1/tvc_gains.h" | cut -c1-16)
 for f in "$src"/firmware/src/*.cpp; do
   g++ -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -c "$f" -I "$src/firmware/include" \
+    -DTVC_GAINS_HASH="\"$gen1_hash\"" \
     -I "$work/gen1" -o "$work/$(basename "$f").o" || fail "host build of $(basename "$f") with the new header"
 done
 # ... and the Cortex-M7 image.

@@ -247,6 +247,7 @@ std::vector<FlightCondition> NominalConditions(const Airframe& airframe, const f
     FlightCondition c;
     c.t_s = sim.time();
     c.speed_mps = sim.v_W().norm();
+    c.altitude_m = sim.p_W().z();
     c.thrust_n = thrust;
     c.dynamic_pressure_pa = sim.dynamic_pressure();
     c.density_kgm3 = 2.0 * c.dynamic_pressure_pa / (c.speed_mps * c.speed_mps);

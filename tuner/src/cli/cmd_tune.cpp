@@ -89,8 +89,12 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
   const std::string header_text = FormatGainsHeader(MakeGainsHeader(world.airframe, r.best, p));
 
   const bool write = !args.dry_run && !was_interrupted && (refusal.empty() || args.force);
-  const std::string report_text = DumpJson(
-      TuneReportJson(o, r, verdict, inputs, write ? std::optional(out_path) : std::nullopt));
+  // The header's hash (formats/gains_header.hpp): what the firmware built with it prints at boot.
+  const std::string header_hash = GainsHeaderHash(header_text);
+  Json report_json =
+      TuneReportJson(o, r, verdict, inputs, write ? std::optional(out_path) : std::nullopt);
+  if (write) report_json["header_hash"] = header_hash;
+  const std::string report_text = DumpJson(report_json);
   const std::string trace_text = args.trace_csv ? TuningTraceCsv(r.trace, o.bounds) : std::string();
 
   // An interrupted run writes nothing: every old output stays as it was.
@@ -140,7 +144,7 @@ int RunTune(const TuneArgs& args, const std::atomic<bool>& interrupted) {
     for (const std::string& line : r.diagnosis) fmt::print("    {}\n", line);
   }
   if (write)
-    fmt::print("  wrote {}\n", out_path);
+    fmt::print("  wrote {} (header hash {})\n", out_path, header_hash);
   else if (args.dry_run)
     fmt::print("  dry run: header not written\n");
   return refusal.empty() ? 0 : 3;

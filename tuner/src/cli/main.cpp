@@ -3,7 +3,7 @@
 //
 // Exit codes, the same for every command: 0 success; 1 a simulated flight failed (sim); 2 bad
 // input or any other error, command-line errors included (one line on stderr); 3 the tuned gains
-// failed validation (no header written); 130 interrupted (SIGINT, SIGTERM or SIGHUP; no output
+// failed validation (no header written), or preflight's NO-GO; 130 interrupted (SIGINT, SIGTERM or SIGHUP; no output
 // written). --help and --version exit 0.
 #include <CLI/CLI.hpp>
 #include <charconv>
@@ -247,6 +247,30 @@ int Run(int argc, char** argv) {
   robust_cmd->add_option("--report", robust.report, "JSON report file");
   robust_cmd->add_option("--csv", robust.csv, "The table as CSV (for scripts/plot_robustness.py)");
 
+  PreflightArgs preflight;
+  CLI::App* preflight_cmd = app.add_subcommand(
+      "preflight",
+      "Go/no-go before flashing: the header's provenance, verdict, margins, robustness, the "
+      "airframe's authority and the image (exit 0 GO, 3 NO-GO)");
+  AddWorldOptions(*preflight_cmd, preflight.world, true);
+  preflight_cmd->add_option("--gains", preflight.gains,
+                            "Gains header to check (default: the committed one)");
+  preflight_cmd->add_option("--image", preflight.image,
+                            "Intel HEX image to flash (scripts/teensy_build.sh's .hex): built "
+                            "from exactly this header?");
+  preflight_cmd->add_option("--robustness-report", preflight.robustness_report,
+                            "tvc-tune robustness --report of this header, read instead of flying "
+                            "the rows");
+  preflight_cmd->add_option("--against", preflight.against,
+                            "Robustness start (default: what a tuning run of this airframe "
+                            "starts from)");
+  preflight_cmd->add_option("--flights", preflight.flights, "Flights per robustness row")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  preflight_cmd->add_option("--threads", preflight.threads, "OpenMP threads (default: all cores)")
+      ->check(kThreadsCheck);
+  preflight_cmd->add_option("--report", preflight.report, "JSON report ('-': standard output)");
+
   FitArgs fit;
   CLI::App* fit_cmd = app.add_subcommand("fit", "Fit C_d and v_e to a logged flight (Ceres)");
   fit_cmd->add_option("--log", fit.log, "Flight log: tvc flight log, AltOS CSV, or generic CSV")
@@ -321,6 +345,7 @@ int Run(int argc, char** argv) {
     if ((sim_cmd->parsed() && dash(sim.report)) ||
         (eval_cmd->parsed() && (dash(eval.report) || dash(eval.flights_csv))) ||
         (sens_cmd->parsed() && (dash(sens.report) || dash(sens.csv))) ||
+        (preflight_cmd->parsed() && dash(preflight.report)) ||
         (fit_cmd->parsed() &&
          (dash(fit.report) || dash(fit.residuals) || dash(fit.write_airframe))) ||
         (!sim_cmd->parsed() && !eval_cmd->parsed() && !fit_cmd->parsed() &&
@@ -344,6 +369,7 @@ int Run(int argc, char** argv) {
     if (fit_cmd->parsed()) return RunFit(fit);
     if (margins_cmd->parsed()) return RunMargins(margins);
     if (robust_cmd->parsed()) return RunRobustness(robust);
+    if (preflight_cmd->parsed()) return RunPreflight(preflight);
     if (import_cmd->parsed()) return RunImportOrk(import_ork);
     if (keys_cmd->parsed()) {
       std::fputs(KeysMarkdown(keys_file).c_str(), stdout);

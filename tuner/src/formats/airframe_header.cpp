@@ -75,6 +75,7 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
       "Kp, Ki, Kd act on the tilt error (rad) and give a desired angular acceleration (rad/s^2);",
       "the biquad is the 2nd-order Butterworth low-pass at the cutoff for the control rate.",
   };
+  if (!p.verdict.empty()) h.comment_lines.push_back("verdict: " + p.verdict);
   for (const std::string& note : p.notes) h.comment_lines.push_back(note);
   auto num = [&](const char* name, double value) { h.numbers.emplace_back(name, value); };
   // The table's order: the tuned figures, the loop's, the biquad, the vehicle's (an optional
@@ -120,6 +121,7 @@ GainsHeader MakeGainsHeader(const Airframe& a, const Gains& g, const Provenance&
   str("kProvenanceAirframeHash", p.airframe_hash);
   str("kProvenanceScenarioHash", p.scenario_hash);
   str("kProvenanceObjective", p.objective);
+  if (!p.verdict.empty()) str("kProvenanceVerdict", p.verdict);
   num("kProvenanceSeed", static_cast<double>(p.seed));
   num("kProvenanceFlights", p.training_flights);
   num("kProvenanceTrainingScore", p.training_score);

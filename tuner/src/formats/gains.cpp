@@ -195,6 +195,7 @@ fw::Config ConfigFromHeader(const GainsHeader& h) {
         text("kProvenanceRevision"), text("kProvenanceAirframeHash"),
         text("kProvenanceScenarioHash"), text("kProvenanceObjective"));
     fw::SetProvenance(c, line.c_str());
+    fw::SetHeaderHash(c, h.file_hash.c_str());
   }
   const auto value_of = [&](const char* name) { return HeaderValue(h, FindFigure(name)); };
   for (const HeaderFigure* f : AllFigures()) {

@@ -6,6 +6,7 @@
 
 #include "tvc/fw/config_table.hpp"
 #include "tvc/tuner/base/fs_util.hpp"
+#include "tvc/tuner/base/sha256.hpp"
 
 namespace tvc::tuner {
 
@@ -131,6 +132,10 @@ std::string NumberText(double v) {
 
 }  // namespace
 
+std::string GainsHeaderHash(std::string_view file_bytes) {
+  return Sha256Hex(file_bytes).substr(0, kGainsHashDigits);
+}
+
 std::string GainsHeader::Where(std::string_view name) const {
   std::string where = source.empty() ? std::string("gains header") : source;
   for (const auto& [k, line] : lines) {
@@ -216,6 +221,7 @@ void GainsHeader::SetString(std::string_view name, std::string_view value) {
 GainsHeader ParseGainsHeader(std::string_view text, std::string_view source_view) {
   GainsHeader h;
   h.source = std::string(source_view);
+  h.file_hash = GainsHeaderHash(text);
   const auto fail = [&](std::size_t line, const std::string& what) {
     throw std::runtime_error(h.source + ":" + std::to_string(line) + ": " + what);
   };

@@ -10,6 +10,16 @@
 
 namespace tvc::tuner {
 
+ControlAuthority AuthorityAt(const FlightCondition& c, double max_gimbal_deg) {
+  ControlAuthority a;
+  a.control_nm_per_rad = c.thrust_n * c.moment_arm_m;
+  a.aero_nm_per_rad = std::abs(c.aero_stiffness_per_s2) * c.inertia_kgm2;
+  const double moment = a.control_nm_per_rad * std::sin(max_gimbal_deg * kDegToRad);
+  a.held_rad = a.aero_nm_per_rad > 0.0 ? std::asin(std::min(1.0, moment / a.aero_nm_per_rad))
+                                       : kPi / 2.0;
+  return a;
+}
+
 std::vector<std::string> DiagnoseInfeasible(const MarginReport& closest, const MarginLimits& limits,
                                             const Airframe& airframe) {
   std::vector<std::string> out;
@@ -55,11 +65,11 @@ std::vector<std::string> DiagnoseInfeasible(const MarginReport& closest, const M
   }
   // Control authority: the gimbal's moment per radian against the airframe's, and the angle of
   // attack full gimbal holds.
-  const double control = c.thrust_n * c.moment_arm_m;                      // T l, N m/rad
-  const double aero = std::abs(c.aero_stiffness_per_s2) * c.inertia_kgm2;  // N_alpha d, N m/rad
-  const double max_gimbal = airframe.gimbal.max_angle_deg * kDegToRad;
+  const ControlAuthority auth = AuthorityAt(c, airframe.gimbal.max_angle_deg);
+  const double control = auth.control_nm_per_rad;
+  const double aero = auth.aero_nm_per_rad;
   if (aero > 0.0) {
-    const double held = std::asin(std::min(1.0, control * std::sin(max_gimbal) / aero));
+    const double held = auth.held_rad;
     out.push_back(fmt::format(
         "authority {}: T l = {:.3g} N m/rad against the aerodynamic moment N_alpha d = {:.3g} N "
         "m/rad ({}); full gimbal ({:g} deg) holds {:.1f} deg of angle of attack",

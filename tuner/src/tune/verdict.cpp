@@ -51,6 +51,8 @@ TuneVerdict JudgeTuning(const Airframe& airframe, const Scenario& scenario,
   p.validation_score = result.best_validation;
   p.start_validation_score = result.start_validation;
   p.validation_failures = result.best_validation_eval.failures;
+  // Written into the header: a refused winner reaches a header only with --force.
+  p.verdict = v.refusal.empty() ? kVerdictValidated : kVerdictForcedPrefix + v.refusal;
   const MarginLimits& lim = options.margin_limits;
   if (inputs.start_from != inputs.start_header)
     p.notes.push_back("start: gains " + inputs.start_from);

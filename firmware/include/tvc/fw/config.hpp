@@ -19,6 +19,8 @@ namespace tvc::fw {
 inline constexpr int kMaxThrustCurvePoints = 32;
 inline constexpr int kMaxDragCurvePoints = 16;
 inline constexpr int kProvenanceCapacity = 256;
+// The generated header's hash: 16 hex digits and the terminating NUL.
+inline constexpr int kHeaderHashCapacity = 17;
 
 struct Config {
   // Loop.
@@ -146,10 +148,21 @@ struct Config {
   // objective=..." from the header's provenance strings (NUL-terminated, cut to fit). Printed at
   // boot and written at the top of each flight log.
   char provenance[kProvenanceCapacity] = {};
+  // The hash of the header these figures came from (docs/FORMATS.md, "The header's hash"): the
+  // build's TVC_GAINS_HASH for DefaultConfig, the file's for the tuner's reading of a header;
+  // empty when unknown. Printed beside the provenance as "; header=<hash>".
+  char header_hash[kHeaderHashCapacity] = {};
 };
 
 // Copies text into config.provenance, cut to its capacity.
 void SetProvenance(Config& config, const char* text);
+// Copies text into config.header_hash, cut to its capacity.
+void SetHeaderHash(Config& config, const char* text);
+
+// The tag the build embeds in the image, "TVCHDR:" and the hash of the tvc_gains.h it compiled
+// (firmware/src/gains_tag.cpp, TVC_GAINS_HASH); tvc-tune preflight finds it in a .hex.
+extern const char kGainsHeaderTag[];
+inline constexpr int kGainsHeaderTagPrefix = 7;  // strlen("TVCHDR:")
 
 // The defaults: tuned values and vehicle figures from tvc_gains.h, thresholds as documented in
 // firmware/README.md.

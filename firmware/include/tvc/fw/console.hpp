@@ -83,6 +83,9 @@ class Console {
   void Pyro();
   void Arm(const char* arg, uint32_t now_us);
   void Say(const char* a, const char* b = nullptr, const char* c = nullptr);
+  // "; header=<hash>" of the gains header the configuration came from (empty when unknown), in
+  // `text` of `size` bytes.
+  const char* HeaderHashText(char* text, size_t size) const;
   bool OnPad() const;
 
   ConsoleHardware& hw_;

@@ -69,6 +69,7 @@ struct FlightCondition {
   std::string name;  // rail_exit, max_q, burnout (or "t=...")
   double t_s = 0.0;  // from the igniter command
   double speed_mps = 0.0;
+  double altitude_m = 0.0;  // above the pad
   double thrust_n = 0.0;
   double drag_n = 0.0;
   double mass_kg = 0.0;

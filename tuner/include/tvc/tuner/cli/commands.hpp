@@ -139,6 +139,17 @@ struct RobustnessArgs {
   std::optional<std::string> csv;  // the table, for scripts/plot_robustness.py
 };
 
+struct PreflightArgs {
+  WorldArgs world;
+  std::optional<std::string> gains;   // default: the committed header
+  std::optional<std::string> image;   // the .hex to flash: built from exactly this header?
+  std::optional<std::string> robustness_report;  // the sweep's report, read instead of flying
+  std::optional<std::string> against;  // robustness start; default: what a tuning run starts from
+  int flights = 48;                    // per robustness row, when flown
+  int threads = 0;
+  std::optional<std::string> report;  // JSON ('-': standard output)
+};
+
 struct ImportOrkArgs {
   std::filesystem::path ork;
   std::filesystem::path out;
@@ -150,6 +161,8 @@ struct ImportOrkArgs {
 
 int RunSim(const SimArgs& args);
 int RunRobustness(const RobustnessArgs& args);
+// tvc-tune preflight (cmd_preflight.cpp): exit 0 GO, 3 NO-GO.
+int RunPreflight(const PreflightArgs& args);
 int RunMargins(const MarginsArgs& args);
 int RunEvaluate(const EvaluateArgs& args);
 // tvc-tune sensitivity (cmd_sensitivity.cpp).

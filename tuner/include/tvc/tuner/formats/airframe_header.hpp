@@ -33,7 +33,15 @@ struct Provenance {
   double start_validation_score = 0.0;
   int validation_failures = 0;
   std::vector<std::string> notes;  // further comment lines (the stability margins)
+  // The tuning verdict (tune/verdict.hpp): kVerdictValidated, or kVerdictForcedPrefix and the
+  // reason the winner was refused (a header written with --force). Empty: none (a header made
+  // for a candidate, or by hand); the header then carries no kProvenanceVerdict.
+  std::string verdict;
 };
+
+// kProvenanceVerdict's values.
+inline constexpr const char* kVerdictValidated = "validated";
+inline constexpr const char* kVerdictForcedPrefix = "forced: ";
 
 // The header for `gains` on `airframe`: gains, the biquad for the control rate, the estimator's
 // vehicle figures, the motor's nominal thrust curve (FirmwareCurveForAirframe) and the provenance.

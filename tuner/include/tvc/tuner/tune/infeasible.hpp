@@ -12,6 +12,17 @@
 
 namespace tvc::tuner {
 
+// The control authority at one flight condition: the gimbal's moment per radian of nozzle, T l,
+// against the airframe's per radian of angle of attack, N_alpha d = |K_a| I' (restoring or
+// destabilising, the gimbal must hold it either way), and the angle of attack full gimbal holds,
+// asin(T l sin(max angle) / N_alpha d) (pi/2 when it holds any).
+struct ControlAuthority {
+  double control_nm_per_rad = 0.0;  // T l
+  double aero_nm_per_rad = 0.0;     // N_alpha d
+  double held_rad = 0.0;
+};
+ControlAuthority AuthorityAt(const FlightCondition& c, double max_gimbal_deg);
+
 // `closest`: the margins of the candidate nearest to meeting the limits. One line per finding,
 // the binding limit first.
 std::vector<std::string> DiagnoseInfeasible(const MarginReport& closest, const MarginLimits& limits,

@@ -33,7 +33,8 @@ struct TuneVerdict {
 
 // The verdict on `result` (Tune of `options`): `stop_requested` is the stop flag as the search
 // left it. The provenance notes name a start not taken from `inputs.start_header` and the
-// winner's stability margins against options.margin_limits.
+// winner's stability margins against options.margin_limits; its verdict is "validated", or
+// "forced: <refusal>" (what a header written with --force records).
 TuneVerdict JudgeTuning(const Airframe& airframe, const Scenario& scenario,
                         const TuneOptions& options, const TuneResult& result,
                         const TuneInputs& inputs, bool stop_requested);
