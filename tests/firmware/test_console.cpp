@@ -165,6 +165,24 @@ TEST(Console, ServoCommandsTrimReverseAndSweep) {
   EXPECT_FLOAT_EQ(y, 0.0f);
 }
 
+// The boot banner and the status name the header the image was built from by its hash (the
+// build's TVC_GAINS_HASH, tagged in the image as "TVCHDR:<hash>"), for the bench check against
+// tvc-tune preflight's.
+TEST(Console, TheBannerAndTheStatusShowTheHeadersHash) {
+  Bench b;
+  const std::string tag = kGainsHeaderTag;
+  ASSERT_EQ(tag.rfind("TVCHDR:", 0), 0u);
+  const std::string hash = tag.substr(kGainsHeaderTagPrefix);
+  ASSERT_EQ(hash.size(), 16u);
+  for (const char c : hash) EXPECT_TRUE((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f')) << hash;
+  EXPECT_EQ(std::string(b.config.header_hash), hash);
+  b.console.PrintBanner();
+  const std::string banner = b.hw.Take();
+  EXPECT_TRUE(Has(banner, "tvc flight computer; gains: tool=")) << banner;
+  EXPECT_TRUE(Has(banner, "; header=" + hash + "\n")) << banner;
+  EXPECT_TRUE(Has(b.Run("status"), "; header=" + hash + "\n"));
+}
+
 TEST(Console, LinesLogsAndNumbers) {
   Bench b;
   EXPECT_TRUE(Has(b.Run("frobnicate"), "unknown command 'frobnicate'"));

@@ -100,6 +100,10 @@ TEST(LogFormat, HeaderColumnsAndOneRowPerTick) {
   EXPECT_EQ(static_cast<int>(expected.size()), kLogColumnCount);
   // The gains' provenance as a comment line under the column names (the log reader skips it).
   EXPECT_EQ(lines[2].rfind("# gains: tool=", 0), 0u) << lines[2];
+  // ... ending with the hash of the header the firmware was built from.
+  const std::string hash_field = std::string("; header=") + DefaultConfig().header_hash;
+  ASSERT_GT(lines[2].size(), hash_field.size());
+  EXPECT_EQ(lines[2].substr(lines[2].size() - hash_field.size()), hash_field) << lines[2];
   ASSERT_EQ(static_cast<int>(lines.size()) - 3, r.ticks);
   double last_time = 0.0;
   for (size_t i = 3; i < lines.size(); ++i) {

@@ -38,10 +38,10 @@ std::vector<PlantChange> PlantChanges() {
                    }});
   // The scenario's vibration draw (its scale per flight, itself around 1) times this factor.
   for (double f : {0.0, 2.0, 3.0})
-    out.push_back({"vibration", fmt::format("x{:g}", f), false,
-                   [f](Airframe&, FlightSet& s, SilOptions&) {
-                     for (Disturbances& d : s.draws) d.vibration.scale *= f;
-                   }});
+    out.push_back(
+        {"vibration", fmt::format("x{:g}", f), false, [f](Airframe&, FlightSet& s, SilOptions&) {
+           for (Disturbances& d : s.draws) d.vibration.scale *= f;
+         }});
   // Roll (docs/DESIGN.md, "Roll"): the motor's roll torque added to every flight's (N m at its
   // average thrust, scaled with the thrust), every fin misaligned the same way (a cant, the
   // worst case of a per-fin error), and a roll rate held from rail exit.

@@ -91,8 +91,7 @@ int RunRobustness(const RobustnessArgs& args) {
   for (const RobustnessRow& r : rows)
     fmt::print("  {:<20} {:<16} {:>7.3f} {:>7.3f} {:>5}   {:>7.3f} {:>7.3f} {:>5}   {:>+6.1f}%\n",
                r.group, r.label, r.a.tilt_rms_deg.mean, r.a.tilt_rms_deg.p95, r.a.failures,
-               r.b.tilt_rms_deg.mean, r.b.tilt_rms_deg.p95, r.b.failures,
-               r.difference_percent());
+               r.b.tilt_rms_deg.mean, r.b.tilt_rms_deg.p95, r.b.failures, r.difference_percent());
   fmt::print("  rows where A is more than 3 % worse than B or fails more often: {}; {:.1f} s\n",
              worse_rows, seconds);
   return 0;

@@ -3,8 +3,8 @@
 //
 // Exit codes, the same for every command: 0 success; 1 a simulated flight failed (sim); 2 bad
 // input or any other error, command-line errors included (one line on stderr); 3 the tuned gains
-// failed validation (no header written), or preflight's NO-GO; 130 interrupted (SIGINT, SIGTERM or SIGHUP; no output
-// written). --help and --version exit 0.
+// failed validation (no header written), or preflight's NO-GO; 130 interrupted (SIGINT, SIGTERM or
+// SIGHUP; no output written). --help and --version exit 0.
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>

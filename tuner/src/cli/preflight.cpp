@@ -79,13 +79,13 @@ PreflightCheck CheckProvenance(const PreflightInputs& in, const GainsHeader& h) 
     c.details = warnings;
     return c;
   }
-  return Pass("provenance",
-              fmt::format("tuned for {} (hash {}) on {} (hash {}); the estimator's figures and "
-                          "thrust curve are this airframe's and motor's",
-                          std::filesystem::path(in.world.airframe_path).filename().string(),
-                          airframe_hash,
-                          std::filesystem::path(in.world.scenario_path).filename().string(),
-                          scenario_hash));
+  return Pass(
+      "provenance",
+      fmt::format("tuned for {} (hash {}) on {} (hash {}); the estimator's figures and "
+                  "thrust curve are this airframe's and motor's",
+                  std::filesystem::path(in.world.airframe_path).filename().string(), airframe_hash,
+                  std::filesystem::path(in.world.scenario_path).filename().string(),
+                  scenario_hash));
 }
 
 PreflightCheck CheckVerdict(const PreflightInputs& in, const GainsHeader& h) {
@@ -114,9 +114,9 @@ PreflightCheck CheckVerdict(const PreflightInputs& in, const GainsHeader& h) {
 
 PreflightCheck CheckMargins(const PreflightInputs& in, const MarginReport& report) {
   const MarginLimits& lim = in.world.airframe.margin_limits;
-  const std::string limits = fmt::format("GM >= {:g} dB both ways, PM >= {:g} deg, DM >= {:g} ticks",
-                                         lim.gain_margin_db(), lim.phase_margin_deg(),
-                                         lim.delay_margin_ticks());
+  const std::string limits =
+      fmt::format("GM >= {:g} dB both ways, PM >= {:g} deg, DM >= {:g} ticks", lim.gain_margin_db(),
+                  lim.phase_margin_deg(), lim.delay_margin_ticks());
   PreflightCheck c =
       report.meets(lim)
           ? Pass("margins", "meets the airframe's margin limits (" + limits + ")")
@@ -137,8 +137,8 @@ struct Start {
 
 Start RobustnessStart(const PreflightInputs& in) {
   std::string path;
-  const GainsHeader ref = LoadGainsHeader(in.against ? in.against : ReferenceGainsHeaderPath(),
-                                          &path);
+  const GainsHeader ref =
+      LoadGainsHeader(in.against ? in.against : ReferenceGainsHeaderPath(), &path);
   if (in.against || HeaderMismatchWarnings(ref, path, in.world).empty())
     return {ConfigFromHeader(ref), path};
   // As cli/cmd_tune.cpp starts: the airframe's figures with the reference header's gains, then
@@ -167,8 +167,8 @@ void JudgeRows(const std::vector<JudgedRow>& rows, bool scenario_rolls, const st
     if (worst == nullptr || r.difference_percent > worst->difference_percent) worst = &r;
     if (!r.worse) continue;
     const std::string line =
-        fmt::format("{} {}: {:+.1f} % tilt RMS against the start, {} failures against {}",
-                    r.group, r.label, r.difference_percent, r.failures, r.start_failures);
+        fmt::format("{} {}: {:+.1f} % tilt RMS against the start, {} failures against {}", r.group,
+                    r.label, r.difference_percent, r.failures, r.start_failures);
     (r.roll && !scenario_rolls ? warning : failing).push_back(line);
   }
   c.details.push_back("start: " + start + "; " + source);
@@ -178,15 +178,16 @@ void JudgeRows(const std::vector<JudgedRow>& rows, bool scenario_rolls, const st
   for (const std::string& f : failing) c.details.push_back("worse: " + f);
   for (const std::string& w : warning)
     c.details.push_back("worse (roll, which the scenario does not draw): " + w);
-  const std::string counts =
-      fmt::format("{} rows; none worse than the start by more than {:g} % tilt RMS or by a failed "
-                  "flight",
-                  rows.size(), kRobustnessTolerancePercent);
+  const std::string counts = fmt::format(
+      "{} rows; none worse than the start by more than {:g} % tilt RMS or by a failed "
+      "flight",
+      rows.size(), kRobustnessTolerancePercent);
   if (!failing.empty()) {
     c.status = CheckStatus::kFail;
-    c.summary = fmt::format("{} of {} rows worse than the start by more than {:g} % tilt RMS or by "
-                            "a failed flight",
-                            failing.size(), rows.size(), kRobustnessTolerancePercent);
+    c.summary = fmt::format(
+        "{} of {} rows worse than the start by more than {:g} % tilt RMS or by "
+        "a failed flight",
+        failing.size(), rows.size(), kRobustnessTolerancePercent);
     c.fix = rerun +
             " (the table); tune on a scenario that draws what those rows change, or keep the start";
   } else if (!warning.empty()) {
@@ -233,22 +234,21 @@ PreflightCheck CheckRobustness(const PreflightInputs& in, const GainsHeader& h,
     };
     const std::string report_rerun = rerun + " --flights 200 --report " + path;
     if (hash("gains_header_hash").empty())
-      return Fail("robustness",
-                  path + " names no header hash (made before the sweep recorded it)",
+      return Fail("robustness", path + " names no header hash (made before the sweep recorded it)",
                   report_rerun);
     std::vector<std::string> other;
     if (hash("gains_header_hash") != h.file_hash)
       other.push_back(fmt::format("header hash {} in the report, {} checked",
                                   hash("gains_header_hash"), h.file_hash));
     if (hash("airframe_hash") != in.world.airframe.content_hash)
-      other.push_back(fmt::format("airframe hash {} in the report, {} given",
-                                  hash("airframe_hash"), in.world.airframe.content_hash));
+      other.push_back(fmt::format("airframe hash {} in the report, {} given", hash("airframe_hash"),
+                                  in.world.airframe.content_hash));
     if (hash("scenario_hash") != in.world.scenario.content_hash)
-      other.push_back(fmt::format("scenario hash {} in the report, {} given",
-                                  hash("scenario_hash"), in.world.scenario.content_hash));
+      other.push_back(fmt::format("scenario hash {} in the report, {} given", hash("scenario_hash"),
+                                  in.world.scenario.content_hash));
     if (!other.empty()) {
-      PreflightCheck f = Fail("robustness", path + " is the sweep of another header or world",
-                              report_rerun);
+      PreflightCheck f =
+          Fail("robustness", path + " is the sweep of another header or world", report_rerun);
       f.details = other;
       return f;
     }
@@ -259,9 +259,9 @@ PreflightCheck CheckRobustness(const PreflightInputs& in, const GainsHeader& h,
       try {
         row.group = need(j, "group", where).get<std::string>();
         row.label = need(j, "change", where).get<std::string>();
-        row.roll = j.contains("roll") ? j["roll"].get<bool>()
-                                      : row.group.rfind("roll", 0) == 0 ||
-                                            row.group == "fin misalignment";
+        row.roll = j.contains("roll")
+                       ? j["roll"].get<bool>()
+                       : row.group.rfind("roll", 0) == 0 || row.group == "fin misalignment";
         row.difference_percent = need(j, "difference_percent", where).get<double>();
         row.failures = need(need(j, "gains", where), "failures", where + "gains: ").get<int>();
         row.start_failures =
@@ -271,17 +271,16 @@ PreflightCheck CheckRobustness(const PreflightInputs& in, const GainsHeader& h,
       }
       if (!std::isfinite(row.difference_percent))
         throw std::runtime_error(path + ": " + where + "difference_percent is not finite");
-      row.worse = row.difference_percent > kRobustnessTolerancePercent ||
-                  row.failures > row.start_failures;
+      row.worse =
+          row.difference_percent > kRobustnessTolerancePercent || row.failures > row.start_failures;
       rows.push_back(row);
     }
-    const std::string against =
-        r.contains("against_header") && r["against_header"].is_string()
-            ? r["against_header"].get<std::string>()
-            : std::string("unknown");
+    const std::string against = r.contains("against_header") && r["against_header"].is_string()
+                                    ? r["against_header"].get<std::string>()
+                                    : std::string("unknown");
     JudgeRows(rows, rolls, against,
-              fmt::format("read from {} ({} flights per row, seed {})", path,
-                          r.value("flights", 0), r.value("seed", 0)),
+              fmt::format("read from {} ({} flights per row, seed {})", path, r.value("flights", 0),
+                          r.value("seed", 0)),
               report_rerun, c);
     return c;
   }
@@ -350,8 +349,8 @@ PreflightCheck CheckAuthority(const PreflightInputs& in, const MarginReport& rep
         "N m/rad against N_alpha d = {:.3g} N m/rad ({}); full gimbal ({:g} deg) holds {:.1f} "
         "deg: {}",
         c.name, c.speed_mps, c.altitude_m, w, alpha * kRadToDeg, auth.control_nm_per_rad,
-        auth.aero_nm_per_rad, destabilising ? "destabilising" : "restoring",
-        a.gimbal.max_angle_deg, auth.held_rad * kRadToDeg,
+        auth.aero_nm_per_rad, destabilising ? "destabilising" : "restoring", a.gimbal.max_angle_deg,
+        auth.held_rad * kRadToDeg,
         std::isfinite(factor) ? fmt::format("{:.2f} times the wind's", factor)
                               : std::string("no wind moment")));
     if (!destabilising) continue;
@@ -428,8 +427,8 @@ PreflightCheck CheckImage(const PreflightInputs& in, const std::string& header_h
                 fmt::format("{} was built from another header (hash {}), not {} (hash {})",
                             *in.image, tags.front(), in.gains_path, header_hash),
                 rebuild);
-  return Pass("image", fmt::format("{} was built from this header (hash {})", *in.image,
-                                   header_hash));
+  return Pass("image",
+              fmt::format("{} was built from this header (hash {})", *in.image, header_hash));
 }
 
 }  // namespace
@@ -467,10 +466,10 @@ PreflightResult Preflight(const PreflightInputs& in) {
   }
   if (config) {
     const Gains g = GainsFromConfig(*config);
-    result.checks.push_back(Pass(
-        "header", fmt::format("reads, every figure in range: Kp {:.4g}, Ki {:.4g}, Kd {:.4g}, "
-                              "cutoff {:.4g} Hz",
-                              g.kp_per_s2, g.ki_per_s3, g.kd_per_s, g.cutoff_hz)));
+    result.checks.push_back(
+        Pass("header", fmt::format("reads, every figure in range: Kp {:.4g}, Ki {:.4g}, Kd {:.4g}, "
+                                   "cutoff {:.4g} Hz",
+                                   g.kp_per_s2, g.ki_per_s3, g.kd_per_s, g.cutoff_hz)));
     result.checks.push_back(CheckProvenance(in, *header));
     result.checks.push_back(CheckVerdict(in, *header));
     const MarginReport margins =

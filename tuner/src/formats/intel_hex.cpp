@@ -96,10 +96,9 @@ HexImage ParseIntelHex(std::string_view text, std::string_view source) {
     line_no = std::max<std::size_t>(line_no, 1);
     fail("no end-of-file record (a cut image?)");
   }
-  std::stable_sort(records.begin(), records.end(),
-                   [](const HexImage::Run& a, const HexImage::Run& b) {
-                     return a.address < b.address;
-                   });
+  std::stable_sort(
+      records.begin(), records.end(),
+      [](const HexImage::Run& a, const HexImage::Run& b) { return a.address < b.address; });
   HexImage image;
   for (HexImage::Run& r : records) {
     if (!image.runs.empty()) {

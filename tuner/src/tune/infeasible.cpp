@@ -15,8 +15,8 @@ ControlAuthority AuthorityAt(const FlightCondition& c, double max_gimbal_deg) {
   a.control_nm_per_rad = c.thrust_n * c.moment_arm_m;
   a.aero_nm_per_rad = std::abs(c.aero_stiffness_per_s2) * c.inertia_kgm2;
   const double moment = a.control_nm_per_rad * std::sin(max_gimbal_deg * kDegToRad);
-  a.held_rad = a.aero_nm_per_rad > 0.0 ? std::asin(std::min(1.0, moment / a.aero_nm_per_rad))
-                                       : kPi / 2.0;
+  a.held_rad =
+      a.aero_nm_per_rad > 0.0 ? std::asin(std::min(1.0, moment / a.aero_nm_per_rad)) : kPi / 2.0;
   return a;
 }
 

@@ -141,8 +141,8 @@ struct RobustnessArgs {
 
 struct PreflightArgs {
   WorldArgs world;
-  std::optional<std::string> gains;   // default: the committed header
-  std::optional<std::string> image;   // the .hex to flash: built from exactly this header?
+  std::optional<std::string> gains;  // default: the committed header
+  std::optional<std::string> image;  // the .hex to flash: built from exactly this header?
   std::optional<std::string> robustness_report;  // the sweep's report, read instead of flying
   std::optional<std::string> against;  // robustness start; default: what a tuning run starts from
   int flights = 48;                    // per robustness row, when flown

@@ -29,7 +29,7 @@ enum class CheckStatus { kPass, kWarn, kFail };
 const char* CheckStatusName(CheckStatus s);  // "PASS", "WARN", "FAIL"
 
 struct PreflightCheck {
-  std::string name;     // header, provenance, verdict, margins, robustness, authority, image
+  std::string name;  // header, provenance, verdict, margins, robustness, authority, image
   CheckStatus status = CheckStatus::kPass;
   std::string summary;  // one line
   std::vector<std::string> details;
@@ -41,8 +41,8 @@ struct PreflightInputs {
   World world;
   std::optional<std::string> image;
   std::optional<std::string> robustness_report;  // the sweep's report, read instead of flying
-  std::optional<std::string> against;  // the robustness start; default: the tuner's start
-  int flights = 48;                    // per robustness row when flown
+  std::optional<std::string> against;            // the robustness start; default: the tuner's start
+  int flights = 48;                              // per robustness row when flown
   uint64_t seed = 1;
   int threads = 0;
   SilOptions sil;

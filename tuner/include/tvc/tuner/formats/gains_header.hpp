@@ -52,7 +52,7 @@ struct GainsHeader {
   std::vector<std::string> comment_lines;                           // without the "// " prefix
   std::string source;                                               // file read from, for messages
   std::string file_hash;  // GainsHeaderHash of the text parsed; empty for a header made in memory
-  std::vector<std::pair<std::string, std::size_t>> lines;           // line of each name (read)
+  std::vector<std::pair<std::string, std::size_t>> lines;  // line of each name (read)
 
   // "<source>:<line>: <name>" (or "<source>: <name>" for a value not read from a file), the
   // prefix of every message about the value.
