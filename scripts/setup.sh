@@ -7,6 +7,7 @@ packages=(
   nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libpugixml-dev libzip-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+  teensy-loader-cli
   python3 python3-matplotlib
   libopenmpi-dev openmpi-bin
   clang-14 libfuzzer-14-dev libclang-rt-14-dev

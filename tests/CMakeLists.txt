@@ -64,6 +64,12 @@ add_test(NAME corpus
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/corpus_test.sh $<TARGET_FILE:tvc-tune>
                  ${PROJECT_SOURCE_DIR})
 
+# scripts/flash.sh --dry-run: GO flashes (prints the loader's command), NO-GO does not (an image of
+# another header, a forced header).
+add_test(NAME flash_dry_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tuner/flash_test.sh $<TARGET_FILE:tvc-tune>
+                 ${PROJECT_SOURCE_DIR})
+
 # The plotting scripts on real outputs of the tool (Python 3 + the distribution's matplotlib).
 add_test(NAME plot_scripts COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_plots.sh $<TARGET_FILE:tvc-tune>)
 

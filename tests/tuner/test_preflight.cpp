@@ -151,7 +151,7 @@ TEST(IntelHex, MalformedImagesAreRefusedWithTheLine) {
 
 // Inputs of a preflight on `airframe` (under data/) with `header`; 4 flights per robustness row
 // (the rows fly the same flights with both headers, and the headers checked here differ from
-// their start by far more than the tolerance, CORPUS.md).
+// their start by far more than the tolerance, docs/CORPUS.md).
 PreflightInputs Inputs(const std::string& airframe, const std::string& header) {
   WorldArgs w;
   w.airframe = Data(airframe);

@@ -38,10 +38,16 @@ bool IsHexHash(const std::string& s) {
          std::all_of(s.begin(), s.end(), [](char c) { return std::isxdigit(c) != 0; });
 }
 
-// The command that tunes this airframe on this scenario into the header checked.
-std::string TuneCommand(const PreflightInputs& in) {
+// The command that tunes this airframe on this scenario into `out` (default: the header checked).
+std::string TuneCommand(const PreflightInputs& in, const std::string& out = {}) {
   return fmt::format("tvc-tune --airframe {} --scenario {} --objective tilt_rms --out {}",
-                     in.world.airframe_path, in.world.scenario_path, in.gains_path);
+                     in.world.airframe_path, in.world.scenario_path,
+                     out.empty() ? in.gains_path : out);
+}
+
+// A header of this airframe's own, for a fix that must not overwrite another airframe's header.
+std::string OwnHeader(const PreflightInputs& in) {
+  return std::filesystem::path(in.world.airframe_path).stem().string() + "_gains.h";
 }
 
 PreflightCheck Fail(std::string name, std::string summary, std::string fix) {
@@ -68,14 +74,14 @@ PreflightCheck CheckProvenance(const PreflightInputs& in, const GainsHeader& h) 
                 fmt::format("the header names no airframe and scenario hash (\"{}\", \"{}\"): "
                             "not written by a tuning run",
                             airframe_hash, scenario_hash),
-                TuneCommand(in));
+                TuneCommand(in, OwnHeader(in)));
   }
   const std::vector<std::string> warnings = HeaderMismatchWarnings(h, in.gains_path, in.world);
   if (!warnings.empty()) {
     PreflightCheck c = Fail("provenance",
                             "the header was made for another airframe, motor or scenario than "
                             "the files given",
-                            TuneCommand(in));
+                            TuneCommand(in, OwnHeader(in)) + ", then check that header");
     c.details = warnings;
     return c;
   }
@@ -361,7 +367,8 @@ PreflightCheck CheckAuthority(const PreflightInputs& in, const MarginReport& rep
     }
   }
   const std::string wind_text =
-      fmt::format("the scenario's strongest steady wind ({:g} m/s at {:g} m, shear {:g})",
+      fmt::format("the angle of attack of the scenario's strongest steady wind ({:g} m/s at "
+                  "{:g} m, shear {:g})",
                   draw.speed_mps, draw.reference_height_m, draw.shear_exponent);
   PreflightCheck c;
   if (unstable == 0) {
@@ -372,14 +379,14 @@ PreflightCheck CheckAuthority(const PreflightInputs& in, const MarginReport& rep
   } else if (least >= 1.0) {
     c = Pass("authority",
              std::isfinite(least)
-                 ? fmt::format("full gimbal holds {}'s angle of attack where the airframe is "
-                               "unstable: {:.2f} times it at {}, the least",
+                 ? fmt::format("full gimbal holds {} where the airframe is unstable: {:.2f} "
+                               "times it at {}, the least",
                                wind_text, least, least_at)
                  : "no steady wind in the scenario");
   } else {
     c = Fail("authority",
-             fmt::format("full gimbal cannot hold {}'s angle of attack at {}, where the airframe "
-                         "is unstable: {:.2f} of it",
+             fmt::format("full gimbal cannot hold {} at {}, where the airframe is unstable: "
+                         "{:.2f} of it",
                          wind_text, least_at, least),
              "more gimbal angle (gimbal.max_angle_deg), a longer moment arm (gimbal.pivot_m) or "
              "fins on the airframe (docs/EXAMPLES.md, \"The control-authority sum\"), or fly on "
