@@ -87,5 +87,8 @@ install(TARGETS tvc-tune RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION share/tvc-tune/data)
 install(FILES ${PROJECT_SOURCE_DIR}/firmware/generated/tvc_gains.h
         DESTINATION share/tvc-tune/firmware/generated)
+# The hand-chosen reference header: robustness's default --against, preflight's start.
+install(FILES ${PROJECT_SOURCE_DIR}/firmware/reference/tvc_gains.h
+        DESTINATION share/tvc-tune/firmware/reference)
 file(GLOB TVC_PLOT_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot_*.py)
 install(PROGRAMS ${TVC_PLOT_SCRIPTS} DESTINATION share/tvc-tune/scripts)
