@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -34,8 +35,9 @@ std::string StringOr(const GainsHeader& h, const char* name, const std::string& 
 }
 
 bool IsHexHash(const std::string& s) {
-  return s.size() == 16 &&
-         std::all_of(s.begin(), s.end(), [](char c) { return std::isxdigit(c) != 0; });
+  return s.size() == 16 && std::all_of(s.begin(), s.end(), [](char c) {
+           return std::isxdigit(static_cast<unsigned char>(c)) != 0;
+         });
 }
 
 // The command that tunes this airframe on this scenario into `out` (default: the header checked).
@@ -366,10 +368,10 @@ PreflightCheck CheckAuthority(const PreflightInputs& in, const MarginReport& rep
       least_at = c.name;
     }
   }
-  const std::string wind_text =
-      fmt::format("the angle of attack of the scenario's strongest steady wind ({:g} m/s at "
-                  "{:g} m, shear {:g})",
-                  draw.speed_mps, draw.reference_height_m, draw.shear_exponent);
+  const std::string wind_text = fmt::format(
+      "the angle of attack of the scenario's strongest steady wind ({:g} m/s at "
+      "{:g} m, shear {:g})",
+      draw.speed_mps, draw.reference_height_m, draw.shear_exponent);
   PreflightCheck c;
   if (unstable == 0) {
     c = Pass("authority",
