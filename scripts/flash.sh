@@ -31,7 +31,7 @@ while (($#)); do
     --image) image=${2:?flash: --image needs a .hex}; shift 2 ;;
     --dry-run) dry_run=1; shift ;;
     --) shift; preflight_args=("$@"); break ;;
-    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "flash: unknown option '$1' (see --help; preflight's options go after --)" >&2; exit 2 ;;
   esac
 done
