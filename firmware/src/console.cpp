@@ -124,7 +124,8 @@ void Console::Execute(const char* text, uint32_t now_us) {
   const char* cmd = w[0];
 
   if (Same(cmd, "help")) {
-    Say("status sensors centre | servo x|y DEG | sweep | trim x|y DEG | reverse x|y | save");
+    Say("status sensors centre | servo x|y DEG | sweep | step | trim x|y DEG | reverse x|y");
+    Say("save");
     Say("pyro | arm, then 'arm confirm' within 10 s | disarm | logs | dump N");
     return;
   }
@@ -184,6 +185,10 @@ void Console::Execute(const char* text, uint32_t now_us) {
     bench_ = Bench::kSweep;
     sweep_start_us_ = now_us;
     Say("sweeping x, then y");
+  } else if (Same(cmd, "step")) {
+    bench_ = Bench::kStep;
+    sweep_start_us_ = now_us;
+    Say("stepping x, then y");
   } else if (Same(cmd, "reverse")) {
     const int axis = words >= 2 ? Axis(w[1]) : -1;
     if (axis < 0) {
@@ -314,6 +319,16 @@ bool Console::BenchGimbal(uint32_t now_us, float* x_rad, float* y_rad) {
     if (t < 2u * kSweepAxis_us) {
       const float phase = static_cast<float>(t % kSweepAxis_us) / static_cast<float>(kSweepAxis_us);
       (t < kSweepAxis_us ? bench_x_ : bench_y_) = max * std::sin(2.0f * units::kPiF * phase);
+    } else {
+      bench_ = Bench::kHold;  // done: centred
+    }
+  } else if (bench_ == Bench::kStep) {
+    const uint32_t t = now_us - sweep_start_us_;
+    const uint32_t hold = t / kStepHold_us;  // the level's index over both axes
+    bench_x_ = bench_y_ = 0.0f;
+    if (hold < 2u * kStepLevelCount) {
+      const float level = kStepLevels[hold % kStepLevelCount] * fc_.config().max_gimbal_rad;
+      (hold < kStepLevelCount ? bench_x_ : bench_y_) = level;
     } else {
       bench_ = Bench::kHold;  // done: centred
     }

@@ -435,6 +435,9 @@ void FlightComputer::WriteLog(const Inputs& in, const Outputs& out, LogSink* log
     log->Write(line, b.size());
     resume_logged_ = true;
   }
+  const bool bench = bench_active_ && out.state == FlightState::kInitial;
+  if (bench && !bench_logged_) log->Write(kLogBenchLine, sizeof(kLogBenchLine) - 1);
+  bench_logged_ = bench;
   LogRow row{};
   row.time_us = in.time_us;
   row.state = out.state;
@@ -447,8 +450,8 @@ void FlightComputer::WriteLog(const Inputs& in, const Outputs& out, LogSink* log
   row.vel_W[0] = estimator_.v_W().x;
   row.vel_W[1] = estimator_.v_W().y;
   row.vel_W[2] = estimator_.v_W().z;
-  row.gimbal_x_rad = out.gimbal_x_rad;
-  row.gimbal_y_rad = out.gimbal_y_rad;
+  row.gimbal_x_rad = bench ? bench_x_ : out.gimbal_x_rad;
+  row.gimbal_y_rad = bench ? bench_y_ : out.gimbal_y_rad;
   row.pyro_drogue = out.pyro_drogue;
   row.pyro_main = out.pyro_main;
   log->Write(row_, FormatLogRow(row, row_, sizeof(row_)));

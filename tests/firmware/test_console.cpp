@@ -165,6 +165,60 @@ TEST(Console, ServoCommandsTrimReverseAndSweep) {
   EXPECT_FLOAT_EQ(y, 0.0f);
 }
 
+TEST(Console, StepHoldsEachLevelOnOneAxisThenCentres) {
+  Bench b;
+  const float limit = b.config.max_gimbal_rad;
+  EXPECT_TRUE(Has(b.Run("step"), "stepping"));
+  EXPECT_TRUE(b.console.BenchRecording());
+  const uint32_t t0 = b.now;
+  float x = 1, y = 1;
+  bool positive = false, negative = false;
+  for (int hold = 0; hold < 2 * Console::kStepLevelCount; ++hold) {
+    const int axis = hold < Console::kStepLevelCount ? 0 : 1;
+    const float want = Console::kStepLevels[hold % Console::kStepLevelCount] * limit;
+    // Constant over the hold, on one axis only.
+    for (uint32_t t : {0u, Console::kStepHold_us / 2, Console::kStepHold_us - 1}) {
+      ASSERT_TRUE(b.console.BenchGimbal(t0 + hold * Console::kStepHold_us + t, &x, &y));
+      EXPECT_FLOAT_EQ(axis == 0 ? x : y, want);
+      EXPECT_FLOAT_EQ(axis == 0 ? y : x, 0.0f);
+    }
+    positive = positive || want > 0.5f * limit;
+    negative = negative || want < -0.5f * limit;
+  }
+  EXPECT_TRUE(positive && negative);  // both directions, past half the limit
+  ASSERT_TRUE(
+      b.console.BenchGimbal(t0 + 2 * Console::kStepLevelCount * Console::kStepHold_us, &x, &y));
+  EXPECT_FLOAT_EQ(x, 0.0f);
+  EXPECT_FLOAT_EQ(y, 0.0f);
+  EXPECT_FALSE(b.console.BenchRecording());  // done: held centred, no longer recorded
+}
+
+TEST(Console, BenchSequenceIsMarkedAndRecordedInTheLog) {
+  Bench b;
+  test::StringSink sink;
+  Inputs in{};
+  in.imu = test::StillImu();
+  in.baro = {100.0f, true, true};
+  const auto tick = [&](bool bench, float x, float y) {
+    b.fc.SetBenchCommand(bench, x, y);
+    b.fc.Update(in, &sink);
+    in.time_us += 10000;
+  };
+  tick(false, 0.0f, 0.0f);
+  EXPECT_EQ(sink.text.find(kLogBenchLine), std::string::npos);
+  tick(true, 0.01f, -0.02f);
+  tick(true, 0.03f, 0.0f);
+  const std::size_t mark = sink.text.find(kLogBenchLine);
+  ASSERT_NE(mark, std::string::npos);
+  EXPECT_EQ(sink.text.find(kLogBenchLine, mark + 1), std::string::npos);  // once per sequence
+  // The last row's gimbal columns (the last two before the pyro columns) are the bench's.
+  const std::string last = sink.text.substr(sink.text.rfind('\n', sink.text.size() - 2) + 1);
+  EXPECT_TRUE(Has(last, ",0.03000,0.00000,")) << last;
+  tick(false, 0.0f, 0.0f);
+  tick(true, 0.0f, 0.0f);  // a new sequence: a new mark
+  EXPECT_NE(sink.text.find(kLogBenchLine, mark + 1), std::string::npos);
+}
+
 TEST(Console, LinesLogsAndNumbers) {
   Bench b;
   EXPECT_TRUE(Has(b.Run("frobnicate"), "unknown command 'frobnicate'"));

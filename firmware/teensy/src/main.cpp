@@ -281,9 +281,16 @@ void loop() {
     bmp_converting = BmpStart();
   }
 
+  // On the pad, disarmed: the bench commands, recorded in the log while a sequence runs.
+  float bx = 0.0f, by = 0.0f;
+  const bool bench = console->BenchGimbal(in.time_us, &bx, &by);
+  computer->SetBenchCommand(bench && console->BenchRecording(), bx, by);
   const tvc::fw::Outputs out = computer->Update(in, sd_log.is_open() ? &ring : nullptr);
   float x = out.gimbal_x_rad, y = out.gimbal_y_rad;
-  console->BenchGimbal(in.time_us, &x, &y);  // on the pad, disarmed: the bench commands
+  if (bench) {
+    x = bx;
+    y = by;
+  }
   DriveGimbal(x, y);
   const bool armed = computer->armed();
   digitalWrite(kPyroDroguePin, armed && out.pyro_drogue ? HIGH : LOW);

@@ -63,6 +63,14 @@ class Console {
   static constexpr size_t kLineCapacity = 64;
   static constexpr uint32_t kArmConfirm_us = 10000000u;  // 10 s to confirm
   static constexpr uint32_t kSweepAxis_us = 2000000u;    // 2 s per axis
+  // The step: per axis (x, then y) the levels kStepLevels times the gimbal's limit, each held
+  // kStepHold_us (many servo time constants: it settles), then centred. Both directions, and
+  // back to zero from either side (the play shows); the larger steps reach the servo's rate
+  // limit (4 deg at 25 ms lag asks for 160 deg/s).
+  static constexpr uint32_t kStepHold_us = 500000u;
+  static constexpr int kStepLevelCount = 9;
+  static constexpr float kStepLevels[kStepLevelCount] = {0.0f, 0.4f, 0.0f,  -0.4f, 0.0f,
+                                                         0.8f, 0.0f, -0.8f, 0.0f};
 
   Console(ConsoleHardware& hw, FlightComputer& fc, ServoSettings& servo);
 
@@ -72,11 +80,14 @@ class Console {
   // True while a bench command drives the gimbal (pad, disarmed): the angles to drive (before
   // trim and reverse, which the glue applies with ServoAngle as in flight).
   bool BenchGimbal(uint32_t now_us, float* x_rad, float* y_rad);
+  // While true the bench moves the gimbal through a recorded sequence (sweep, step): the glue
+  // hands the angles to FlightComputer::SetBenchCommand so that the log records them.
+  bool BenchRecording() const { return bench_ == Bench::kSweep || bench_ == Bench::kStep; }
   // The boot banner: what this is and which gains it flies.
   void PrintBanner();
 
  private:
-  enum class Bench : uint8_t { kOff, kHold, kSweep };
+  enum class Bench : uint8_t { kOff, kHold, kSweep, kStep };
 
   void Status();
   void Sensors();

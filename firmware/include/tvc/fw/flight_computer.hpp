@@ -59,6 +59,15 @@ class FlightComputer {
   // Arming: the glue drives the pyro gates only while armed (the SIL flies armed); saved with
   // the flight, so a reset keeps it.
   void SetArmed(bool armed) { armed_ = armed; }
+  // The console's bench (console.hpp, BenchRecording): before Update, whether a recorded bench
+  // sequence drives the gimbal this tick and its angles. While it does (on the pad), the log's
+  // rows carry those angles in gimbal_x_rad, gimbal_y_rad, and each sequence starts with the line
+  // "# bench" (kLogBenchLine): the log reader's mark of a bench log.
+  void SetBenchCommand(bool active, float x_rad, float y_rad) {
+    bench_active_ = active;
+    bench_x_ = x_rad;
+    bench_y_ = y_rad;
+  }
   bool armed() const { return armed_; }
   // This flight was resumed after a reset in flight (the gimbal then stays centred).
   bool resumed() const { return resumed_; }
@@ -175,6 +184,9 @@ class FlightComputer {
 
   bool header_written_ = false;
   bool log_failed_ = false;
+  bool bench_active_ = false;
+  bool bench_logged_ = false;
+  float bench_x_ = 0.0f, bench_y_ = 0.0f;
   uint32_t log_retry_us_ = 0;
   char row_[kLogRowCapacity] = {};
 };

@@ -22,6 +22,9 @@ inline constexpr char kLogColumns[] =
     "altitude_agl_m,vertical_speed_mps,thrust_n,mass_kg,vel_x_mps,vel_y_mps,vel_z_mps,gimbal_x_rad,"
     "gimbal_y_rad,pyro_drogue,pyro_main\n";
 inline constexpr int kLogColumnCount = 27;
+// Starts each of the console's recorded bench sequences (sweep, step): the rows after it, on the
+// pad, hold the bench's gimbal angles (FlightComputer::SetBenchCommand).
+inline constexpr char kLogBenchLine[] = "# bench\n";
 // The longest row: 27 fields of at most 24 characters each, separators and newline.
 inline constexpr size_t kLogRowCapacity = 27 * 25 + 2;
 
