@@ -437,6 +437,7 @@ void FlightComputer::WriteLog(const Inputs& in, const Outputs& out, LogSink* log
   }
   const bool bench = bench_active_ && out.state == FlightState::kInitial;
   if (bench && !bench_logged_) log->Write(kLogBenchLine, sizeof(kLogBenchLine) - 1);
+  if (!bench && bench_logged_) log->Write(kLogBenchEndLine, sizeof(kLogBenchEndLine) - 1);
   bench_logged_ = bench;
   LogRow row{};
   row.time_us = in.time_us;

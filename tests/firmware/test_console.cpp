@@ -209,12 +209,15 @@ TEST(Console, BenchSequenceIsMarkedAndRecordedInTheLog) {
   tick(true, 0.01f, -0.02f);
   tick(true, 0.03f, 0.0f);
   const std::size_t mark = sink.text.find(kLogBenchLine);
+  ASSERT_EQ(std::string(kLogBenchLine), "# bench\n");
   ASSERT_NE(mark, std::string::npos);
   EXPECT_EQ(sink.text.find(kLogBenchLine, mark + 1), std::string::npos);  // once per sequence
   // The last row's gimbal columns (the last two before the pyro columns) are the bench's.
   const std::string last = sink.text.substr(sink.text.rfind('\n', sink.text.size() - 2) + 1);
   EXPECT_TRUE(Has(last, ",0.03000,0.00000,")) << last;
+  EXPECT_EQ(sink.text.find(kLogBenchEndLine), std::string::npos);
   tick(false, 0.0f, 0.0f);
+  EXPECT_NE(sink.text.find(kLogBenchEndLine, mark), std::string::npos);  // the sequence ended
   tick(true, 0.0f, 0.0f);  // a new sequence: a new mark
   EXPECT_NE(sink.text.find(kLogBenchLine, mark + 1), std::string::npos);
 }

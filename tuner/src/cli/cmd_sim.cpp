@@ -17,6 +17,7 @@ namespace tvc::tuner {
 
 int RunSim(const SimArgs& args) {
   if (args.reset_trials > 0) return RunResetTrials(args);
+  if (args.bench) return RunSimBench(args);
   if (args.write_scenario && !args.pil && !args.hil)
     throw std::runtime_error(
         "--write-scenario: needs --pil or --hil (the target's measured timing)");

@@ -153,6 +153,11 @@ int Run(int argc, char** argv) {
                    "Fly N flights, each with a reset of the flight computer at a random tick, "
                    "and count the outcomes (nothing written)")
       ->check(CLI::Range(1, 1000000));
+  sim_cmd
+      ->add_option("--bench", sim.bench,
+                   "step | sweep: no flight; the console's bench sequence with the IMU fastened "
+                   "to the gimbal, written as <out>/bench.csv (tvc-tune identify takes it)")
+      ->check(CLI::IsMember({"step", "sweep"}));
   sim_cmd->add_option("--pil", sim.pil,
                       "Fly the flight also with this cross-built image (build-pil/tvc_pil_m7.elf) "
                       "on qemu-system-arm -M mps2-an500 in lockstep, and compare with the SIL");

@@ -62,7 +62,8 @@ class FlightComputer {
   // The console's bench (console.hpp, BenchRecording): before Update, whether a recorded bench
   // sequence drives the gimbal this tick and its angles. While it does (on the pad), the log's
   // rows carry those angles in gimbal_x_rad, gimbal_y_rad, and each sequence starts with the line
-  // "# bench" (kLogBenchLine): the log reader's mark of a bench log.
+  // "# bench" (kLogBenchLine) and ends with "# bench end" (kLogBenchEndLine): the log reader's
+  // mark of a bench log and of its recorded rows.
   void SetBenchCommand(bool active, float x_rad, float y_rad) {
     bench_active_ = active;
     bench_x_ = x_rad;

@@ -25,6 +25,8 @@ inline constexpr int kLogColumnCount = 27;
 // Starts each of the console's recorded bench sequences (sweep, step): the rows after it, on the
 // pad, hold the bench's gimbal angles (FlightComputer::SetBenchCommand).
 inline constexpr char kLogBenchLine[] = "# bench\n";
+// Ends it: the first row after the sequence (the gimbal then held where the console left it).
+inline constexpr char kLogBenchEndLine[] = "# bench end\n";
 // The longest row: 27 fields of at most 24 characters each, separators and newline.
 inline constexpr size_t kLogRowCapacity = 27 * 25 + 2;
 

@@ -48,7 +48,13 @@ struct SimArgs {
   double hil_timeout_ms = 200.0;              // per request, then it is sent again
   bool hil_realtime = false;  // one tick per control period of wall time, as in flight
   double hil_pad_s = 0.0;     // > 0: the time on the pad before ignition (to arm on the bench)
+  // "step" | "sweep": no flight; the console's bench sequence with the IMU on the gimbal
+  // (core bench_sil.hpp), written as <out>/bench.csv and the report (cmd_sim_bench.cpp).
+  std::optional<std::string> bench;
 };
+
+// tvc-tune sim --bench step|sweep (cmd_sim_bench.cpp).
+int RunSimBench(const SimArgs& args);
 
 // tvc-tune sim --pil IMAGE (cmd_pil.cpp).
 int RunSimPil(const SimArgs& args);
