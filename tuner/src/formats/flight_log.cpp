@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "tvc/core/math.hpp"
 #include "tvc/fw/log_format.hpp"
@@ -215,6 +216,8 @@ constexpr std::array<std::string_view, 4> kColQuaternion = {"q_w", "q_x", "q_y",
 constexpr std::array<std::string_view, 3> kColGyro = {"gyro_x_radps", "gyro_y_radps",
                                                       "gyro_z_radps"};
 constexpr std::array<std::string_view, 2> kColGimbal = {"gimbal_x_rad", "gimbal_y_rad"};
+constexpr std::array<std::string_view, 3> kColAccel = {"accel_x_mps2", "accel_y_mps2",
+                                                       "accel_z_mps2"};
 constexpr std::array<std::string_view, 3> kColVelocity = {"vel_x_mps", "vel_y_mps", "vel_z_mps"};
 constexpr std::string_view kColThrust = "thrust_n", kColMass = "mass_kg";
 static_assert(IsOwnLogColumn(kColGyro[0]) && IsOwnLogColumn(kColGyro[1]) &&
@@ -295,6 +298,21 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
   const int c_mass = t.Find(kColMass);
   if (c_gyro) f.gyro_radps.emplace();
   if (c_gimbal) f.gimbal_cmd_rad.emplace();
+  const auto c_accel = FindAll(t, kColAccel);
+  if (c_accel) f.accel_mps2.emplace();
+  // The bench's marks (comment lines, which the table skips): the line ranges of its sequences.
+  const std::string_view bench_start = Trim(fw::kLogBenchLine);
+  const std::string_view bench_end = Trim(fw::kLogBenchEndLine);
+  std::vector<std::pair<std::size_t, std::size_t>> bench_lines;  // [start, end) line numbers
+  for (std::size_t i = first + 2; i < lines.size(); ++i) {
+    const std::string_view text = Trim(lines[i].text);
+    if (text == bench_start) {
+      bench_lines.push_back({lines[i].number, static_cast<std::size_t>(-1)});
+    } else if (text == bench_end && !bench_lines.empty() &&
+               bench_lines.back().second == static_cast<std::size_t>(-1)) {
+      bench_lines.back().second = lines[i].number;
+    }
+  }
   if (c_vel) f.vel_W_mps.emplace();
   if (c_thrust >= 0) f.thrust_n.emplace();
   if (c_mass >= 0) f.mass_kg.emplace();
@@ -334,6 +352,18 @@ LoggedFlight ParseOwnLog(const std::vector<Line>& lines, std::size_t first,
     }
     if (c_thrust >= 0) f.thrust_n->push_back(t.Number(r, c_thrust));
     if (c_mass >= 0) f.mass_kg->push_back(t.Number(r, c_mass));
+    if (c_accel) {
+      const auto& c = *c_accel;
+      f.accel_mps2->push_back({t.Number(r, c[0]), t.Number(r, c[1]), t.Number(r, c[2])});
+    }
+  }
+  if (!bench_lines.empty()) {
+    f.bench_row.assign(n, false);
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::size_t line = t.rows[r].number;
+      for (const auto& [start, end] : bench_lines)
+        if (line > start && line < end) f.bench_row[r] = true;
+    }
   }
   double pad_sum = 0.0;
   std::size_t pad_rows = 0;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bench.hpp"
 #include "prepare.hpp"
 #include "solve.hpp"
 #include "tvc/core/math.hpp"
@@ -202,6 +203,7 @@ const IdentifiedParameter& IdentifyResult::Get(const std::string& name) const {
 
 IdentifyResult IdentifyFlight(const Airframe& airframe, const LoggedFlight& log,
                               const IdentifyOptions& options) {
+  if (!log.bench_row.empty()) return IdentifyBench(airframe, log, options);
   const auto t0 = std::chrono::steady_clock::now();
   Prepared p = Prepare(airframe, log, options);
   const Solved solved = SolveStages(p, options);

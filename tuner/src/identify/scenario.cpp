@@ -77,9 +77,12 @@ std::string IdentifiedScenarioToml(const IdentifyResult& r, const Airframe& airf
   const IdentifiedParameter& zx = r.Get("gimbal_zero_x_deg");
   const IdentifiedParameter& zy = r.Get("gimbal_zero_y_deg");
   const double half = std::sqrt(3.0) * std::max(zx.sigma, zy.sigma);
-  updates.emplace_back("gimbal.zero_offset_deg",
-                       fmt::format("[{:.6g}, {:.6g}]", std::min(zx.value, zy.value) - half,
-                                   std::max(zx.value, zy.value) + half));
+  const bool zero = zx.identifiable && zy.identifiable;  // a bench log's is not
+  if (zero) {
+    updates.emplace_back("gimbal.zero_offset_deg",
+                         fmt::format("[{:.6g}, {:.6g}]", std::min(zx.value, zy.value) - half,
+                                     std::max(zx.value, zy.value) + half));
+  }
   updates.emplace_back("name",
                        fmt::format("\"{} (hardware identified from {})\"", base.name, log_path));
   std::string text = base_text;
@@ -90,12 +93,12 @@ std::string IdentifiedScenarioToml(const IdentifyResult& r, const Airframe& airf
   }
   text = UpdateTomlKeys(text, updates);
   const std::string head = fmt::format(
-      "# Written by tvc-tune identify from {}: the [gimbal] time constant{}, the gimbal zero\n"
-      "# offset and the [imu] latency draw the identified values (uniform, the identified mean\n"
-      "# and sigma); identified servo time constant {:.4g} +- {:.2g} s, IMU latency (mean read\n"
-      "# age) {:.4g} +- {:.2g} s, gimbal zero x {:.3g} +- {:.2g} deg, y {:.3g} +- {:.2g} deg.\n",
-      log_path, rate.identifiable ? ", rate limit" : "", tau.value, tau.sigma, lat.value, lat.sigma,
-      zx.value, zx.sigma, zy.value, zy.sigma);
+      "# Written by tvc-tune identify from {}: the [gimbal] time constant{}{} and the [imu]\n"
+      "# latency draw the identified values (uniform, the identified mean and sigma);\n"
+      "# identified servo time constant {:.4g} +- {:.2g} s, IMU latency (mean read age)\n"
+      "# {:.4g} +- {:.2g} s, gimbal zero x {:.3g} +- {:.2g} deg, y {:.3g} +- {:.2g} deg.\n",
+      log_path, rate.identifiable ? ", rate limit" : "", zero ? ", the gimbal zero offset" : "",
+      tau.value, tau.sigma, lat.value, lat.sigma, zx.value, zx.sigma, zy.value, zy.sigma);
   return head + text;
 }
 

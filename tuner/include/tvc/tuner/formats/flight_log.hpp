@@ -90,6 +90,12 @@ struct LoggedFlight {
   std::optional<std::vector<double>> thrust_n;
   std::optional<std::vector<double>> mass_kg;
   std::optional<std::vector<std::array<double, 3>>> vel_W_mps;
+  // The own log's raw accelerometer (body x, y, z, m/s^2, specific force), when all three
+  // columns are there.
+  std::optional<std::vector<std::array<double, 3>>> accel_mps2;
+  // A bench log (the console's recorded sequence, fw::kLogBenchLine): per row, whether it lies
+  // between a "# bench" line and its "# bench end" (or the log's end); empty: not a bench log.
+  std::vector<bool> bench_row;
   std::vector<std::string> state;  // per row, as logged (upper-case for the own log); or empty
   std::optional<double> launch_time_s;
   std::optional<double> burnout_time_s;
