@@ -46,7 +46,17 @@ template <class T>
 void SharpServoStep(T& servo, const T& u, const T& alpha, const T& rate, double h) {
   using std::pow;
   const T change = (u - servo) * alpha;
-  T r = change / (rate * h);
+  const T limit = rate * h;
+  // Far past the knee the clip itself (the formula's 4^-16 from it; its power would overflow).
+  if (Scalar(change) > 4.0 * Scalar(limit)) {
+    servo += limit;
+    return;
+  }
+  if (Scalar(change) < -4.0 * Scalar(limit)) {
+    servo -= limit;
+    return;
+  }
+  T r = change / limit;
   r = r * r;  // ^2
   r = r * r;  // ^4
   r = r * r;  // ^8
