@@ -58,6 +58,16 @@ T DragCoefficientAt(const T& cd, const DragCurve* curve, const T& speed2, const 
   return cd * curve->Ratio(mach);
 }
 
+// The same with the speed of sound given (the launch day's atmosphere, atmosphere_profile.hpp).
+template <class T>
+T DragCoefficientAtSoundSpeed(const T& cd, const DragCurve* curve, const T& speed2,
+                              const T& speed_of_sound) {
+  if (curve == nullptr || curve->empty()) return cd;
+  using std::sqrt;
+  const T mach = speed2 > 0.0 ? T(sqrt(speed2) / speed_of_sound) : T(0.0);
+  return cd * curve->Ratio(mach);
+}
+
 // Acceleration along the rail given the unconstrained one's component a_along there, the
 // distance s travelled up the rail and the speed along it.
 template <class T>
@@ -82,7 +92,8 @@ inline std::vector<double> ForcingKinks(const ThrustCurve& curve, double scale,
     double lo = 0.0, hi = curve.burn_time();
     for (int i = 0; i < 60; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (scale * curve.Impulse(mid, hint) < exhausted ? lo : hi) = mid;
+      (mass.DepletionImpulse(mid, scale * curve.Impulse(mid, hint), scale) < exhausted ? lo : hi) =
+          mid;
     }
     kinks.push_back(ignition_time + hi);
   }
@@ -90,7 +101,8 @@ inline std::vector<double> ForcingKinks(const ThrustCurve& curve, double scale,
   // bisected there.
   auto net_up = [&](double t_motor) {
     const MotorSample<double> m = MotorAt(curve, scale, t_motor, hint);
-    return m.thrust * thrust_along_rail - mass.Mass(m.impulse, v_e) * weight_along_rail;
+    return m.thrust * thrust_along_rail -
+           mass.Mass(mass.DepletionImpulse(t_motor, m.impulse, scale), v_e) * weight_along_rail;
   };
   const std::vector<double>& knots = curve.time();
   for (std::size_t i = 1; i < knots.size(); ++i) {
