@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "firmware_imu.hpp"
 #include "tvc/core/gimbal_actuator.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/sensors.hpp"
@@ -40,21 +41,6 @@ class StringSink final : public fw::LogSink {
  private:
   std::string& out_;
 };
-
-fw::ImuSample ToFirmware(const ImuReading& r) {
-  fw::ImuSample s{};
-  for (int i = 0; i < 3; ++i) {
-    s.accel_mps2[i] = static_cast<float>(r.accel_B[i]);
-    s.lin_accel_mps2[i] = static_cast<float>(r.lin_accel_B[i]);
-    s.gyro_radps[i] = static_cast<float>(r.gyro_B[i]);
-  }
-  s.quat_wxyz[0] = static_cast<float>(r.q_fused_WB.w());
-  s.quat_wxyz[1] = static_cast<float>(r.q_fused_WB.x());
-  s.quat_wxyz[2] = static_cast<float>(r.q_fused_WB.y());
-  s.quat_wxyz[3] = static_cast<float>(r.q_fused_WB.z());
-  s.valid = r.valid;
-  return s;
-}
 
 // The ring's attitude and body rate for gimbal angles (x, y) and their rates.
 ImuTruth RingTruth(double t, double x, double y, double x_rate, double y_rate) {

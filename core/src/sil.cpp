@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "deployment_judge.hpp"
+#include "firmware_imu.hpp"
 #include "sil_metrics.hpp"
 #include "tvc/core/faults.hpp"
 #include "tvc/core/gimbal_actuator.hpp"
@@ -50,21 +51,6 @@ class StringSink final : public fw::LogSink {
   bool keep_;
   bool failed_ = false;
 };
-
-fw::ImuSample ToFirmware(const ImuReading& r) {
-  fw::ImuSample s{};
-  for (int i = 0; i < 3; ++i) {
-    s.accel_mps2[i] = static_cast<float>(r.accel_B[i]);
-    s.lin_accel_mps2[i] = static_cast<float>(r.lin_accel_B[i]);
-    s.gyro_radps[i] = static_cast<float>(r.gyro_B[i]);
-  }
-  s.quat_wxyz[0] = static_cast<float>(r.q_fused_WB.w());
-  s.quat_wxyz[1] = static_cast<float>(r.q_fused_WB.x());
-  s.quat_wxyz[2] = static_cast<float>(r.q_fused_WB.y());
-  s.quat_wxyz[3] = static_cast<float>(r.q_fused_WB.z());
-  s.valid = r.valid;
-  return s;
-}
 
 bool Finite(const RocketSim& sim) {
   return sim.p_W().allFinite() && sim.v_W().allFinite() && sim.w_B().allFinite() &&

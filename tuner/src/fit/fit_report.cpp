@@ -31,14 +31,7 @@ Json FitReportJson(const FitResult& r, const std::string& log_path,
   j["identifiability_rule"] =
       "not identifiable when the covariance is rank deficient or the posterior sigma exceeds "
       "half the prior width";
-  Json corr = Json::object();
-  Json names = Json::array();
-  for (const std::string& n : r.correlation_names) names.push_back(n);
-  corr["names"] = std::move(names);
-  Json rows = Json::array();
-  for (const std::vector<double>& row : r.correlation) rows.push_back(Json(row));
-  corr["matrix"] = std::move(rows);
-  j["correlation"] = std::move(corr);
+  j["correlation"] = NamedMatrixJson(r.correlation_names, r.correlation);
   j["covariance_ok"] = r.covariance_ok;
   Json ch = Json::array();
   for (const FitChannel& c : r.channels) {

@@ -141,10 +141,10 @@ struct BenchPriors {
   BenchParams centre, width;  // width 0: none
 };
 
-// One solve from x (in place); the delay held when !delay_free. Returns the final cost.
-double Solve(const BenchData& b, const BenchPriors& pr, BenchParams& x, bool delay_free,
-             double max_delay, int* iterations, bool* converged) {
-  ceres::Problem problem;
+// The bench's least-squares problem at x: both axes' residuals and the priors (a prior of width
+// 0 left out).
+void BuildProblem(const BenchData& b, const BenchPriors& pr, BenchParams& x,
+                  ceres::Problem& problem) {
   const int n = RowCount(b);
   for (int a = 0; a < kAxes; ++a) {
     auto* cost =
@@ -170,6 +170,13 @@ double Solve(const BenchData& b, const BenchPriors& pr, BenchParams& x, bool del
           nullptr, x.a[ua].data());
     }
   }
+}
+
+// One solve from x (in place); the delay held when !delay_free. Returns the final cost.
+double Solve(const BenchData& b, const BenchPriors& pr, BenchParams& x, bool delay_free,
+             double max_delay, int* iterations, bool* converged) {
+  ceres::Problem problem;
+  BuildProblem(b, pr, x, problem);
   problem.SetParameterLowerBound(x.g.data(), kBLnTau, std::log(1e-3));
   problem.SetParameterUpperBound(x.g.data(), kBLnTau, std::log(1.0));
   problem.SetParameterLowerBound(x.g.data(), kBDelay, 0.0);
@@ -211,31 +218,8 @@ std::vector<double> Residuals(const BenchData& b, const BenchParams& x, int a, i
 // the plain inverse of J^T J does not see. False when H is singular.
 bool Covariance(const BenchData& b, const BenchPriors& pr, BenchParams& x, Eigen::MatrixXd& cov) {
   ceres::Problem problem;
+  BuildProblem(b, pr, x, problem);
   const int n = RowCount(b);
-  for (int a = 0; a < kAxes; ++a) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<AxisCost, ceres::DYNAMIC, kBGlobalCount, kBAxisCount>(
-            new AxisCost{&b, a}, 2 * n),
-        nullptr, x.g.data(), x.a[static_cast<std::size_t>(a)].data());
-  }
-  for (int i = 0; i < kBGlobalCount; ++i) {
-    const double w = pr.width.g[static_cast<std::size_t>(i)];
-    if (w > 0.0)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, kBGlobalCount>(
-                                   new PriorCost{i, pr.centre.g[static_cast<std::size_t>(i)], w}),
-                               nullptr, x.g.data());
-  }
-  for (int a = 0; a < kAxes; ++a) {
-    const auto ua = static_cast<std::size_t>(a);
-    for (int i = 0; i < kBAxisCount; ++i) {
-      const double w = pr.width.a[ua][static_cast<std::size_t>(i)];
-      if (w > 0.0)
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<PriorCost, 1, kBAxisCount>(
-                new PriorCost{i, pr.centre.a[ua][static_cast<std::size_t>(i)], w}),
-            nullptr, x.a[ua].data());
-    }
-  }
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = {x.g.data(), x.a[0].data(), x.a[1].data()};
   std::vector<double> r;

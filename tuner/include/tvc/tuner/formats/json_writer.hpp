@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace tvc::tuner {
 
@@ -20,5 +21,10 @@ std::string DumpJson(const Json& j);
 
 // `text` as a quoted, escaped JSON string (also a valid TOML basic string).
 std::string JsonQuote(std::string_view text);
+
+// A square matrix over named rows and columns (an estimate's correlations), as
+// {"names": [...], "matrix": [[...], ...]}.
+Json NamedMatrixJson(const std::vector<std::string>& names,
+                     const std::vector<std::vector<double>>& rows);
 
 }  // namespace tvc::tuner
