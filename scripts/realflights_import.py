@@ -21,6 +21,7 @@ grain geometry, with dry_mass=0), so their curve is written as a thrust-curve CS
 """
 import argparse
 import csv
+import json
 import math
 import os
 import shutil
@@ -117,7 +118,8 @@ FLIGHTS = {
         logs=["flight_data.csv"],
         log_columns="time=ts:s,altitude=filtered_altitude_AGL:m",
         measured=3015.0, rocketpy=3003.28, rocketpy_agl=3003.284,
-        note="air brakes deployed from 3.8 s to 19.6 s (RocketPy models them; not modelled here)"),
+        air_brakes=True,
+        note="air brakes deployed from 3.8 s to 19.6 s, flown here as the notebook schedules them"),
     "cavour": dict(
         team="PoliTo Rocket Team, Cavour (EuRoC 2023, team 17)",
         date_utc="2023-10-13T12:00:00Z",
@@ -221,6 +223,50 @@ def eng_points(path):
 
 def fmt(x):
     return f"{x:.10g}"
+
+
+def camoes_deployment(t):
+    """The notebook's controller_function: the deployment level at flight time t."""
+    level = 1.0 if t <= 11.4 else -0.002906 * t**3 + 0.1497 * t**2 - 2.563 * t + 14.96
+    if t > 19.6 or t < 3.8:
+        level = 0.0
+    return min(max(level, 0.0), 1.0)  # clamp=True
+
+
+def air_brakes_lines(notebook_path):
+    """[air_brakes] from the notebook's add_air_brakes call and its controller, sampled as
+    RocketPy samples it (sampling_rate=10): the level at k / 10 s, piecewise linear between the
+    samples and a step where the controller jumps (3.8 s, 11.5 s, 19.7 s), which RocketPy holds
+    from one sample to the next."""
+    nb = json.load(open(notebook_path))
+    code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
+    call = code[code.index("add_air_brakes("):]
+    start = call.index("drag_coefficient_curve=") + len("drag_coefficient_curve=")
+    depth, end = 0, start
+    for end, ch in enumerate(call[start:], start):
+        depth += {"[": 1, "]": -1}.get(ch, 0)
+        if depth == 0:
+            break
+    grid = eval(call[start:end + 1], {"__builtins__": {}})  # numbers and "10 / 100" only
+    assert "override_rocket_drag=True" in call and "reference_area=None" in call
+    assert "sampling_rate=10," in call and "clamp=True" in call
+    points, prev = [], 0.0
+    for k in range(38, 198):
+        t = k / 10
+        level = camoes_deployment(t)
+        if abs(level - prev) > 0.05:
+            points.append((t, prev))
+        points.append((t, level))
+        prev = level
+    rows = ", ".join(f"[{fmt(d)}, {fmt(m)}, {fmt(c)}]" for d, m, c in grid)
+    sched = ", ".join(f"[{fmt(t)}, {fmt(round(v, 6))}]" for t, v in points)
+    return [
+        "[air_brakes]      # the notebook's add_air_brakes and controller_function (sampled at 10 Hz)",
+        "override_rocket_drag = true",
+        f"cd = [{rows}]",
+        f"schedule = [{sched}]",
+        "",
+    ]
 
 
 def build(name, fl, src, out):
@@ -363,6 +409,8 @@ def build(name, fl, src, out):
         f"elevation_m = {fmt(fl['elevation'])}",
         "",
     ]
+    if fl.get("air_brakes"):
+        lines += air_brakes_lines(os.path.join(s, f"{name}_flight_sim.ipynb"))
     with open(os.path.join(d, "airframe.toml"), "w") as f:
         f.write("\n".join(lines))
     return files, two_curves
@@ -413,6 +461,14 @@ def scenarios(name, fl, out, weather_dir):
         f.write(era5)
 
 
+AIR_BRAKES_NOTE = """- `[air_brakes]` in `airframe.toml`: the notebook's air brakes, `add_air_brakes` with its
+  C_d grid (deployment 0-1 by 0.1, Mach 0.1-1.1), `override_rocket_drag=True` (deployed, their
+  C_d replaces the rocket's), the rocket's reference area, and its `controller_function` (0
+  before 3.8 s, 1 to 11.4 s, a cubic to 19.6 s, 0 after) tabulated at RocketPy's 10 Hz samples:
+  piecewise linear between them, with steps where the controller jumps.
+"""
+
+
 def readme(name, fl, out, files, two_curves):
     m = fl["motor"]
     text = f"""# {name}
@@ -433,7 +489,7 @@ it). Files here, built by `scripts/realflights_import.py`:
   with the notebook's propellant mass {m['propellant']:.4f} kg, dry mass 0, burn time {m['burn_time']:.4g} s.
 - `scenario.toml`: the launch day's ERA5 file (`../weather/{fl['weather']}`, as found) at the
   launch time and site; `scenario_isa.toml`: ISA with the ERA5 surface wind RocketPy printed.
-- the recorded flight: {', '.join('`' + l + '`' for l in fl['logs'])} (altitude against time; `tvc-tune fit --format csv
+{AIR_BRAKES_NOTE if fl.get('air_brakes') else ''}- the recorded flight: {', '.join('`' + l + '`' for l in fl['logs'])} (altitude against time; `tvc-tune fit --format csv
   --columns "{fl['log_columns']}"`).
 
 Measured apogee {fl['measured']} m (AGL); RocketPy's published simulation {fl['rocketpy']} m. {fl['note'][0].upper() + fl['note'][1:]}.

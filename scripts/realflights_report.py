@@ -38,7 +38,8 @@ FLIGHTS = [
     ("hedy", 5231.53, 5406.92, 5246.918, "cats_tust/filteredDataInfo.csv",
      "time=ts:s,altitude=filteredAltitudeAGL:m"),
 ]
-# Flown with air brakes (RocketPy models them, tvc-tune does not): left out of the means.
+# Flown with air brakes (their airframe's [air_brakes], the notebook's schedule), as RocketPy
+# flies them.
 AIR_BRAKES = {"camoes"}
 # Logs the fit cannot take as they are.
 NO_FIT = {"astra": "its telemetry's times are whole seconds (three rows at t = 0, the third "
@@ -117,6 +118,7 @@ def main():
           f"here, ISA (m) | error | RocketPy (m) | error | RocketPy AGL (m) | error |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     errs = {"here": [], "isa": [], "rp": [], "rp_agl": []}
+    errs_without = {k: [] for k in errs}
     for r in rows:
         here = r[main_case]["apogee_m"]
         isa = r["isa"]["apogee_m"]
@@ -126,18 +128,18 @@ def main():
                  f"{r['rp']:.1f}", f"{pct(r['rp'], m):+.1f} %", f"{r['rp_agl']:.1f}",
                  f"{pct(r['rp_agl'], m):+.1f} %"]
         print("| " + " | ".join(cells) + " |")
-        if r["name"] not in AIR_BRAKES:
-            errs["here"].append(abs(pct(here, m)))
-            errs["isa"].append(abs(pct(isa, m)))
-            errs["rp"].append(abs(pct(r["rp"], m)))
-            errs["rp_agl"].append(abs(pct(r["rp_agl"], m)))
-    n = len(errs["here"])
+        for e in [errs] + ([] if r["name"] in AIR_BRAKES else [errs_without]):
+            e["here"].append(abs(pct(here, m)))
+            e["isa"].append(abs(pct(isa, m)))
+            e["rp"].append(abs(pct(r["rp"], m)))
+            e["rp_agl"].append(abs(pct(r["rp_agl"], m)))
     mean = lambda v: sum(v) / len(v)
     print()
-    print(f"mean absolute error over the {n} flights without air brakes: here "
-          f"{mean(errs['here']):.2f} % ({'ERA5' if era5 else 'ISA'}), here on ISA "
-          f"{mean(errs['isa']):.2f} %, RocketPy {mean(errs['rp_agl']):.2f} % (AGL; "
-          f"{mean(errs['rp']):.2f} % as published)")
+    for e, what in ((errs, "flights"), (errs_without, "flights without air brakes")):
+        print(f"mean absolute error over the {len(e['here'])} {what}: here "
+              f"{mean(e['here']):.2f} % ({'ERA5' if era5 else 'ISA'}), here on ISA "
+              f"{mean(e['isa']):.2f} %, RocketPy {mean(e['rp_agl']):.2f} % (AGL; "
+              f"{mean(e['rp']):.2f} % as published)")
     if not a.no_fit:
         print()
         print("| flight | log | fitted C_d scale | altitude residual RMS (m) | fitted apogee (m) |")

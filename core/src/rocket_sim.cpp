@@ -161,7 +161,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
 
   if (phase_ == FlightPhase::kUnderChute) {
     const double speed2 = (ax * ax + ay * ay) + az * az;
-    const double cds = DragCoefficient(speed2, x[2], thrust) * area + ChuteCds(t);
+    const double cds = DragCoefficient(speed2, x[2], thrust, t) * area + ChuteCds(t);
     const double k = 0.5 * rho * std::sqrt(speed2) * cds;
     const double inv_m = 1.0 / mp.mass;
     dx[3] = (thrust * r02 - k * ax) * inv_m + 0.0;
@@ -180,7 +180,7 @@ RocketSim::State RocketSim::Derivative(double t, const State& x, const StepConst
   // Forces in body axes.
   const double ftx = thrust * c.d_B.x(), fty = thrust * c.d_B.y(), ftz = thrust * c.d_B.z();
   const double f_axial =
-      (bz >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed * speed, x[2], thrust) * area;
+      (bz >= 0.0 ? -1.0 : 1.0) * qbar * DragCoefficient(speed * speed, x[2], thrust, t) * area;
   double fnx = 0.0, fny = 0.0;
   if (speed > kTinySpeed) {
     const double k = -veh_.cn_alpha * qbar * area / speed;

@@ -102,6 +102,13 @@ Vehicle BuildVehicle(const Airframe& a, const VehicleVariation& var) {
             "aero.cd_mach_power_on needs the power-off curve (aero.cd_mach or aero.cd_mach_file)");
     v.drag_curve_power_on = DragCurve(a.aero.cd_mach_power_on, a.aero.cd_mach.front()[1]);
   }
+  if (!a.air_brakes.cd.empty() && !a.air_brakes.schedule.empty()) {
+    const double brakes_area = a.air_brakes.reference_area_m2.value_or(v.reference_area);
+    Require(brakes_area > 0.0, a, "air_brakes.reference_area_m2 must be positive");
+    v.air_brakes = AirBrakes(a.air_brakes.cd, a.air_brakes.schedule, brakes_area / v.reference_area,
+                             a.air_brakes.override_rocket_drag);
+    v.air_brakes_scale = var.cd_scale;
+  }
   const BarrowmanResult b = Barrowman(a);
   if (a.aero.cn_alpha_per_rad || a.aero.cp_m) {
     // Given figures replace the estimate; damping then treats them as one lifting component.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -95,6 +96,7 @@ class AirframeLoader {
     BodySections();
     Drag();
     Aerodynamics();
+    AirBrakesOfFile();
     std::string motor_bytes = Motor(motor_override);
     Gimbal();
     Tuning();
@@ -414,6 +416,86 @@ class AirframeLoader {
   void Aerodynamics() {
     a_.aero.cp_m = r_.OptNumber("aero.cp_m");
     if (a_.aero.cp_m) WithinBody("aero.cp_m", *a_.aero.cp_m);
+  }
+
+  // Passive air brakes: a full (deployment, Mach, C_d) grid and a deployment schedule, both or
+  // neither; reference_area_m2 and override_rocket_drag are read with the schema's rows.
+  void AirBrakesOfFile() {
+    const bool grid = r_.Has("air_brakes.cd");
+    const bool schedule = r_.Has("air_brakes.schedule");
+    if (!grid && !schedule) {
+      for (const char* k : {"air_brakes.reference_area_m2", "air_brakes.override_rocket_drag"}) {
+        if (r_.Has(k)) r_.Fail(k, "needs air_brakes.cd and air_brakes.schedule");
+      }
+      return;
+    }
+    if (!grid) r_.Fail("air_brakes.schedule", "needs air_brakes.cd (the brakes' C_d grid)");
+    if (!schedule) r_.Fail("air_brakes.cd", "needs air_brakes.schedule (when they deploy)");
+    AirBrakesParams& b = a_.air_brakes;
+    const std::string cd_key = "air_brakes.cd";
+    const toml::node* n = r_.Find(cd_key);
+    const auto* rows = n->as_array();
+    if (rows == nullptr) r_.Fail(cd_key, "expected an array of [deployment, Mach, C_d] rows");
+    for (std::size_t i = 0; i < rows->size(); ++i) {
+      const std::string at = "row " + std::to_string(i + 1) + ": ";
+      const auto* row = rows->get(i)->as_array();
+      if (row == nullptr || row->size() != 3)
+        r_.Fail(cd_key, at + "expected [deployment, Mach, C_d]");
+      std::array<double, 3> v{};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const toml::node& e = *row->get(k);
+        if (const auto* iv = e.as_integer()) {
+          v[k] = static_cast<double>(iv->get());
+        } else if (const auto* fv = e.as_floating_point()) {
+          v[k] = fv->get();
+        } else {
+          r_.Fail(cd_key, at + "expected numbers [deployment, Mach, C_d]");
+        }
+        if (!std::isfinite(v[k])) r_.Fail(cd_key, at + "expected finite numbers");
+      }
+      if (v[0] < 0.0 || v[0] > 1.0) r_.Fail(cd_key, at + "deployment must be in [0, 1]");
+      if (v[1] < 0.0) r_.Fail(cd_key, at + "Mach must be >= 0");
+      if (!(v[2] > 0.0)) r_.Fail(cd_key, at + "C_d must be positive");
+      b.cd.push_back(v);
+    }
+    std::vector<double> levels;
+    std::vector<double> machs;
+    for (const auto& v : b.cd) {
+      levels.push_back(v[0]);
+      machs.push_back(v[1]);
+    }
+    for (auto* axis : {&levels, &machs}) {
+      std::sort(axis->begin(), axis->end());
+      axis->erase(std::unique(axis->begin(), axis->end()), axis->end());
+    }
+    if (levels.size() < 2 || machs.size() < 2) {
+      r_.Fail(cd_key, "needs at least two deployment levels and two Mach numbers");
+    }
+    std::set<std::pair<double, double>> seen;
+    for (const auto& v : b.cd) {
+      if (!seen.insert({v[0], v[1]}).second) {
+        r_.Fail(cd_key,
+                "repeats deployment " + FormatDouble(v[0]) + ", Mach " + FormatDouble(v[1]));
+      }
+    }
+    if (seen.size() != levels.size() * machs.size()) {
+      r_.Fail(cd_key, "not a full grid: " + std::to_string(levels.size()) +
+                          " deployment levels x " + std::to_string(machs.size()) +
+                          " Mach numbers need " + std::to_string(levels.size() * machs.size()) +
+                          " rows, got " + std::to_string(seen.size()));
+    }
+    const std::string s_key = "air_brakes.schedule";
+    b.schedule = r_.PointTable(s_key, "time_s, deployment");
+    for (std::size_t i = 0; i < b.schedule.size(); ++i) {
+      const std::string at = "point " + std::to_string(i + 1) + ": ";
+      const auto& p = b.schedule[i];
+      if (p[1] < 0.0 || p[1] > 1.0) r_.Fail(s_key, at + "deployment must be in [0, 1]");
+      if (i == 0) continue;
+      if (p[0] < b.schedule[i - 1][0]) r_.Fail(s_key, at + "times must not decrease");
+      if (i >= 2 && p[0] == b.schedule[i - 2][0]) {
+        r_.Fail(s_key, at + "a time may be given at most twice (a step)");
+      }
+    }
   }
 
   // The motor: --motor, else [motor] file relative to this file's directory; returns the motor

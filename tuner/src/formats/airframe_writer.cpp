@@ -96,6 +96,19 @@ std::optional<std::string> TopHandValue(const std::string& key, const Airframe& 
     return Points(a.aero.cd_mach_power_on);
   }
   if (key == "aero.cd_mach_power_on_file") return std::nullopt;  // written inline too
+  if (key == "air_brakes.cd") {
+    if (a.air_brakes.cd.empty()) return std::nullopt;
+    std::string t = "[";
+    for (std::size_t i = 0; i < a.air_brakes.cd.size(); ++i) {
+      const auto& r = a.air_brakes.cd[i];
+      t += (i > 0 ? ", [" : "[") + F(r[0]) + ", " + F(r[1]) + ", " + F(r[2]) + "]";
+    }
+    return t + "]";
+  }
+  if (key == "air_brakes.schedule") {
+    if (a.air_brakes.schedule.empty()) return std::nullopt;
+    return Points(a.air_brakes.schedule);
+  }
   if (key == "aero.cp_m") return a.aero.cp_m ? std::optional(F(*a.aero.cp_m)) : std::nullopt;
   if (key == "motor.file")
     return own_motor ? std::optional(TomlString(a.motor.file)) : std::nullopt;

@@ -162,6 +162,21 @@ AirframeSchema MakeAirframeSchema() {
               "centre of pressure, a station inside the body"),
       A::Number("aero.pitch_damping", AT(aero.pitch_damping), "1/rad", NoLimits(),
                 "extra damping-moment coefficient C_mq, added to the fin/body estimate"),
+      A::Hand("air_brakes.cd", K::kRows, "", "none (no air brakes)", NoLimits(),
+              "passive air brakes' C_d on their reference area, [[deployment, Mach, C_d], ...]: "
+              "a full grid (every deployment level at every Mach, at least 2 x 2, any order), "
+              "deployment in [0, 1], C_d > 0; bilinear, held at the grid's edges; needs "
+              "air_brakes.schedule"),
+      A::Hand("air_brakes.schedule", K::kPoints, "", "none", NoLimits(),
+              "deployment against time from ignition, [[time_s, deployment], ...]: times not "
+              "decreasing (a time given twice is a step), deployment in [0, 1]; piecewise linear, "
+              "held beyond the ends; flown by the simulator and the fit, not by the flight "
+              "software"),
+      A::Optional("air_brakes.reference_area_m2", AT(air_brakes.reference_area_m2), "m^2",
+                  "aero.reference_area_m2", Positive(), "area the brakes' C_d refers to"),
+      A::Flag("air_brakes.override_rocket_drag", AT(air_brakes.override_rocket_drag),
+              "true: while deployed (deployment > 0) the brakes' drag replaces the rocket's; "
+              "false: it is added to the rocket's (RocketPy's override_rocket_drag)"),
       A::Hand("motor.file", K::kString, "", "required (or --motor)", NoLimits(),
               ".eng, .rse or a thrust-curve .csv (time_s,thrust_N rows, as RocketPy takes them; "
               "its masses from the keys below), relative to the airframe file; FILE:DESIGNATION "

@@ -47,6 +47,13 @@ inline MotorSample<double> MotorAt(const ThrustCurve& curve, double scale, doubl
   return {scale * curve.Thrust(t_motor, hint), scale * curve.Impulse(t_motor, hint)};
 }
 
+// Mach number at air speed squared `speed2` and speed of sound `speed_of_sound`.
+template <class T, class S>
+T MachAt(const T& speed2, const S& speed_of_sound) {
+  using std::sqrt;
+  return speed2 > 0.0 ? T(sqrt(speed2) / speed_of_sound) : T(0.0);
+}
+
 // Axial drag coefficient at air speed squared `speed2` and altitude `altitude_msl`; `curve`
 // nullptr or empty: the constant cd.
 template <class T>

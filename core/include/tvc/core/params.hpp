@@ -179,6 +179,15 @@ struct AeroParams {
   double cd_added = 0.0;
 };
 
+// Passive air brakes (the airframe's [air_brakes]): a C_d grid over deployment level and Mach
+// and a deployment schedule against time from ignition (air_brakes.hpp). Empty cd: none.
+struct AirBrakesParams {
+  std::vector<std::array<double, 3>> cd;        // (deployment in [0, 1], Mach, C_d), a full grid
+  std::optional<double> reference_area_m2;      // default: the rocket's reference area
+  bool override_rocket_drag = false;            // deployed: the brakes' C_d replaces the rocket's
+  std::vector<std::array<double, 2>> schedule;  // (time from ignition s, deployment in [0, 1])
+};
+
 struct MotorMountParams {
   std::string file;                            // .eng path as written in the airframe file
   double position_m = 1.45;                    // nozzle exit station
@@ -237,6 +246,7 @@ struct Airframe {
   std::vector<ProtuberanceParams> protuberances;
   std::vector<BodySectionParams> body_sections;  // finishes and stated C_d of body stretches
   AeroParams aero;
+  AirBrakesParams air_brakes;
   MotorMountParams motor;
   GimbalParams gimbal;
   RailParams rail;

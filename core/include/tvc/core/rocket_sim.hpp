@@ -137,15 +137,18 @@ class RocketSim {
   // Refreshes c_ for the inputs (the gimbal rotation only when the angles changed).
   void UpdateConst(const SimInputs& in);
   double ChuteCds(double t) const;
-  // Axial C_d at air speed squared `speed2`, height z above the site and thrust `thrust`
-  // (force_laws.hpp; the power-on curve while the motor pushes, when the airframe gives one).
-  double DragCoefficient(double speed2, double z, double thrust) const {
+  // Axial C_d at air speed squared `speed2`, height z above the site, thrust `thrust` and time t
+  // (force_laws.hpp; the power-on curve while the motor pushes, when the airframe gives one; the
+  // air brakes while deployed, air_brakes.hpp).
+  double DragCoefficient(double speed2, double z, double thrust, double t) const {
     const DragCurve* curve = veh_.DragCurveAt(thrust);
-    if (atm_ != nullptr) {
-      return DragCoefficientAtSoundSpeed(veh_.cd, curve, speed2,
-                                         atm_->SpeedOfSound(z + atm_offset_));
-    }
-    return DragCoefficientAt(veh_.cd, curve, speed2, veh_.site_elevation_m + z);
+    const double cd = atm_ != nullptr
+                          ? DragCoefficientAtSoundSpeed(veh_.cd, curve, speed2,
+                                                        atm_->SpeedOfSound(z + atm_offset_))
+                          : DragCoefficientAt(veh_.cd, curve, speed2, veh_.site_elevation_m + z);
+    if (veh_.air_brakes.empty()) return cd;
+    return veh_.air_brakes.DragCoefficient(cd, t - veh_.ignition_time_s,
+                                           MachAt(speed2, SoundSpeed(z)), veh_.air_brakes_scale);
   }
   // Air density and speed of sound at height z above the pad.
   double Density(double z) const {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tvc/core/aero.hpp"
+#include "tvc/core/air_brakes.hpp"
 #include "tvc/core/atmosphere.hpp"
 #include "tvc/core/atmosphere_profile.hpp"
 #include "tvc/core/drag_curve.hpp"
@@ -37,6 +38,10 @@ struct TranslationalModel {
   const AtmosphereProfile* atmosphere = nullptr;  // nullptr: ISA, no steady wind of its own
   // While the motor burns (thrust > 0), when given: the power-on curve (drag_curve.hpp).
   const DragCurve* drag_curve_power_on = nullptr;
+  // Passive air brakes (air_brakes.hpp), nullptr: none; their C_d scales with the fitted C_d
+  // over this nominal one (the vehicle's C_d over its variation's scale).
+  const AirBrakes* air_brakes = nullptr;
+  double air_brakes_cd_reference = 1.0;
 };
 
 // The parameters a fit may estimate.
@@ -67,6 +72,11 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
     rho = AirDensity(altitude);
     v_air = v_W - wind_W;
     cd = DragCoefficientAt(prm.cd, drag_curve, T(v_air.squaredNorm()), altitude);
+    if (model.air_brakes != nullptr) {
+      cd = model.air_brakes->DragCoefficient(cd, T(t - prm.ignition_time),
+                                             MachAt(T(v_air.squaredNorm()), SpeedOfSound(altitude)),
+                                             T(prm.cd / model.air_brakes_cd_reference));
+    }
   } else {
     const T h = p_W.z() + model.atmosphere->Offset(model.site_elevation_m);
     const AtmosphereState<T> air = model.atmosphere->At(h);
@@ -74,6 +84,11 @@ Vec3<T> TranslationalAccel(const TranslationalModel& model, const TranslationalP
     v_air = v_W - wind_W - model.atmosphere->Wind(h);
     cd =
         DragCoefficientAtSoundSpeed(prm.cd, drag_curve, T(v_air.squaredNorm()), air.speed_of_sound);
+    if (model.air_brakes != nullptr) {
+      cd = model.air_brakes->DragCoefficient(cd, T(t - prm.ignition_time),
+                                             MachAt(T(v_air.squaredNorm()), air.speed_of_sound),
+                                             T(prm.cd / model.air_brakes_cd_reference));
+    }
   }
   const Vec3<T> drag = AxialDrag(rho, v_air, axis_W, T(cd * model.reference_area));
   Vec3<T> a = (motor.thrust * axis_W + drag) / mass;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "tvc/core/air_brakes.hpp"
 #include "tvc/core/atmosphere_profile.hpp"
 #include "tvc/core/barrowman.hpp"
 #include "tvc/core/drag_curve.hpp"
@@ -34,6 +35,8 @@ struct Vehicle {
   double cd = 0.0;       // axial, at low Mach; scaled by the variation
   DragCurve drag_curve;  // C_d(M) / C_d (empty: constant); power off, and on without the next
   DragCurve drag_curve_power_on;  // while the motor burns, on the same C_d (empty: drag_curve)
+  AirBrakes air_brakes;           // passive, scheduled (air_brakes.hpp); empty: none
+  double air_brakes_scale = 1.0;  // the brakes' C_d scale: the variation's cd_scale
   double cn_alpha = 0.0;
   double cp_m = 0.0;
   // Damping sums over the lifting components: sum(CNa_i), sum(CNa_i x_i), sum(CNa_i x_i^2).
@@ -82,6 +85,10 @@ struct Vehicle {
                          &drag_curve};
     m.atmosphere = atmosphere.get();
     m.drag_curve_power_on = PowerOnCurve();
+    if (!air_brakes.empty()) {
+      m.air_brakes = &air_brakes;
+      m.air_brakes_cd_reference = cd / air_brakes_scale;
+    }
     return m;
   }
   // The drag curve at thrust `thrust_n`: the power-on one while the motor pushes, when given.
