@@ -161,8 +161,8 @@ TEST(AirBrakes, ThePointMassModelFliesTheBrakes) {
       const double cd_rocket = prm.cd * v.drag_curve.Ratio(mach);
       const double cd_brakes =
           scale * v.air_brakes.Coefficient(level, mach) * v.air_brakes.area_ratio();
-      const double expected = (cd_brakes - cd_rocket) * 0.5 * rho * 200.0 * 200.0 *
-                              v.reference_area / mass;
+      const double expected =
+          (cd_brakes - cd_rocket) * 0.5 * rho * 200.0 * 200.0 * v.reference_area / mass;
       EXPECT_NEAR(a_without - a_with, expected, 1e-9 * std::abs(expected)) << t;
     }
   }
@@ -190,9 +190,9 @@ TEST(AirBrakes, KeysAreCheckedAndRoundTrip) {
   expect(error("override_rocket_drag = true\n"), "air_brakes.override_rocket_drag", "needs");
   expect(error("cd = [[0, 0.1, 0.5], [1, 0.1, 0.9], [0, 0.8, 0.6]]\n" + schedule), "air_brakes.cd",
          "not a full grid");
-  expect(error("cd = [[0, 0.1, 0.5], [1.5, 0.1, 0.9], [0, 0.8, 0.6], [1.5, 0.8, 1.0]]\n" +
-               schedule),
-         "air_brakes.cd", "row 2: deployment must be in [0, 1]");
+  expect(
+      error("cd = [[0, 0.1, 0.5], [1.5, 0.1, 0.9], [0, 0.8, 0.6], [1.5, 0.8, 1.0]]\n" + schedule),
+      "air_brakes.cd", "row 2: deployment must be in [0, 1]");
   expect(error("cd = [[0, 0.1, 0.5], [1, 0.1, 0.9], [0, 0.8, -0.6], [1, 0.8, 1.0]]\n" + schedule),
          "air_brakes.cd", "row 3: C_d must be positive");
   expect(error("cd = [[0, 0.1, 0.5], [1, 0.1], [0, 0.8, 0.6], [1, 0.8, 1.0]]\n" + schedule),
