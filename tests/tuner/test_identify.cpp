@@ -281,6 +281,42 @@ TEST(IdentifyVibration, TheMotorsVibrationAtTheGyroLeavesThePlantWithinItsSigmas
   ExpectWithin(r, "gimbal_zero_y_deg", Hw(f, "gimbal_zero_y_deg"), 3.0);
 }
 
+TEST(IdentifyPlant, AMotorOffItsFilesCurveLeavesThePlantWithinItsSigmas) {
+  // The motor flown moves its impulse in time against the file's curve (warp 0.3: the boost's
+  // fall some 0.3 s off, 30 % on the thrust at the ends), so the flight computer's logged thrust
+  // and speed are off through and after the boost, where its accelerometer clips at 4 g. The
+  // identification rebuilds both from the specific force and the barometer.
+  const Flown f = Fly(10, [](Scenario& s) {
+    ModelledPlant(s);
+    s.thrust.shape_warp = Spread::Fixed(0.3);
+  });
+  const IdentifyResult r = IdentifyFlight(LoadAirframe(kAirframe), ParseFlightLog(f.log, "warp"));
+  ExpectWithin(r, "servo_time_constant_s", Hw(f, "servo_time_constant_s"), 3.0);
+  ExpectWithin(r, "imu_latency_s", Hw(f, "imu_latency_s"), 3.0);
+  ExpectWithin(r, "gimbal_zero_x_deg", Hw(f, "gimbal_zero_x_deg"), 3.0);
+  ExpectWithin(r, "gimbal_zero_y_deg", Hw(f, "gimbal_zero_y_deg"), 3.0);
+  bool noted = false;
+  for (const std::string& n : r.notes) noted = noted || n.find("clip limit") != std::string::npos;
+  EXPECT_TRUE(noted) << "the boost's clipped accelerometer rows are named";
+}
+
+TEST(IdentifyPlant, TheServosDeadbandAndTheLinkagesBacklashEachAndInAll) {
+  // 0.4 deg of deadband before the servo's lag, 0.2 deg of backlash after it.
+  const Flown f = Fly(5, [](Scenario& s) {
+    ModelledPlant(s);
+    s.gimbal.deadband_deg = Spread::Fixed(0.3);  // on the airframe's 0.1 deg
+    s.gimbal.backlash_deg = Spread::Fixed(0.2);
+  });
+  const IdentifyResult r = IdentifyFlight(LoadAirframe(kAirframe), ParseFlightLog(f.log, "play"));
+  ExpectWithin(r, "servo_deadband_deg", Hw(f, "servo_deadband_deg"), 3.0);
+  ExpectWithin(r, "linkage_backlash_deg", Hw(f, "servo_backlash_deg"), 3.0);
+  ExpectWithin(r, "servo_play_deg", Hw(f, "servo_deadband_deg") + Hw(f, "servo_backlash_deg"), 3.0);
+  EXPECT_NEAR(r.Get("servo_play_deg").value,
+              r.Get("servo_deadband_deg").value + r.Get("linkage_backlash_deg").value, 1e-12);
+  ExpectWithin(r, "servo_time_constant_s", Hw(f, "servo_time_constant_s"), 3.0);
+  ExpectWithin(r, "imu_latency_s", Hw(f, "imu_latency_s"), 3.0);
+}
+
 TEST(IdentifyErrors, NoControlActivityIsAnErrorNamingTheLog) {
   const Flown f = Fly(3, ModelledPlant, false);
   try {

@@ -39,9 +39,10 @@ constexpr double kPriorGyroBias = 1.0 * kDegToRad;          // BNO055 zero-rate 
 constexpr double kGyroFloor = (kDegToRad / 16.0) / 3.4641;  // 1/16 deg/s over sqrt(12)
 constexpr double kTiltFloor = 0.01 / kG0 / 3.4641;          // 0.01 m/s^2 over sqrt(12), as an angle
 
-// One servo step as ServoStep (model.hpp), the change's limit sharper: change (1 + (change /
-// limit)^16)^(-1/16), within 5 % of the hard clip at the knee (tanh's 24 % would read a slower
-// servo as a faster one with a higher rate limit on a step that reaches it).
+// One servo step of length h toward u: the exact first-order lag (alpha = 1 - exp(-h / tau)), its
+// change limited to R h smoothly but sharply: change (1 + (change / limit)^16)^(-1/16), within 5 %
+// of the hard clip at the knee (a tanh's 24 % would read a slower servo as a faster one with a
+// higher rate limit on a step that reaches it).
 template <class T>
 void SharpServoStep(T& servo, const T& u, const T& alpha, const T& rate, double h) {
   using std::pow;

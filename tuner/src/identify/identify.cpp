@@ -119,10 +119,11 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   log_param("servo_time_constant_s", "s", kLnTau, 1.0);
   log_param("servo_rate_dps", "deg/s", kLnRate, kRadToDeg);
   // The rate limit is fitted (a log whose commands drive the servo at its rate moves it), but a
-  // controlled flight does not identify it: on the calibration's 50 flights
-  // (docs/commands/identify.md) its error was 17 deg/s on average, against the prior's 27 deg/s,
-  // and on the flights where its sigma looked small the truth was not within it (the smoothed
-  // limit takes up the unmodelled servo's share). Flagged, and left out of --write-scenario.
+  // controlled flight does not identify it: on the calibration's 100 flights
+  // (docs/commands/identify.md) its error was 12 deg/s on average, against the prior's 27 deg/s,
+  // and of the 42 flights whose sigma looked small (under 15 deg/s) 8 had the truth outside 2
+  // sigma (the smoothed limit takes up the unmodelled servo's share). Flagged, and left out of
+  // --write-scenario.
   res.parameters.back().identifiable = false;
   const double s_delay = sd(GlobalIndex(kDelay));
   // The delay has no prior: identifiable when its profile closes on both sides within the range
@@ -130,19 +131,35 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   // uncertainty: the servo frame's phase against the loop (uniform over a frame).
   const bool delay_ok = cov_ok && !delay_open && s_delay < 1.0 / res.control_rate_hz;
   const double s_latency = std::hypot(s_delay, res.loop_delay_sigma_s);
+  // The model's delay runs from a row to its command's latch; the whole delay adds the command's
+  // hold over the tick (half a tick, on average).
+  const double delay_total = x.global[kDelay] + 0.5 / res.control_rate_hz;
   res.parameters.push_back(
-      {"delay_total_s", "s", x.global[kDelay], s_delay, 0.0, 0.0, true, delay_ok, false});
-  res.parameters.push_back({"imu_latency_s", "s", x.global[kDelay] - res.loop_delay_s, s_latency,
-                            0.0, 0.0, true, delay_ok, false});
+      {"delay_total_s", "s", delay_total, s_delay, 0.0, 0.0, true, delay_ok, false});
+  res.parameters.push_back({"imu_latency_s", "s", delay_total - res.loop_delay_s, s_latency, 0.0,
+                            0.0, true, delay_ok, false});
   res.parameters.push_back(
       {"loop_delay_s", "s", res.loop_delay_s, 0.0, res.loop_delay_s, 0.0, false, false, false});
   log_param("control_effectiveness_scale", "", kLnScale, 1.0);
   {
-    const double s_play = sd(GlobalIndex(kPlay));
-    res.parameters.push_back({"servo_play_deg", "deg", x.global[kPlay] * kRadToDeg,
-                              s_play * kRadToDeg, pr.centre.global[kPlay] * kRadToDeg,
+    // The play: the servo's deadband and the linkage's backlash, each and in all.
+    const int d = GlobalIndex(kPlay), b = GlobalIndex(kBacklash);
+    const double s_dead = sd(d), s_back = sd(b);
+    const double s_play =
+        cov_ok ? std::sqrt(std::max(0.0, cov(d, d) + cov(b, b) + 2.0 * cov(d, b))) : NAN;
+    const double w_play = std::hypot(pr.global_w[kPlay], pr.global_w[kBacklash]);
+    res.parameters.push_back(
+        {"servo_play_deg", "deg", (x.global[kPlay] + x.global[kBacklash]) * kRadToDeg,
+         s_play * kRadToDeg, (pr.centre.global[kPlay] + pr.centre.global[kBacklash]) * kRadToDeg,
+         w_play * kRadToDeg, true, cov_ok && s_play < 0.5 * w_play, false});
+    res.parameters.push_back({"servo_deadband_deg", "deg", x.global[kPlay] * kRadToDeg,
+                              s_dead * kRadToDeg, pr.centre.global[kPlay] * kRadToDeg,
                               pr.global_w[kPlay] * kRadToDeg, true,
-                              cov_ok && s_play < 0.5 * pr.global_w[kPlay], false});
+                              cov_ok && s_dead < 0.5 * pr.global_w[kPlay], false});
+    res.parameters.push_back({"linkage_backlash_deg", "deg", x.global[kBacklash] * kRadToDeg,
+                              s_back * kRadToDeg, pr.centre.global[kBacklash] * kRadToDeg,
+                              pr.global_w[kBacklash] * kRadToDeg, true,
+                              cov_ok && s_back < 0.5 * pr.global_w[kBacklash], false});
   }
   const char* axis_names[kAxes] = {"x", "y"};
   for (int a = 0; a < kAxes; ++a) {
@@ -176,7 +193,7 @@ void ReportParameters(const Prepared& p, const Eigen::MatrixXd& cov, bool cov_ok
   // The correlation of the fitted parameters (global, then per axis).
   const char* global_names[kGlobalCount] = {
       "servo_time_constant_s", "servo_rate_dps", "delay_total_s", "control_effectiveness_scale",
-      "servo_play_deg",        "wind_x_mps",     "wind_y_mps"};
+      "servo_deadband_deg",    "wind_x_mps",     "wind_y_mps",    "linkage_backlash_deg"};
   const char* axis_param[kPerAxisCount] = {"gimbal_zero_", "gyro_bias_", "incidence_offset_"};
   for (int g = 0; g < kGlobalCount; ++g) res.correlation_names.emplace_back(global_names[g]);
   for (int a = 0; a < kAxes; ++a)

@@ -38,17 +38,6 @@ T CommandAt(const IdData& d, const AxisData& ax, const T& q) {
   return T(ax.command[i]) + w * (ax.command[i + 1] - ax.command[i]);
 }
 
-// One servo step of length h toward u: the exact first-order lag, its change limited to R h
-// (smoothly: R h tanh(change / (R h)), so that the rate limit has a derivative).
-// alpha = 1 - exp(-h / tau).
-template <class T>
-void ServoStep(T& servo, const T& u, const T& alpha, const T& rate, double h) {
-  using std::tanh;
-  const T change = (u - servo) * alpha;
-  const T limit = rate * h;
-  servo += limit * tanh(change / limit);
-}
-
 // A play element of total width `width` (the servo's deadband and the linkage's backlash): the
 // output follows the input only once the input leaves [out - width / 2, out + width / 2].
 template <class T>
@@ -61,43 +50,137 @@ void PlayStep(const T& in, const T& width, T& out) {
   }
 }
 
+// f(x) with the derivative df at x's value, for a double or a Jet (the chain rule by hand: one
+// libm call on the value instead of a Jet's several).
+inline double ApplyScalar(double, double f, double) { return f; }
+template <class T, int N>
+ceres::Jet<T, N> ApplyScalar(const ceres::Jet<T, N>& x, double f, double df) {
+  return ceres::Jet<T, N>(f, df * x.v);
+}
+
+// The servo's horn over dt with its set point held: the exact first-order lag (decay =
+// exp(-dt / tau)), the change limited to R dt as the servo clips it, smoothly so that the limit has
+// a derivative: change (1 + (change / (R dt))^8)^(-1/8), within 1 % of the clip below 0.6 R dt and
+// 8 % at it (a tanh's 24 % there would read a slower servo).
+template <class T>
+void HornStep(T& horn, const T& set, const T& decay, const T& rate, const T& dt) {
+  const T change = (set - horn) * (T(1.0) - decay);
+  const T x = change / (rate * dt);
+  // g(x) = (1 + x^8)^(-1/8), g'(x) = -x^7 (1 + x^8)^(-9/8); far past the knee 1 / |x| (the
+  // clip itself, within 1e-6), where x^8 would overflow.
+  const double xs = Scalar(x);
+  double g, dg;
+  if (std::abs(xs) > 4.0) {
+    g = 1.0 / std::abs(xs);
+    dg = -g / xs;
+  } else {
+    const double x2 = xs * xs, x4 = x2 * x2, x8 = x4 * x4;
+    g = std::pow(1.0 + x8, -0.125);
+    dg = -x4 * x2 * xs * g / (1.0 + x8);
+  }
+  horn += change * ApplyScalar(x, g, dg);
+}
+
+// exp(-dt / tau) for the few step lengths a segment has (a substep, and the two parts of one split
+// by a latch at a fixed offset in the tick), keyed by the step's data part and the sign with which
+// the latch delay enters it (dt = key + sign L).
+template <class T>
+class DecayCache {
+ public:
+  DecayCache(const T& tau, const T& latch) : tau_(tau), latch_(latch) {}
+  T Get(double key, int sign) {
+    for (int i = 0; i < n_; ++i)
+      if (key_[i] == key && sign_[i] == sign) return value_[i];
+    using std::exp;
+    const T dt = Dt(key, sign);
+    const T v = exp(-dt / tau_);
+    if (n_ < kSize) {
+      key_[n_] = key;
+      sign_[n_] = sign;
+      value_[n_] = v;
+      ++n_;
+    }
+    return v;
+  }
+  T Dt(double key, int sign) const {
+    return sign == 0 ? T(key) : sign > 0 ? T(key) + latch_ : T(key) - latch_;
+  }
+
+ private:
+  static constexpr int kSize = 8;
+  T tau_, latch_;
+  double key_[kSize] = {};
+  int sign_[kSize] = {};
+  T value_[kSize];
+  int n_ = 0;
+};
+
 // The residuals (gyro - model) / sigma * sqrt(weight) of segment s on axis a.
-// g: ln tau, ln R, D, ln s, play, wind; p: d0, b, incidence offset; w0: the rate at the segment's
-// first row.
+// g: ln tau, ln R, L, ln s, deadband, wind, backlash; p: d0, b, incidence offset; w0: the rate at
+// the segment's first row; m0: the segment's moment.
+//
+// The chain as the servo driver has it (gimbal_actuator.hpp): row j's command, as the driver
+// latches it (rounded to the servo's resolution, clamped: AxisData::latched), takes effect at
+// t_j + L and holds until the next (the model's time is the gyro's: L is the IMU's age of the
+// row's rates plus the driver's wait for its frame); the servo's deadband moves its set point;
+// the horn follows with the lag and the rate limit, exactly between the latches; the linkage's
+// backlash lies between horn and nozzle.
 template <class T>
 void SegmentResiduals(const IdData& d, int a, const Segment& s, const T* g, const T* p, const T& w0,
-                      double sigma, const std::vector<double>& weight, T* out) {
+                      const T& m0, double sigma, const std::vector<double>& weight, T* out) {
   using std::exp;
   const AxisData& ax = d.axis[static_cast<std::size_t>(a)];
   const T tau = exp(g[kLnTau]);
   const T rate = exp(g[kLnRate]);
-  const T delay = g[kDelay];
+  const T latch = g[kDelay];
   const T scale = exp(g[kLnScale]);
-  const T play = g[kPlay];
+  const T deadband = g[kPlay];
+  const T backlash = g[kBacklash];
   const auto first = static_cast<std::size_t>(s.first);
-  // The servo from warmup_s before the segment (at rest at its command then).
+  const double latch_s = Scalar(latch);
+  // The servo from warmup_s before the segment, at rest at the command latched then.
   const double t_first = d.t[first];
   std::size_t k = first;
   while (k > 0 && t_first - d.t[k - 1] <= d.warmup_s) --k;
-  T set = CommandAt(d, ax, T(d.t[k]) - delay);
-  T servo = set;
-  // One step [t - h, t]: the command at its middle, the servo's lag exact over it.
-  double cached_h = -1.0;
-  T alpha(0.0);
-  auto step = [&](double t, double h) {
-    if (h != cached_h) {
-      alpha = T(1.0) - exp(-T(h) / tau);
-      cached_h = h;
+  // row: the latest row whose command has been latched by time t (t_row + L <= t).
+  auto latched_row = [&](double t) -> std::ptrdiff_t {
+    const auto it = std::upper_bound(d.t.begin(), d.t.end(), t - latch_s);
+    return static_cast<std::ptrdiff_t>(it - d.t.begin()) - 1;
+  };
+  std::ptrdiff_t row = std::max<std::ptrdiff_t>(0, latched_row(d.t[k]));
+  T set(ax.latched[static_cast<std::size_t>(row)]);
+  T horn = set, link = set;
+  // Advances the chain to time t1 (from t0), taking the latches on the way. A step's length is
+  // its data part plus 0, +L (from a boundary to a latch) or -L (from a latch to a boundary);
+  // between two latches (a step longer than a tick) it is data alone.
+  DecayCache<T> decay(tau, latch);
+  auto advance = [&](double t0, double t1) {
+    double from = t0;   // the data part of the step's start
+    int from_sign = 0;  // 1: the start is the latch at `from` + L
+    while (row + 1 < static_cast<std::ptrdiff_t>(d.t.size()) &&
+           d.t[static_cast<std::size_t>(row + 1)] + latch_s <= t1) {
+      ++row;
+      const double at = d.t[static_cast<std::size_t>(row)];  // the latch is at `at` + L
+      const double key = at - from;
+      const int sign = 1 - from_sign;
+      const T dt = decay.Dt(key, sign);
+      if (Scalar(dt) > 0.0) {
+        HornStep(horn, set, decay.Get(key, sign), rate, dt);
+        PlayStep(horn, backlash, link);
+      }
+      from = at;
+      from_sign = 1;
+      PlayStep(T(ax.latched[static_cast<std::size_t>(row)]), deadband, set);
     }
-    PlayStep(CommandAt(d, ax, T(t - 0.5 * h) - delay), play, set);
-    ServoStep(servo, set, alpha, rate, h);
+    const double key = t1 - from;
+    const int sign = -from_sign;
+    const T dt = decay.Dt(key, sign);
+    if (Scalar(dt) > 0.0) {
+      HornStep(horn, set, decay.Get(key, sign), rate, dt);
+      PlayStep(horn, backlash, link);
+    }
   };
-  auto advance_servo = [&](double t0, double t1) {
-    const int steps = std::max(1, static_cast<int>(std::ceil((t1 - t0) / d.substep_s - 1e-9)));
-    const double h = (t1 - t0) / steps;
-    for (int j = 1; j <= steps; ++j) step(t0 + j * h, h);
-  };
-  for (; k < first; ++k) advance_servo(d.t[k], d.t[k + 1]);
+  for (; k < first; ++k) advance(d.t[k], d.t[k + 1]);
   T w = w0;
   const int n = s.last - s.first + 1;
   std::vector<T> e(static_cast<std::size_t>(n));
@@ -108,14 +191,15 @@ void SegmentResiduals(const IdData& d, int a, const Segment& s, const T* g, cons
     const double h = (t1 - t0) / steps;
     const T drive =
         T(d.stiffness[k]) *
-        (ax.incidence[k] + p[kIncidence] + (p[kBias] - ax.pad_bias) * (d.t[k] - d.t.front()) +
-         ax.wind_coef[k][0] * g[kWindX] + ax.wind_coef[k][1] * g[kWindY]);
-    for (int j = 1; j <= steps; ++j) {
-      const T before = servo;
-      step(t0 + j * h, h);
+            (ax.incidence[k] + p[kIncidence] + (p[kBias] - ax.pad_bias) * (d.t[k] - d.t.front()) +
+             ax.wind_coef[k][0] * g[kWindX] + ax.wind_coef[k][1] * g[kWindY]) +
+        m0;
+    for (int i = 1; i <= steps; ++i) {
+      const T before = link;
+      advance(t0 + (i - 1) * h, t0 + i * h);
       // The gimbal turns the thrust against the axis's rate (rocket_sim.cpp: the torque of a
       // gimbal angle about body x or y is -T l times it); the nozzle's mean over the step.
-      const T nozzle = T(0.5) * (before + servo) + p[kZero];
+      const T nozzle = T(0.5) * (before + link) + p[kZero];
       const T w_mid = w;
       w += (-scale * d.control[k] * nozzle + drive + T(d.damping[k]) * w_mid) * h;
     }

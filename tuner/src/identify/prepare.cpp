@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "kinematics.hpp"
 #include "tvc/core/atmosphere.hpp"
 #include "tvc/core/math.hpp"
 #include "tvc/core/vehicle.hpp"
@@ -39,6 +40,15 @@ constexpr double kShear = 0.14;
 
 [[noreturn]] void Fail(const LoggedFlight& log, const std::string& what) {
   throw std::runtime_error(log.source + ": " + what);
+}
+
+// The command as the servo driver latches it (gimbal_actuator.hpp): rounded to the resolution,
+// clamped to the travel.
+double LatchedCommand(const GimbalParams& g, double c) {
+  const double res = g.resolution_deg * kDegToRad;
+  if (res > 0.0) c = res * std::round(c / res);
+  const double max = g.max_angle_deg * kDegToRad;
+  return std::clamp(c, -max, max);
 }
 
 }  // namespace
@@ -106,6 +116,7 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
   // The window's inputs, from launch (the command's history) to the last ASCENT row.
   const double site = log.site_elevation_m.value_or(0.0);
   const double area = v.reference_area;
+  const Kinematics kin = RebuildKinematics(log, v, a0, a1, pad_bias3, site, p.res);
   for (std::size_t i = a0; i <= a1; ++i) {
     d.t.push_back(log.time_s[i]);
     const double m = (*log.mass_kg)[i];
@@ -114,9 +125,8 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
     const MassProperties mp =
         v.mass.Properties((v.mass.propellant_mass - left) * v.exhaust_velocity, v.exhaust_velocity);
     const double arm = v.pivot_m - mp.cg_m;
-    d.control.push_back(std::max(0.0, (*log.thrust_n)[i]) * arm / mp.inertia_transverse);
-    const auto& vel = (*log.vel_W_mps)[i];
-    const double speed = std::sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
+    d.control.push_back(kin.thrust_n[i - a0] * arm / mp.inertia_transverse);
+    const double speed = kin.vel_W[i - a0].norm();
     const double rho = AirDensity(site + log.altitude_agl_m[i]);
     const double qbar = 0.5 * rho * speed * speed;
     d.stiffness.push_back(v.cn_alpha * qbar * area * (v.cp_m - mp.cg_m) / mp.inertia_transverse);
@@ -124,42 +134,23 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
     d.speed.push_back(std::max(speed, 1.0));
     for (int a = 0; a < kAxes; ++a) {
       d.axis[a].command.push_back(cmd[i][static_cast<std::size_t>(a)]);
+      d.axis[a].latched.push_back(
+          LatchedCommand(airframe.gimbal, cmd[i][static_cast<std::size_t>(a)]));
       d.axis[a].gyro.push_back(gyro[i][static_cast<std::size_t>(a)]);
     }
   }
   const std::size_t m = d.t.size();
   const int first = static_cast<int>(exit - a0);
-  // The attitude: the pad's fused quaternion (the fusion is right at rest), then the gyro's
-  // rates less their pad bias integrated, as the flight computer does in flight; the incidence
-  // from the estimator's velocity in it.
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  if (log.q_WB) {
-    const auto& q0 = (*log.q_WB)[a0 > 0 ? a0 - 1 : 0];
-    q = Eigen::Quaterniond(q0[0], q0[1], q0[2], q0[3]).normalized();
-  } else {
-    p.res.notes.push_back("no quaternion columns: the pad attitude taken as vertical");
-  }
   for (int a = 0; a < kAxes; ++a) {
     d.axis[a].pad_bias = p.pad_bias[static_cast<std::size_t>(a)];
     d.axis[a].incidence.assign(m, 0.0);
     d.axis[a].wind_coef.assign(m, {0.0, 0.0});
   }
+  // The incidence: the rebuilt velocity in the rebuilt attitude (kinematics.hpp).
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t i = a0 + k;
-    if (k > 0) {
-      const double h = d.t[k] - d.t[k - 1];
-      Eigen::Vector3d w;
-      for (int c = 0; c < 3; ++c)
-        w[c] = 0.5 * (gyro[i][static_cast<std::size_t>(c)] +
-                      gyro[i - 1][static_cast<std::size_t>(c)]) -
-               pad_bias3[static_cast<std::size_t>(c)];
-      const double angle = w.norm() * h;
-      if (angle > 0.0)
-        q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w.normalized()))).normalized();
-    }
-    const Eigen::Matrix3d R = q.toRotationMatrix();  // body to launch frame
-    const auto& vel = (*log.vel_W_mps)[i];
-    const Eigen::Vector3d v_B = R.transpose() * Eigen::Vector3d(vel[0], vel[1], vel[2]);
+    const Eigen::Matrix3d R = kin.q_WB[k].toRotationMatrix();  // body to launch frame
+    const Eigen::Vector3d v_B = R.transpose() * kin.vel_W[k];
     const double speed = d.speed[k];
     // The moment turns the nose toward the air's velocity: body z x v_air (rocket_sim.cpp).
     d.axis[0].incidence[k] = -v_B.y() / speed;
@@ -278,6 +269,7 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
       0.0,
       airframe.gimbal.deadband_deg * kDegToRad,
       0.0,
+      0.0,
       0.0};
   pr.global_w = {opt.prior_tau_rel,
                  opt.prior_rate_rel,
@@ -285,19 +277,27 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
                  opt.prior_scale_rel,
                  opt.prior_play_deg * kDegToRad,
                  opt.prior_wind_mps,
-                 opt.prior_wind_mps};
+                 opt.prior_wind_mps,
+                 opt.prior_play_deg * kDegToRad};
   for (int a = 0; a < kAxes; ++a) {
     pr.centre.axis[a] = {0.0, p.pad_bias[a], 0.0};
     pr.axis_w[a] = {opt.prior_zero_deg * kDegToRad, bias_w[a], opt.prior_incidence_deg * kDegToRad};
   }
   pb.x.global = pr.centre.global;
-  pb.x.global[kDelay] = p.res.loop_delay_s;
+  pb.x.global[kDelay] = p.res.loop_delay_s - 0.5 * tick;
   pb.x.axis = pr.centre.axis;
   for (const Segment& s : d.segments) {
     const auto k = static_cast<std::size_t>(s.first);
     pb.x.start_rate.push_back(
         {d.axis[0].gyro[k] - p.pad_bias[0], d.axis[1].gyro[k] - p.pad_bias[1]});
   }
+  pb.x.moment.assign(d.segments.size(), {0.0, 0.0});
+  // The segments' moments: the prior's width the gimbal's moment at prior_moment_deg, at the
+  // window's mean control effectiveness.
+  double control_mean = 0.0;
+  for (std::size_t k = static_cast<std::size_t>(first); k < m; ++k) control_mean += d.control[k];
+  control_mean /= static_cast<double>(m - static_cast<std::size_t>(first));
+  pr.moment_w = std::max(control_mean, 1e-6) * opt.prior_moment_deg * kDegToRad;
   pb.sigma = p.noise;
   p.res.segments = static_cast<int>(d.segments.size());
   return p;

@@ -8,8 +8,9 @@
 
 namespace tvc::tuner::identify_detail {
 
-// Global parameters (both axes): ln tau, ln R, D, ln s, the play (deadband and backlash, total
-// width, rad).
+// Global parameters (both axes): ln tau, ln R, L (the delay from a row's time to its command's
+// latch, in the gyro's time), ln s, the servo's deadband (total width, rad), the wind, the
+// linkage's backlash.
 enum Global : int {
   kLnTau = 0,
   kLnRate = 1,
@@ -18,7 +19,8 @@ enum Global : int {
   kPlay = 4,
   kWindX = 5,  // the wind, launch frame x and y (m/s, the direction it blows to)
   kWindY = 6,
-  kGlobalCount = 7
+  kBacklash = 7,  // the linkage's backlash (total width, rad), between the horn and the nozzle
+  kGlobalCount = 8
 };
 // Per-axis parameters: d0 (rad), b (rad/s), the incidence's offset (rad: the IMU's mounting
 // and the estimator's velocity frame against the body's axis).
@@ -29,6 +31,7 @@ constexpr int kAxes = 2;
 // The window's rows, all at the log's times.
 struct AxisData {
   std::vector<double> command;  // rad, as logged
+  std::vector<double> latched;  // the command as the servo driver latches it: rounded, clamped
   std::vector<double> gyro;     // rad/s, as logged
   // The aerodynamic moment's direction per row: K_a (incidence + c_x w_x + c_y w_y), the
   // incidence the estimator's velocity's in the gyro's attitude (rad), c the wind's (s/m).
@@ -60,12 +63,17 @@ struct Parameters {
   std::array<double, kGlobalCount> global{};
   std::array<std::array<double, kPerAxisCount>, kAxes> axis{};
   std::vector<std::array<double, kAxes>> start_rate;  // per segment
+  // Per segment: a constant moment (rad/s^2) on top of the modelled ones, the slow part of what
+  // the model leaves out (turbulence's gusts, the flown rocket's inertia and CG against the
+  // file's), with a prior about 0 (Priors::moment_w).
+  std::vector<std::array<double, kAxes>> moment;
 };
 
 struct Priors {
   Parameters centre;
   std::array<double, kGlobalCount> global_w{};  // 0: no prior
   std::array<std::array<double, kPerAxisCount>, kAxes> axis_w{};
+  double moment_w = 0.0;  // 0: the segments' moments held at 0
 };
 
 struct Problem {
@@ -78,6 +86,7 @@ struct Problem {
   std::array<std::vector<double>, kAxes> weight;
   std::array<std::vector<double>, kAxes> row_weight;
   bool delay_free = true;
+  int skip_segment = -1;  // >= 0: that segment's rows left out (the jackknife)
 };
 
 }  // namespace tvc::tuner::identify_detail

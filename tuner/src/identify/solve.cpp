@@ -17,6 +17,12 @@ namespace tvc::tuner::identify_detail {
 
 namespace {
 
+// The delay scan's solves: a few iterations from the same start at each delay locate the basin
+// (warm starts along the grid, or more iterations, let the play and the rate limit wander into
+// poorer optima that the later solves do not leave).
+constexpr int kScanIterations = 10;
+constexpr int kIntermediateIterations = 40;
+
 struct SegmentCost {
   const IdData* d;
   int axis;
@@ -25,11 +31,12 @@ struct SegmentCost {
   const std::vector<double>* weight;
   template <class T>
   bool operator()(const T* ln_tau, const T* ln_rate, const T* delay, const T* ln_scale,
-                  const T* play, const T* wind_x, const T* wind_y, const T* zero, const T* bias,
-                  const T* incidence, const T* w0, T* r) const {
-    const T g[kGlobalCount] = {*ln_tau, *ln_rate, *delay, *ln_scale, *play, *wind_x, *wind_y};
+                  const T* play, const T* wind_x, const T* wind_y, const T* backlash, const T* zero,
+                  const T* bias, const T* incidence, const T* w0, const T* m0, T* r) const {
+    const T g[kGlobalCount] = {*ln_tau, *ln_rate, *delay,  *ln_scale,
+                               *play,   *wind_x,  *wind_y, *backlash};
     const T p[kPerAxisCount] = {*zero, *bias, *incidence};
-    SegmentResiduals(*d, axis, seg, g, p, *w0, sigma, *weight, r);
+    SegmentResiduals(*d, axis, seg, g, p, *w0, *m0, sigma, *weight, r);
     return true;
   }
 };
@@ -57,9 +64,10 @@ Blocks BuildProblem(Problem& pb, ceres::Problem& problem) {
   const IdData& d = pb.data;
   for (std::size_t j = 0; j < d.segments.size(); ++j) {
     const Segment& s = d.segments[j];
+    if (static_cast<int>(j) == pb.skip_segment) continue;
     for (int a = 0; a < kAxes; ++a) {
       auto* cost = new ceres::AutoDiffCostFunction<SegmentCost, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1,
-                                                   1, 1, 1, 1>(
+                                                   1, 1, 1, 1, 1, 1>(
           new SegmentCost{&d, a, s, pb.sigma[static_cast<std::size_t>(a)],
                           &pb.weight[static_cast<std::size_t>(a)]},
           s.last - s.first + 1);
@@ -67,8 +75,18 @@ Blocks BuildProblem(Problem& pb, ceres::Problem& problem) {
       blocks.segment.push_back(static_cast<int>(j));
       blocks.data.push_back(problem.AddResidualBlock(
           cost, nullptr, &x.global[kLnTau], &x.global[kLnRate], &x.global[kDelay],
-          &x.global[kLnScale], &x.global[kPlay], &x.global[kWindX], &x.global[kWindY], &ax[kZero],
-          &ax[kBias], &ax[kIncidence], &x.start_rate[j][static_cast<std::size_t>(a)]));
+          &x.global[kLnScale], &x.global[kPlay], &x.global[kWindX], &x.global[kWindY],
+          &x.global[kBacklash], &ax[kZero], &ax[kBias], &ax[kIncidence],
+          &x.start_rate[j][static_cast<std::size_t>(a)],
+          &x.moment[j][static_cast<std::size_t>(a)]));
+      double* m0 = &x.moment[j][static_cast<std::size_t>(a)];
+      if (pb.prior.moment_w > 0.0) {
+        blocks.prior.push_back(problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(new PriorCost{0.0, pb.prior.moment_w}),
+            nullptr, m0));
+      } else {
+        problem.SetParameterBlockConstant(m0);
+      }
     }
   }
   const Priors& pr = pb.prior;
@@ -93,6 +111,7 @@ Blocks BuildProblem(Problem& pb, ceres::Problem& problem) {
   // scan's range.
   problem.SetParameterLowerBound(&x.global[kDelay], 0, 0.0);
   problem.SetParameterLowerBound(&x.global[kPlay], 0, 0.0);
+  problem.SetParameterLowerBound(&x.global[kBacklash], 0, 0.0);
   if (!pb.delay_free) problem.SetParameterBlockConstant(&x.global[kDelay]);
   // The servo's time constant between 1 ms and 1 s.
   problem.SetParameterLowerBound(&x.global[kLnTau], 0, std::log(1e-3));
@@ -115,7 +134,7 @@ Outcome Solve(Problem& pb, int max_iterations) {
   so.max_num_iterations = max_iterations;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
-  so.function_tolerance = 1e-8;
+  so.function_tolerance = 1e-6;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   return {summary.final_cost, static_cast<int>(summary.iterations.size()),
@@ -149,7 +168,8 @@ std::vector<double> RawResiduals(const Problem& pb, int a) {
     const Segment& s = d.segments[j];
     std::vector<double> r(static_cast<std::size_t>(s.last - s.first + 1));
     SegmentResiduals(d, a, s, pb.x.global.data(), pb.x.axis[static_cast<std::size_t>(a)].data(),
-                     pb.x.start_rate[j][static_cast<std::size_t>(a)], 1.0, ones, r.data());
+                     pb.x.start_rate[j][static_cast<std::size_t>(a)],
+                     pb.x.moment[j][static_cast<std::size_t>(a)], 1.0, ones, r.data());
     out.insert(out.end(), r.begin(), r.end());
   }
   return out;
@@ -159,14 +179,15 @@ Solved SolveStages(Prepared& p, const IdentifyOptions& opt) {
   Problem& pb = p.pb;
   Solved solved;
   pb.weight = pb.row_weight;
-  // 1. The delay scan: the rest fitted at each delay, warm-started along the grid.
+  // 1. The delay scan: the rest fitted at each delay, each from the prepared start.
   pb.delay_free = false;
   const Parameters start = pb.x;
   double best_cost = std::numeric_limits<double>::infinity();
   Parameters best = start;
   for (double delay = 0.0; delay <= opt.max_delay_s + 1e-12; delay += 2.0 * opt.delay_grid_s) {
+    pb.x = start;
     pb.x.global[kDelay] = delay;
-    const Outcome o = Solve(pb, 25);
+    const Outcome o = Solve(pb, kScanIterations);
     solved.iterations += o.iterations;
     solved.scan_delay_s.push_back(delay);
     solved.scan_cost.push_back(o.cost);
@@ -177,12 +198,13 @@ Solved SolveStages(Prepared& p, const IdentifyOptions& opt) {
   }
   pb.x = best;
   // 2. Every parameter with the delay free: least squares, then the Huber loss (reweighted).
+  // The intermediate solves are capped (the weights move again after each); the final one is not.
   pb.delay_free = true;
-  Outcome o = Solve(pb, 100);
+  Outcome o = Solve(pb, kIntermediateIterations);
   solved.iterations += o.iterations;
   for (int pass = 0; pass < 2; ++pass) {
     HuberWeights(pb, opt.huber_k);
-    o = Solve(pb, 100);
+    o = Solve(pb, kIntermediateIterations);
     solved.iterations += o.iterations;
   }
   // 3. Each axis's sigma from its residuals (RMS, autocorrelation), and the final solve.
@@ -208,7 +230,7 @@ Solved SolveStages(Prepared& p, const IdentifyOptions& opt) {
       const double delay = d_best + dir * k * opt.delay_grid_s;
       if (delay < 0.0 || delay > opt.max_delay_s + 0.02) break;
       pb.x.global[kDelay] = delay;
-      const Outcome po = Solve(pb, 30);
+      const Outcome po = Solve(pb, 15);
       solved.iterations += po.iterations;
       points.push_back({delay, {po.cost, pb.x}});
       if (po.cost - o.cost > kProfileRise) break;
@@ -238,6 +260,9 @@ bool ParameterCovariances(Problem& pb, Eigen::MatrixXd& naive, Eigen::MatrixXd& 
   const int main = static_cast<int>(params.size());
   for (auto& r : pb.x.start_rate)
     for (double& v : r) params.push_back(&v);
+  if (pb.prior.moment_w > 0.0)
+    for (auto& r : pb.x.moment)
+      for (double& v : r) params.push_back(&v);
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = params;
   eo.residual_blocks = blocks.data;

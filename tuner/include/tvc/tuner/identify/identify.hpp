@@ -41,11 +41,16 @@ struct IdentifyOptions {
   // Prior widths, one sigma on the logarithm (tau, R, s) or absolute (d0 in deg, u_w in m/s).
   double prior_tau_rel = 1.0;
   double prior_rate_rel = 0.3;
-  double prior_scale_rel = 0.3;
+  // The control effectiveness T l / I' is known to about 10 %: the thrust is measured (the axial
+  // specific force), the rest is the file's inertia and CG and the linkage's ratio.
+  double prior_scale_rel = 0.1;
   double prior_zero_deg = 1.0;
   double prior_wind_mps = 5.0;
   double prior_play_deg = 0.5;
   double prior_incidence_deg = 1.0;
+  // Each segment's unmodelled moment, as the gimbal angle that makes it at the window's mean
+  // control effectiveness (0.25 deg: about 0.3 rad/s^2 on the default airframe).
+  double prior_moment_deg = 0.25;
   double segment_s = 0.5;       // multiple-shooting segment
   double max_delay_s = 0.08;    // the scan's upper end
   double delay_grid_s = 0.005;  // the scan's step
