@@ -292,12 +292,21 @@ Prepared Prepare(const Airframe& airframe, const LoggedFlight& log, const Identi
         {d.axis[0].gyro[k] - p.pad_bias[0], d.axis[1].gyro[k] - p.pad_bias[1]});
   }
   pb.x.moment.assign(d.segments.size(), {0.0, 0.0});
-  // The segments' moments: the prior's width the gimbal's moment at prior_moment_deg, at the
-  // window's mean control effectiveness.
+  // The segments' moments: one sigma, the aerodynamic moment of an incidence the model does not
+  // see (the gusts, the flown rocket's CG and CP against the file's) at the segment's mean
+  // stiffness, with the gimbal's moment at a small angle (at the window's mean effectiveness) on
+  // top where the air is slow.
   double control_mean = 0.0;
   for (std::size_t k = static_cast<std::size_t>(first); k < m; ++k) control_mean += d.control[k];
   control_mean /= static_cast<double>(m - static_cast<std::size_t>(first));
-  pr.moment_w = std::max(control_mean, 1e-6) * opt.prior_moment_deg * kDegToRad;
+  const double floor_moment = std::max(control_mean, 1e-6) * opt.prior_moment_deg * kDegToRad;
+  for (const Segment& sg : d.segments) {
+    double ka = 0.0;
+    for (int k = sg.first; k <= sg.last; ++k) ka += d.stiffness[static_cast<std::size_t>(k)];
+    ka /= static_cast<double>(sg.last - sg.first + 1);
+    pr.segment_moment_w.push_back(
+        std::hypot(std::abs(ka) * opt.prior_moment_incidence_deg * kDegToRad, floor_moment));
+  }
   pb.sigma = p.noise;
   p.res.segments = static_cast<int>(d.segments.size());
   return p;

@@ -65,7 +65,7 @@ struct Parameters {
   std::vector<std::array<double, kAxes>> start_rate;  // per segment
   // Per segment: a constant moment (rad/s^2) on top of the modelled ones, the slow part of what
   // the model leaves out (turbulence's gusts, the flown rocket's inertia and CG against the
-  // file's), with a prior about 0 (Priors::moment_w).
+  // file's), with a prior about 0 (Priors::segment_moment_w).
   std::vector<std::array<double, kAxes>> moment;
 };
 
@@ -73,7 +73,7 @@ struct Priors {
   Parameters centre;
   std::array<double, kGlobalCount> global_w{};  // 0: no prior
   std::array<std::array<double, kPerAxisCount>, kAxes> axis_w{};
-  double moment_w = 0.0;  // 0: the segments' moments held at 0
+  std::vector<double> segment_moment_w;  // per segment: its moment's prior width (empty: held at 0)
 };
 
 struct Problem {

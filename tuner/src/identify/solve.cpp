@@ -80,10 +80,11 @@ Blocks BuildProblem(Problem& pb, ceres::Problem& problem) {
           &x.start_rate[j][static_cast<std::size_t>(a)],
           &x.moment[j][static_cast<std::size_t>(a)]));
       double* m0 = &x.moment[j][static_cast<std::size_t>(a)];
-      if (pb.prior.moment_w > 0.0) {
-        blocks.prior.push_back(problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(new PriorCost{0.0, pb.prior.moment_w}),
-            nullptr, m0));
+      if (!pb.prior.segment_moment_w.empty()) {
+        blocks.prior.push_back(
+            problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
+                                         new PriorCost{0.0, pb.prior.segment_moment_w[j]}),
+                                     nullptr, m0));
       } else {
         problem.SetParameterBlockConstant(m0);
       }
@@ -260,7 +261,7 @@ bool ParameterCovariances(Problem& pb, Eigen::MatrixXd& naive, Eigen::MatrixXd& 
   const int main = static_cast<int>(params.size());
   for (auto& r : pb.x.start_rate)
     for (double& v : r) params.push_back(&v);
-  if (pb.prior.moment_w > 0.0)
+  if (!pb.prior.segment_moment_w.empty())
     for (auto& r : pb.x.moment)
       for (double& v : r) params.push_back(&v);
   ceres::Problem::EvaluateOptions eo;

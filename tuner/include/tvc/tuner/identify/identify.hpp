@@ -48,9 +48,11 @@ struct IdentifyOptions {
   double prior_wind_mps = 5.0;
   double prior_play_deg = 0.5;
   double prior_incidence_deg = 1.0;
-  // Each segment's unmodelled moment, as the gimbal angle that makes it at the window's mean
-  // control effectiveness (0.25 deg: about 0.3 rad/s^2 on the default airframe).
-  double prior_moment_deg = 0.25;
+  // Each segment's unmodelled moment: the aerodynamic moment of this incidence at the segment's
+  // stiffness, and the gimbal's at prior_moment_deg (the window's mean effectiveness), in
+  // quadrature (about 0.12 rad/s^2 at rail exit and 0.6 rad/s^2 at max q on the default rocket).
+  double prior_moment_incidence_deg = 0.35;
+  double prior_moment_deg = 0.1;
   double segment_s = 0.5;       // multiple-shooting segment
   double max_delay_s = 0.08;    // the scan's upper end
   double delay_grid_s = 0.005;  // the scan's step
