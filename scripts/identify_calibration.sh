@@ -8,7 +8,8 @@
 #
 # Truths: servo_time_constant_s, servo_rate_dps (only the flights where it is identifiable),
 # imu_latency_s (the mean read age), servo_play_deg (the servo's deadband plus the linkage's
-# backlash) and each of the two (servo_deadband_deg, linkage_backlash_deg), gimbal_zero_x/y_deg.
+# backlash) and each of the two (servo_deadband_deg, linkage_backlash_deg), gimbal_zero_x/y_deg,
+# gyro_bias_x/y_radps (the IMU model's draw).
 # The log cannot tell the gimbal's zero from the thrust line's misalignment (both tilt the thrust
 # by a constant angle) nor from a lateral thrust offset (a constant moment under thrust): the
 # zero's truth is the sum, the misalignment's and offset's equivalent gimbal angles (x: -m sin(az),
@@ -55,12 +56,15 @@ def truths(rep):
         "servo_play_deg": hw["servo_deadband_deg"] + hw["servo_backlash_deg"],
         "servo_deadband_deg": hw["servo_deadband_deg"],
         "linkage_backlash_deg": hw["servo_backlash_deg"],
+        "gyro_bias_x_radps": hw["gyro_bias_x_radps"],
+        "gyro_bias_y_radps": hw["gyro_bias_y_radps"],
         "gimbal_zero_x_deg": hw["gimbal_zero_x_deg"] - ma * math.sin(maz) - off_deg * math.sin(oaz),
         "gimbal_zero_y_deg": hw["gimbal_zero_y_deg"] + ma * math.cos(maz) + off_deg * math.cos(oaz),
     }
 
 names = ["servo_time_constant_s", "servo_rate_dps", "imu_latency_s", "servo_play_deg",
-         "servo_deadband_deg", "linkage_backlash_deg", "gimbal_zero_x_deg", "gimbal_zero_y_deg"]
+         "servo_deadband_deg", "linkage_backlash_deg", "gimbal_zero_x_deg", "gimbal_zero_y_deg",
+         "gyro_bias_x_radps", "gyro_bias_y_radps"]
 stats = {k: {"err": [], "z": [], "zi": [], "flagged": 0} for k in names}
 scale, times, rows = [], [], []
 for seed in range(first, first + flights):

@@ -3,7 +3,10 @@
 // scenario.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tvc/core/disturbances.hpp"
+#include "tvc/core/math.hpp"
 #include "tvc/tuner/formats/config_files.hpp"
 #include "tvc/tuner/report/report.hpp"
 
@@ -15,6 +18,7 @@ TEST(HardwareReport, TheDrawsOfTheDefaultScenarioWithinItsSpreads) {
   const Scenario s = LoadScenario(TVC_DATA_DIR "/scenarios/default.toml");
   const GimbalParams& g = a.gimbal;
   double largest_zero = 0.0;
+  double bias_sq = 0.0;
   for (uint64_t i = 0; i < 200; ++i) {
     const Json h = HardwareJson(a, SampleDisturbances(s, 77, i));
     // data/scenarios/default.toml: time constant -20..+60 %, rate -40..+20 %, deadband +0.1..0.5
@@ -34,7 +38,14 @@ TEST(HardwareReport, TheDrawsOfTheDefaultScenarioWithinItsSpreads) {
     for (const char* k : {"gimbal_zero_x_deg", "gimbal_zero_y_deg"}) {
       largest_zero = std::max(largest_zero, std::abs(h[k].get<double>()));
     }
+    for (const char* k : {"gyro_bias_x_radps", "gyro_bias_y_radps", "gyro_bias_z_radps"}) {
+      bias_sq += h[k].get<double>() * h[k].get<double>();
+    }
   }
+  // The gyro's bias: the BNO055 figure's 0.2 deg/s one sigma per axis, in rad/s; 600 draws put
+  // the RMS within 10 % of it (its standard error is 3 %).
+  const double bias_rms = std::sqrt(bias_sq / 600.0);
+  EXPECT_NEAR(bias_rms, 0.2 * kDegToRad, 0.1 * 0.2 * kDegToRad);
   // Degrees, not radians: 200 x 2 normal draws of 0.15 deg reach past 0.3 deg (2 sigma) and stay
   // within 0.75 deg (5 sigma).
   EXPECT_GT(largest_zero, 0.3);
@@ -51,6 +62,20 @@ TEST(HardwareReport, ANominalFlightFliesTheAirframesOwnFigures) {
   EXPECT_EQ(h["servo_update_hz"].get<double>(), a.gimbal.update_hz);
   EXPECT_EQ(h["gimbal_zero_x_deg"].get<double>(), 0.0);
   EXPECT_EQ(h["servo_backlash_deg"].get<double>(), 0.0);
+}
+
+TEST(HardwareReport, TheGyroBiasIsTheOneTheFlightsImuCarries) {
+  const Airframe a = LoadAirframe(TVC_DATA_DIR "/airframes/default.toml");
+  Scenario s = LoadScenario(TVC_DATA_DIR "/scenarios/default.toml");
+  const Disturbances d = SampleDisturbances(s, 5, 0);
+  const Json h = HardwareJson(a, d);
+  const Eigen::Vector3d b = MakeImu(d).gyro_bias();
+  EXPECT_EQ(h["gyro_bias_x_radps"].get<double>(), b.x());
+  EXPECT_EQ(h["gyro_bias_y_radps"].get<double>(), b.y());
+  // Off with the scenario's bias switch.
+  s.sensors.imu_bias = false;
+  const Json off = HardwareJson(a, SampleDisturbances(s, 5, 0));
+  EXPECT_EQ(off["gyro_bias_x_radps"].get<double>(), 0.0);
 }
 
 }  // namespace

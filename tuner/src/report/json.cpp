@@ -213,6 +213,12 @@ Json HardwareJson(const Airframe& airframe, const Disturbances& d) {
   const Eigen::Vector3d mount = d.imu_mounting_rotvec_rad * kRadToDeg;
   j["imu_mounting_error_deg"] = Json(std::vector<double>{mount.x(), mount.y(), mount.z()});
   j["vibration_scale"] = d.vibration.scale;
+  // The gyro's bias as drawn for the flight (the IMU model's own draw, in the sensor's axes: what
+  // the logged rates carry).
+  const Eigen::Vector3d bias = MakeImu(d).gyro_bias();
+  j["gyro_bias_x_radps"] = bias.x();
+  j["gyro_bias_y_radps"] = bias.y();
+  j["gyro_bias_z_radps"] = bias.z();
   return j;
 }
 
