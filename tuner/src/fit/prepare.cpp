@@ -19,8 +19,6 @@ namespace tvc::tuner::fit_detail {
 
 namespace {
 
-// Rows within this fraction of the accelerometer's clip limit are not used.
-constexpr double kClipMargin = 0.98;
 // Threshold altitude of the ignition-time guess: 20 times the barometer noise of a hobby sensor
 // (0.25 m), so that noise does not trigger it, and low enough to be within the first second.
 constexpr double kGuessAltitude = 5.0;
@@ -280,7 +278,7 @@ void RemoveAccelOffset(const LoggedFlight& log, const Window& w, std::vector<dou
 std::vector<int> AccelSampleRows(const LoggedFlight& log, const Window& w, FitResult& res) {
   const std::vector<double>& t = log.time_s;
   std::vector<int> rows;
-  const double limit = log.axial_accel_facts.clip_limit.value_or(1e300) * kClipMargin;
+  const double limit = log.axial_accel_facts.clip_limit.value_or(1e300) * ChannelFacts::kClipMargin;
   int clipped = 0;
   for (std::size_t i = w.i0; i <= w.i1; ++i) {
     if (!Sampled(log.axial_accel_mps2, i)) continue;

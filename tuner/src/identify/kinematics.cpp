@@ -15,8 +15,6 @@ namespace tvc::tuner::identify_detail {
 
 namespace {
 
-// Within this fraction of its clip limit an axial reading counts as clipped (the fit's margin).
-constexpr double kClipMargin = 0.98;
 // The barometer's vertical speed: the least-squares slope of its altitude over +-0.25 s.
 constexpr double kBaroHalfWindowS = 0.25;
 // A clipped stretch's factor is chosen over the rows this long after it.
@@ -98,7 +96,7 @@ Kinematics RebuildKinematics(const LoggedFlight& log, const Vehicle& v, std::siz
   const std::vector<std::array<double, 3>>& acc = *log.accel_mps2;
   const double clip =
       log.axial_accel_facts.clip_limit.value_or(std::numeric_limits<double>::infinity()) *
-      kClipMargin;
+      ChannelFacts::kClipMargin;
   std::vector<Eigen::Vector3d> f(m);
   std::vector<char> clipped(m, 0);
   for (std::size_t k = 0; k < m; ++k) {

@@ -65,7 +65,10 @@ struct ChannelFacts {
   // 10 ms fusion period old, docs/DESIGN.md, "Sensor and actuator figures").
   double latency_s = 0.0;
   std::optional<double> clip_limit;  // |reading| at which the sensor saturates, if known
-  std::string time_column;           // the column its time stamps come from
+  // A reading within this fraction of clip_limit counts as clipped (the chip's range is nominal;
+  // its last counts are already compressed).
+  static constexpr double kClipMargin = 0.98;
+  std::string time_column;  // the column its time stamps come from
 };
 
 struct LoggedFlight {
